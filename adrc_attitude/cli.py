@@ -1,0 +1,29 @@
+"""Shared command-line plumbing: one way to fail with a clear message."""
+import sys
+
+from .core.errors import ParameterError
+from .phase import PhaseFileError
+
+
+def run_main(main, argv=None):
+    """Call ``main(argv)``; a known input error prints one line to stderr and exits 2."""
+    try:
+        return main(argv)
+    except (PhaseFileError, ParameterError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def parse_overrides(items):
+    """``["name=value", ...]`` -> ``{name: value}``, values parsed as YAML scalars."""
+    import yaml
+    out = {}
+    for item in items or ():
+        name, sep, raw = item.partition("=")
+        if not sep or not name:
+            raise ParameterError(item, "an override must read NAME=VALUE")
+        try:
+            out[name] = yaml.safe_load(raw)
+        except yaml.YAMLError:
+            raise ParameterError(name, "value is not a valid YAML scalar", raw) from None
+    return out

@@ -1,0 +1,148 @@
+"""The controller's configuration: one typed, validated object per axis loop.
+
+Every rule is checked once, here, at construction, and a broken one raises
+:class:`ParameterError` naming the parameter. The ROS node builds this object from its
+declared parameters (at start-up and again on every runtime change), the offline simulator
+from the phase file; both go through :func:`ControllerConfig.from_mapping`.
+"""
+from dataclasses import dataclass, fields, replace
+import math
+
+from .errors import ParameterError, finite, require
+from .neso import euler_stable, hurwitz, linear_error_poly
+
+CONTROLLER_TYPES = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
+OUTPUT_MODES = ("torque", "relay")
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Parameters of one axis loop. Units are in the names; angles in degrees."""
+
+    rate_hz: float = 1000.0              #: [Hz] control rate; the step is 1/rate_hz
+    controller_type: str = "enhanced"    #: one of CONTROLLER_TYPES
+    output_mode: str = "torque"          #: "torque" (continuous u) or "relay" (u in -1,0,1)
+    a_c_deg_s2: float = 5.0              #: [deg/s^2] control authority T_max / I (paper a_c)
+    u_max: float = 1.0                   #: [-] saturation of the normalised command
+    # NTD (paper section 4.1)
+    r_deg_s2: float = 4.0                #: [deg/s^2] NTD acceleration limit; < a_c - |a_d|
+    ntd_mode: str = "fhan"               #: "fhan" (Han, discrete) or "sign" (paper, Euler)
+    # NESO (paper section 4.2)
+    beta01: float = -20.0                #: [1/s] observer gain, < 0
+    beta02: float = -300.0               #: observer gain, < 0
+    beta03: float = -20.0                #: observer gain, < 0
+    delta_deg: float = 0.002             #: [deg] fal linear zone; not given by the paper
+    fal_alpha1: float = 1.0              #: fal exponent of the z1 channel (paper: 1)
+    fal_alpha2: float = 0.5              #: fal exponent of the z2 channel (paper: 1/2)
+    fal_alpha3: float = 0.25             #: fal exponent of the z3 channel (paper: 1/4)
+    # adaptive deadband and hysteresis (paper section 4.3)
+    theta_d0_deg: float = 0.001          #: [deg] base deadband
+    k_d_deg_per_deg_s2: float = 0.01     #: [deg per deg/s^2] deadband growth with |z3|
+    theta_d_max_deg: float = 0.004       #: [deg] clamp on the adaptive deadband (project's)
+    h0: float = 0.1                      #: [-] base hysteresis coefficient
+    e_max_deg: float = 0.01              #: [deg] error at which the hysteresis vanishes
+    switching_tau_s: float = 0.12        #: [s] rate weight of s = e + tau*e_dot (enhanced)
+    compensate: bool = True              #: subtract z3/a_c from the relay output
+    # baseline relay (paper section 3)
+    relay_theta_d_deg: float = 0.005     #: [deg] deadband of the baseline relay
+    relay_h: float = 0.2                 #: [-] hysteresis of the baseline relay
+    relay_tau_s: float = 0.3             #: [s] rate weight of the relay_rate variant
+    rate_filter_hz: float = 20.0         #: [Hz] cut-off of the measured-rate filter
+    # linear ADRC (Gao's bandwidth parameterisation)
+    ladrc_omega_o_rad_s: float = 60.0    #: [rad/s] observer bandwidth
+    ladrc_omega_c_rad_s: float = 8.0     #: [rad/s] controller bandwidth
+    # PID (poles placed at a triple -omega on the nominal double integrator)
+    pid_omega_rad_s: float = 4.0         #: [rad/s] closed-loop bandwidth
+
+    def __post_init__(self):
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.type in ("float", float):
+                require(isinstance(v, (int, float)) and not isinstance(v, bool) and finite(v),
+                        f.name, "must be a finite number", v)
+        require(self.rate_hz > 0.0, "rate_hz", "must be > 0", self.rate_hz)
+        require(self.controller_type in CONTROLLER_TYPES, "controller_type",
+                f"must be one of {', '.join(CONTROLLER_TYPES)}", self.controller_type)
+        require(self.output_mode in OUTPUT_MODES, "output_mode",
+                f"must be one of {', '.join(OUTPUT_MODES)}", self.output_mode)
+        require(self.a_c_deg_s2 > 0.0, "a_c_deg_s2", "must be > 0", self.a_c_deg_s2)
+        require(0.0 < self.u_max <= 1.0, "u_max", "must be in (0, 1]", self.u_max)
+        require(self.r_deg_s2 > 0.0, "r_deg_s2", "must be > 0", self.r_deg_s2)
+        require(self.r_deg_s2 < self.a_c_deg_s2 * self.u_max, "r_deg_s2",
+                "must be < a_c_deg_s2 * u_max: with r = a_c no authority is left for the "
+                "disturbance and the profile cannot be followed (MATH.md section 5)",
+                self.r_deg_s2)
+        require(self.ntd_mode in ("fhan", "sign"), "ntd_mode", "must be 'fhan' or 'sign'",
+                self.ntd_mode)
+        for name in ("beta01", "beta02", "beta03"):
+            require(getattr(self, name) < 0.0, name, "must be < 0 (the paper's sign convention)",
+                    getattr(self, name))
+        require(self.delta_deg > 0.0, "delta_deg", "must be > 0", self.delta_deg)
+        for name in ("fal_alpha1", "fal_alpha2", "fal_alpha3"):
+            require(0.0 < getattr(self, name) <= 1.0, name, "must be in (0, 1]",
+                    getattr(self, name))
+        poly = linear_error_poly(self.beta01, self.beta02, self.beta03, self.delta_deg,
+                                 self.fal_alpha1, self.fal_alpha2, self.fal_alpha3)
+        require(hurwitz(*poly), "beta01, beta02, beta03",
+                "observer gains fail Routh-Hurwitz: need b1*k1 * b2*k2 > b3*k3 with "
+                "b_i = -beta0i, k_i = delta_deg**(alpha_i - 1) (MATH.md section 4)",
+                tuple(round(c, 6) for c in poly))
+        require(euler_stable(*poly, self.dt_s), "beta01, beta02, beta03",
+                f"observer too fast for rate_hz = {self.rate_hz}: its forward-Euler "
+                "discretisation is unstable (raise rate_hz or lower the gains)",
+                tuple(round(c, 6) for c in poly))
+        require(self.theta_d0_deg > 0.0, "theta_d0_deg", "must be > 0", self.theta_d0_deg)
+        require(self.k_d_deg_per_deg_s2 >= 0.0, "k_d_deg_per_deg_s2", "must be >= 0",
+                self.k_d_deg_per_deg_s2)
+        require(self.theta_d_max_deg >= self.theta_d0_deg, "theta_d_max_deg",
+                "must be >= theta_d0_deg", self.theta_d_max_deg)
+        require(0.0 <= self.h0 < 1.0, "h0", "must be in [0, 1)", self.h0)
+        require(self.e_max_deg > 0.0, "e_max_deg", "must be > 0", self.e_max_deg)
+        require(self.switching_tau_s >= 0.0, "switching_tau_s", "must be >= 0",
+                self.switching_tau_s)
+        require(isinstance(self.compensate, bool), "compensate", "must be true or false",
+                self.compensate)
+        require(self.relay_theta_d_deg > 0.0, "relay_theta_d_deg", "must be > 0",
+                self.relay_theta_d_deg)
+        require(0.0 <= self.relay_h < 1.0, "relay_h", "must be in [0, 1)", self.relay_h)
+        require(self.relay_tau_s >= 0.0, "relay_tau_s", "must be >= 0", self.relay_tau_s)
+        require(0.0 < self.rate_filter_hz < 0.5 * self.rate_hz, "rate_filter_hz",
+                "must be in (0, rate_hz/2)", self.rate_filter_hz)
+        require(self.ladrc_omega_o_rad_s > 0.0, "ladrc_omega_o_rad_s", "must be > 0",
+                self.ladrc_omega_o_rad_s)
+        require(self.ladrc_omega_o_rad_s * self.dt_s < 1.0, "ladrc_omega_o_rad_s",
+                "must be < rate_hz (observer poles beyond the sampling rate)",
+                self.ladrc_omega_o_rad_s)
+        require(self.ladrc_omega_c_rad_s > 0.0, "ladrc_omega_c_rad_s", "must be > 0",
+                self.ladrc_omega_c_rad_s)
+        require(self.pid_omega_rad_s > 0.0, "pid_omega_rad_s", "must be > 0",
+                self.pid_omega_rad_s)
+
+    @property
+    def dt_s(self) -> float:
+        return 1.0 / self.rate_hz
+
+    @classmethod
+    def field_names(cls):
+        return tuple(f.name for f in fields(cls))
+
+    @classmethod
+    def from_mapping(cls, values: dict, base: "ControllerConfig" = None) -> "ControllerConfig":
+        """Build from a ``{name: value}`` mapping (a phase file's section, or a node's
+        parameters). Unknown names are refused; missing ones keep ``base``'s (defaults)."""
+        known = set(cls.field_names())
+        for k in values:
+            if k not in known:
+                raise ParameterError(k, "is not a controller parameter")
+        clean = {}
+        types = {f.name: f.type for f in fields(cls)}
+        for k, v in values.items():
+            t = types[k]
+            if t in ("float", float) and isinstance(v, int) and not isinstance(v, bool):
+                v = float(v)
+            if t in ("str", str):
+                require(isinstance(v, str), k, "must be a string", v)
+            if t in ("bool", bool):
+                require(isinstance(v, bool), k, "must be true or false", v)
+            clean[k] = v
+        return replace(base, **clean) if base is not None else cls(**clean)

@@ -1,0 +1,69 @@
+"""Nonlinear tracking differentiator (MATH.md section 3).
+
+``x1`` follows the command ``v`` with a minimum-time profile under ``|x2_dot| <= r``; ``x2``
+is its rate. Han's discrete ``fhan`` is the default: no chattering and no overshoot. The
+paper's continuous law ``-r sign(x1 - v + x2|x2|/(2r))`` integrated with Euler steps is kept
+as the ``"sign"`` variant to show why it is not used: it chatters at the target.
+"""
+import math
+
+from .errors import require
+
+
+def fhan(x1: float, x2: float, r: float, h: float) -> float:
+    """Han's discrete time-optimal synthesis function.
+
+    ``x1`` is the position error (profile minus target), ``x2`` the rate, ``r`` the
+    acceleration limit and ``h`` the step. Returns the acceleration to apply.
+
+    >>> fhan(0.0, 0.0, 5.0, 0.001)
+    0.0
+    >>> fhan(1.0, 0.0, 5.0, 0.001) == -5.0
+    True
+    """
+    d = r * h
+    d0 = h * d
+    y = x1 + h * x2
+    if abs(y) > d0:
+        a0 = math.sqrt(d * d + 8.0 * r * abs(y))
+        a = x2 + 0.5 * (a0 - d) * (1.0 if y > 0.0 else -1.0)
+    else:
+        a = x2 + y / h
+    if abs(a) > d:
+        return -r if a > 0.0 else r
+    return -r * a / d
+
+
+class TrackingDifferentiator:
+    """Discrete NTD. ``step(v)`` returns ``(x1, x2)`` after one step of ``dt_s``.
+
+    Parameters: ``r`` [deg/s^2] acceleration limit of the profile, ``dt_s`` [s] step,
+    ``mode`` ``"fhan"`` (default) or ``"sign"`` (the paper's continuous form, Euler).
+    """
+
+    __slots__ = ("r", "dt_s", "mode", "x1", "x2")
+
+    def __init__(self, r: float, dt_s: float, mode: str = "fhan"):
+        require(r > 0.0, "r_deg_s2", "must be > 0", r)
+        require(dt_s > 0.0, "dt_s", "must be > 0", dt_s)
+        require(mode in ("fhan", "sign"), "ntd_mode", "must be 'fhan' or 'sign'", mode)
+        self.r = float(r)
+        self.dt_s = float(dt_s)
+        self.mode = mode
+        self.x1 = 0.0
+        self.x2 = 0.0
+
+    def reset(self, x1: float = 0.0, x2: float = 0.0) -> None:
+        self.x1 = float(x1)
+        self.x2 = float(x2)
+
+    def step(self, v: float):
+        x1, x2, r, h = self.x1, self.x2, self.r, self.dt_s
+        if self.mode == "fhan":
+            acc = fhan(x1 - v, x2, r, h)
+        else:
+            sw = (x1 - v) + x2 * abs(x2) / (2.0 * r)
+            acc = -r if sw > 0.0 else (r if sw < 0.0 else 0.0)
+        self.x1 = x1 + h * x2
+        self.x2 = x2 + h * acc
+        return self.x1, self.x2

@@ -1,0 +1,207 @@
+"""Phase files: one YAML file per test phase, in the ``node_name: ros__parameters:`` form the
+nodes load with ``--ros-args --params-file``. This module reads one without ROS, for the
+offline simulator and the tools, and validates every section with the same config objects
+the nodes build, so a file refused here is refused by the nodes too.
+
+Sections: ``controller`` (node parameters plus every :class:`ControllerConfig` field),
+``plant`` (:class:`PlantConfig`), ``sequencer`` (the setpoint schedule) and ``scoring``
+(acceptance figures; no node reads it).
+"""
+from dataclasses import dataclass, field
+import math
+import pathlib
+
+import yaml
+
+from .core.config import ControllerConfig
+from .core.errors import ParameterError, finite, require
+from sim_plant.config import AXES, PlantConfig
+
+CONTROLLER_NODE_PARAMS = {
+    "axes": ("rx", "rz"),                # controlled axes, names from sim_plant.AXES
+    "inertia_kgm2": (50.0, 50.0),        # [kg m^2] model inertia per axis: T = I a_c u
+    "feedback_timeout_s": 0.05,          # [s] feedback older than this: zero torque
+    "setpoint_min_deg": -30.0,           # [deg] setpoints below are clamped (and reported)
+    "setpoint_max_deg": 30.0,            # [deg] setpoints above are clamped (and reported)
+}
+
+
+class PhaseFileError(ValueError):
+    """A phase file could not be used; the message names the file and what is wrong."""
+
+
+@dataclass(frozen=True)
+class ControllerSection:
+    axes: tuple
+    inertia_kgm2: tuple
+    feedback_timeout_s: float
+    setpoint_min_deg: float
+    setpoint_max_deg: float
+    core: ControllerConfig
+
+    def torque_per_u_nm(self):
+        """[N m] torque for u = 1 on each axis: ``I * a_c`` with ``a_c`` in rad/s^2."""
+        return tuple(i * math.radians(self.core.a_c_deg_s2) for i in self.inertia_kgm2)
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """Setpoint schedule: at ``times_s[k]`` every axis goes to ``targets_deg[axis][k]``."""
+    axes: tuple
+    duration_s: float
+    times_s: tuple
+    targets_deg: dict
+
+    def target_at(self, axis: str, t: float, initial: float = 0.0) -> float:
+        v = initial
+        for tk, x in zip(self.times_s, self.targets_deg[axis]):
+            if t >= tk:
+                v = x
+            else:
+                break
+        return v
+
+
+@dataclass(frozen=True)
+class Scoring:
+    tolerance_deg: float = 0.01        # band of settling and steady-state error (paper)
+    settle_limit_s: float = 3.0        # paper: settling under 3 s
+    overshoot_limit_deg: float = 0.01  # paper: no overshoot (within the band)
+    hold_window_s: tuple = ()          # [start, end] of the hold-error window (phase 2)
+    recovery_events_s: tuple = ()      # disturbance events whose recovery time is reported
+
+
+@dataclass(frozen=True)
+class Phase:
+    name: str
+    path: str
+    controller: ControllerSection
+    plant: PlantConfig
+    schedule: Schedule
+    scoring: Scoring = field(default_factory=Scoring)
+
+
+def _params(doc, section, path):
+    node = doc.get(section)
+    if node is None:
+        raise PhaseFileError(f"{path}: no '{section}' section")
+    if not isinstance(node, dict) or not isinstance(node.get("ros__parameters"), dict):
+        raise PhaseFileError(f"{path}: section '{section}' must hold a 'ros__parameters' "
+                             "mapping")
+    return dict(node["ros__parameters"])
+
+
+def controller_section(values: dict) -> ControllerSection:
+    """Split a controller parameter mapping into the node's own parameters and the core
+    config, validating both (raises :class:`ParameterError`)."""
+    values = dict(values)
+    node = {k: values.pop(k, d) for k, d in CONTROLLER_NODE_PARAMS.items()}
+    axes = node["axes"]
+    require(isinstance(axes, (list, tuple)) and len(axes) > 0, "axes",
+            "must be a non-empty list of axis names", axes)
+    for a in axes:
+        require(a in AXES, "axes", f"each must be one of {', '.join(AXES)}", a)
+    require(len(set(axes)) == len(axes), "axes", "must not repeat", axes)
+    inertia = node["inertia_kgm2"]
+    require(isinstance(inertia, (list, tuple)) and len(inertia) == len(axes), "inertia_kgm2",
+            f"needs one value per axis ({len(axes)})", inertia)
+    require(all(isinstance(x, (int, float)) and not isinstance(x, bool) and finite(x) and x > 0
+                for x in inertia), "inertia_kgm2", "must be numbers > 0", inertia)
+    for k in ("feedback_timeout_s", "setpoint_min_deg", "setpoint_max_deg"):
+        v = node[k]
+        require(isinstance(v, (int, float)) and not isinstance(v, bool) and finite(v), k,
+                "must be a finite number", v)
+    require(node["feedback_timeout_s"] > 0, "feedback_timeout_s", "must be > 0",
+            node["feedback_timeout_s"])
+    require(node["setpoint_min_deg"] < node["setpoint_max_deg"], "setpoint_max_deg",
+            "must be > setpoint_min_deg", node["setpoint_max_deg"])
+    core = ControllerConfig.from_mapping(values)
+    return ControllerSection(tuple(axes), tuple(float(x) for x in inertia),
+                             float(node["feedback_timeout_s"]), float(node["setpoint_min_deg"]),
+                             float(node["setpoint_max_deg"]), core)
+
+
+def schedule_section(values: dict) -> Schedule:
+    axes = values.get("axes")
+    require(isinstance(axes, (list, tuple)) and len(axes) > 0, "axes",
+            "must be a non-empty list of axis names", axes)
+    dur = values.get("duration_s")
+    require(isinstance(dur, (int, float)) and not isinstance(dur, bool) and finite(dur)
+            and dur > 0, "duration_s", "must be a number > 0", dur)
+    times = values.get("times_s", [])
+    require(isinstance(times, (list, tuple)) and all(
+        isinstance(x, (int, float)) and not isinstance(x, bool) and finite(x) and x >= 0
+        for x in times), "times_s", "must be a list of times >= 0", times)
+    require(all(b > a for a, b in zip(times, times[1:])), "times_s", "must increase", times)
+    require(all(x < dur for x in times), "times_s", "must lie before duration_s", times)
+    targets = values.get("targets_deg", {})
+    require(isinstance(targets, dict), "targets_deg", "must map each axis to a list", targets)
+    out = {}
+    for a in axes:
+        v = targets.get(a)
+        require(isinstance(v, (list, tuple)) and len(v) == len(times), f"targets_deg.{a}",
+                f"needs one target per entry of times_s ({len(times)})", v)
+        require(all(isinstance(x, (int, float)) and not isinstance(x, bool) and finite(x)
+                    for x in v), f"targets_deg.{a}", "must be finite numbers", v)
+        out[a] = tuple(float(x) for x in v)
+    for a in targets:
+        require(a in axes, f"targets_deg.{a}", "names an axis not in the sequencer's axes", a)
+    unknown = set(values) - {"axes", "duration_s", "times_s", "targets_deg"}
+    require(not unknown, sorted(unknown)[0] if unknown else "", "is not a sequencer parameter")
+    return Schedule(tuple(axes), float(dur), tuple(float(x) for x in times), out)
+
+
+def scoring_section(values: dict) -> Scoring:
+    known = Scoring.__dataclass_fields__
+    for k, v in values.items():
+        require(k in known, k, "is not a scoring parameter")
+        if isinstance(v, list):
+            require(all(isinstance(x, (int, float)) and finite(x) for x in v), k,
+                    "must be finite numbers", v)
+        else:
+            require(isinstance(v, (int, float)) and finite(v) and v > 0, k,
+                    "must be a number > 0", v)
+    clean = {k: (tuple(float(x) for x in v) if isinstance(v, list) else float(v))
+             for k, v in values.items()}
+    sc = Scoring(**clean)
+    require(len(sc.hold_window_s) in (0, 2), "hold_window_s", "must be [start, end] or empty",
+            sc.hold_window_s)
+    return sc
+
+
+def load_phase(path) -> Phase:
+    """Read and validate a phase file. Raises :class:`PhaseFileError` naming the file, the
+    section and the parameter at fault."""
+    path = pathlib.Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise PhaseFileError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise PhaseFileError(f"{path}: not valid YAML: {exc}") from None
+    if not isinstance(doc, dict):
+        raise PhaseFileError(f"{path}: must be a mapping of node names to 'ros__parameters'")
+    sections = {}
+    for name, build in (("controller", controller_section), ("plant", PlantConfig.from_mapping),
+                        ("sequencer", schedule_section)):
+        try:
+            sections[name] = build(_params(doc, name, path))
+        except ParameterError as exc:
+            raise PhaseFileError(f"{path}: {name}: {exc}") from None
+        except (TypeError, ValueError) as exc:
+            raise PhaseFileError(f"{path}: {name}: {exc}") from None
+    try:
+        scoring = scoring_section(_params(doc, "scoring", path)) if "scoring" in doc else Scoring()
+    except ParameterError as exc:
+        raise PhaseFileError(f"{path}: scoring: {exc}") from None
+    ctrl, plant, sched = sections["controller"], sections["plant"], sections["sequencer"]
+    for a in ctrl.axes:
+        if a not in plant.axes:
+            raise PhaseFileError(f"{path}: controller: parameter 'axes': axis '{a}' is not "
+                                 f"simulated by the plant (plant axes {list(plant.axes)})")
+        if a not in sched.axes:
+            raise PhaseFileError(f"{path}: sequencer: parameter 'axes': controlled axis '{a}' "
+                                 "has no schedule")
+    return Phase(path.stem, str(path), ctrl, plant, sched, scoring)

@@ -1,0 +1,145 @@
+"""Scores of SCENARIOS.md, computed from time series of one axis (pure numpy).
+
+The same function scores the offline simulator's log, the bench's live data and a
+recording, so the three can be compared number for number. Scores use the plant's true
+angle, not the measurement.
+
+A *segment* runs from one schedule time to the next (or the end). It is a ``step`` when the
+target moves by more than the tolerance, else a ``hold``.
+"""
+from dataclasses import asdict, dataclass
+import math
+
+import numpy as np
+
+
+@dataclass
+class SegmentScore:
+    axis: str
+    kind: str                         # "step" or "hold"
+    t_start_s: float
+    t_end_s: float
+    target_deg: float
+    step_deg: float
+    settling_time_s: float            # NaN: not settled by the end of the segment
+    overshoot_deg: float
+    steady_state_error_deg: float     # max |target - angle| from settling to the end
+    steady_state_rms_deg: float
+    hold_error_deg: float             # max |error| over the hold window (NaN: no window)
+    recovery_time_s: float            # after the last disturbance event in the segment
+    relay_switches: int
+    switches_per_s_settled: float
+    effort_u_s: float                 # integral of |u| dt
+    effort_torque_nms: float          # integral of |torque| dt
+    estimation_error_rms_deg_s2: float  # RMS(z3 - true a_d) after settling (NaN: no z3)
+    passed: bool
+
+    def as_dict(self):
+        d = asdict(self)
+        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                for k, v in d.items()}
+
+
+def _last_entry(t, inside, t0):
+    """Time from ``t0`` to the last entry into the band; NaN if outside at the end."""
+    if len(inside) == 0 or not inside[-1]:
+        return math.nan
+    out = np.flatnonzero(~inside)
+    if len(out) == 0:
+        return 0.0
+    return float(t[out[-1] + 1] - t0) if out[-1] + 1 < len(t) else math.nan
+
+
+def score_axis(axis, t, angle_deg, target_times_s, targets_deg, initial_target_deg, scoring,
+               relay=None, u=None, torque_nm=None, z3=None, dist_true=None, t_end_s=None):
+    """Score one axis. ``t`` [s] and the series are equal-length arrays; the schedule is
+    ``targets_deg[k]`` from ``target_times_s[k]``. Returns a list of :class:`SegmentScore`."""
+    t = np.asarray(t, dtype=float)
+    angle = np.asarray(angle_deg, dtype=float)
+    tol = scoring.tolerance_deg
+    t_end = float(t[-1]) if t_end_s is None else float(t_end_s)
+    bounds = list(target_times_s) + [t_end]
+    out = []
+    prev_target = initial_target_deg
+    dt = np.diff(t, append=t[-1]) if len(t) > 1 else np.zeros_like(t)
+    for k, t0 in enumerate(target_times_s):
+        t1 = bounds[k + 1]
+        m = (t >= t0) & (t < t1) if k + 1 < len(target_times_s) else (t >= t0) & (t <= t1)
+        target = float(targets_deg[k])
+        step = target - prev_target
+        prev_target = target
+        ts, ang = t[m], angle[m]
+        if len(ts) == 0:
+            continue
+        err = target - ang
+        inside = np.abs(err) <= tol
+        kind = "step" if abs(step) > tol else "hold"
+        settle = _last_entry(ts, inside, t0)
+        if kind == "step":
+            over = float(max(0.0, np.max(np.sign(step) * (ang - target))))
+        else:
+            over = 0.0
+        if math.isfinite(settle):
+            sm = ts >= t0 + settle
+            ss = float(np.max(np.abs(err[sm])))
+            ss_rms = float(np.sqrt(np.mean(err[sm] ** 2)))
+        else:
+            sm = np.zeros_like(ts, dtype=bool)
+            ss = ss_rms = math.nan
+        hold = math.nan
+        if len(scoring.hold_window_s) == 2:
+            hm = (ts >= scoring.hold_window_s[0]) & (ts <= scoring.hold_window_s[1])
+            if hm.any():
+                hold = float(np.max(np.abs(err[hm])))
+        rec = math.nan
+        ev = [e for e in scoring.recovery_events_s if t0 <= e < t1]
+        if ev:
+            em = ts >= ev[-1]
+            rec = _last_entry(ts[em], inside[em], ev[-1])
+        sw, sw_rate = 0, math.nan
+        if relay is not None:
+            r = np.asarray(relay)[m]
+            changes = np.flatnonzero(np.diff(r) != 0)
+            sw = int(len(changes))
+            if sm.any():
+                span = float(ts[sm][-1] - ts[sm][0])
+                n_set = int(np.sum(np.diff(r[sm]) != 0))
+                sw_rate = n_set / span if span > 0 else 0.0
+        eff_u = float(np.sum(np.abs(np.asarray(u)[m]) * dt[m])) if u is not None else math.nan
+        eff_t = (float(np.sum(np.abs(np.asarray(torque_nm)[m]) * dt[m]))
+                 if torque_nm is not None else math.nan)
+        est = math.nan
+        if z3 is not None and dist_true is not None and sm.any():
+            d = np.asarray(z3)[m][sm] - np.asarray(dist_true)[m][sm]
+            est = float(np.sqrt(np.mean(d ** 2)))
+        ok = (math.isfinite(settle) and settle < scoring.settle_limit_s
+              and over <= scoring.overshoot_limit_deg and ss <= tol)
+        if math.isfinite(hold):
+            ok = ok and hold <= tol
+        out.append(SegmentScore(axis, kind, float(t0), float(t1), target, float(step), settle,
+                                over, ss, ss_rms, hold, rec, sw, sw_rate, eff_u, eff_t, est,
+                                bool(ok)))
+    return out
+
+
+def format_table(scores, title=None):
+    """A fixed-width text table of segment scores, one line per segment."""
+    def f(x, nd=4):
+        return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{nd}f}"
+    lines = []
+    if title:
+        lines.append(title)
+    hdr = (f"{'axis':<4} {'kind':<4} {'t0_s':>6} {'target':>8} {'settle_s':>8} {'over_deg':>9} "
+           f"{'ss_max':>8} {'ss_rms':>8} {'hold':>8} {'recov_s':>7} {'switch':>6} "
+           f"{'sw/s':>7} {'|u|dt':>7} {'est_rms':>8} result")
+    lines.append(hdr)
+    lines.append("-" * len(hdr))
+    for s in scores:
+        lines.append(
+            f"{s.axis:<4} {s.kind:<4} {s.t_start_s:6.2f} {s.target_deg:8.3f} "
+            f"{f(s.settling_time_s, 3):>8} {f(s.overshoot_deg):>9} "
+            f"{f(s.steady_state_error_deg):>8} {f(s.steady_state_rms_deg):>8} "
+            f"{f(s.hold_error_deg):>8} {f(s.recovery_time_s, 3):>7} {s.relay_switches:>6d} "
+            f"{f(s.switches_per_s_settled, 1):>7} {f(s.effort_u_s, 2):>7} "
+            f"{f(s.estimation_error_rms_deg_s2):>8} {'PASS' if s.passed else 'FAIL'}")
+    return "\n".join(lines)

@@ -1,0 +1,67 @@
+"""``simulate``: run a test phase offline (controller core + plant core, no ROS), score it
+as SCENARIOS.md defines and print a table with pass/fail against the paper's acceptance.
+
+    simulate config/phase1_attitude_setting.yaml
+    simulate PHASE --controller ladrc --json
+    simulate PHASE --plot runs/figs --set delta_deg=0.01 --seed 7
+"""
+import argparse
+import json
+import sys
+
+from .cli import parse_overrides, run_main
+from .core.config import CONTROLLER_TYPES
+from .phase import load_phase
+from .scoring import format_table
+from .simulation import run_phase, score_run, with_controller
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="simulate", description=__doc__.split("\n\n")[0])
+    p.add_argument("phase_file", help="a phase parameter file (config/*.yaml)")
+    p.add_argument("--controller", choices=CONTROLLER_TYPES,
+                   help="controller to run instead of the file's controller_type")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", default=[],
+                   help="override a controller core parameter (repeatable)")
+    p.add_argument("--seed", type=int, help="plant seed instead of the file's")
+    p.add_argument("--json", action="store_true", help="print the scores as JSON")
+    p.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR")
+    return p
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    phase = load_phase(args.phase_file)
+    phase = with_controller(phase, args.controller, **parse_overrides(args.set))
+    plant_cfg = None
+    if args.seed is not None:
+        plant_cfg = phase.plant.from_mapping({"seed": args.seed}, base=phase.plant)
+    logs = run_phase(phase, plant_cfg)
+    scores = score_run(phase, logs)
+    ok = all(s.passed for s in scores)
+    ctype = phase.controller.core.controller_type
+    if args.json:
+        print(json.dumps({"phase": phase.name, "controller": ctype, "passed": ok,
+                          "steps": [s.as_dict() for s in scores]}, indent=1))
+    else:
+        print(format_table(scores, f"phase {phase.name}, controller {ctype}, offline simulator"))
+        print(f"acceptance (settle < {phase.scoring.settle_limit_s} s, overshoot <= "
+              f"{phase.scoring.overshoot_limit_deg} deg, |ss error| <= "
+              f"{phase.scoring.tolerance_deg} deg): {'PASS' if ok else 'FAIL'}")
+    if args.plot:
+        from .plots import plot_axis
+        for a, lg in logs.items():
+            path = plot_axis(f"{args.plot}/{phase.name}_{ctype}_{a}.png", a, lg.t,
+                             lg.setpoint_deg, lg.angle_deg, lg.dist_deg_s2,
+                             lg.col("z3_deg_s2"), lg.col("u"),
+                             title=f"{phase.name} / {ctype} / {a}")
+            print(f"wrote {path}", file=sys.stderr)
+    return 0 if ok else 1
+
+
+def entry():
+    sys.exit(run_main(main))
+
+
+if __name__ == "__main__":
+    entry()

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Fresh machine to built package: .venv with the pinned wheels, then colcon build.
+# Idempotent: reinstalls only when requirements.txt changed; always rebuilds (seconds).
+set -euo pipefail
+top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$top"
+PY="${PYTHON:-python3}"
+if [ ! -x .venv/bin/python ]; then
+  "$PY" -m venv .venv
+fi
+stamp=.venv/.requirements.sha
+want="$(sha256sum requirements.txt | cut -d' ' -f1)"
+if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
+  mkdir -p log
+  # pip's own chatter (this machine's mirror warnings) goes to a log; shown if it fails
+  .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt \
+    > log/pip-install.txt 2>&1 || { tail -40 log/pip-install.txt >&2; exit 1; }
+  echo "$want" > "$stamp"
+fi
+# shellcheck disable=SC1091
+. .venv/bin/activate
+. scripts/env.sh
+colcon --log-base log build --base-paths . --build-base build --install-base install \
+  > log/colcon-build.txt 2>&1 || {
+  cat log/colcon-build.txt >&2; echo "colcon build failed" >&2; exit 1; }

@@ -1,0 +1,31 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = "adrc_attitude"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=find_packages(include=["adrc_attitude", "adrc_attitude.*", "sim_plant",
+                                    "sim_plant.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", glob("config/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="adrc_attitude maintainers",
+    maintainer_email="adrc-attitude@example.com",
+    description="Turntable attitude loop: relay and enhanced ADRC, simulated plant, tools.",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "simulate = adrc_attitude.simulate:entry",
+            "compare = adrc_attitude.compare:entry",
+            "phase-plane = adrc_attitude.phase_plane:entry",
+        ],
+    },
+)
