@@ -111,7 +111,7 @@ class EnhancedADRC(_AxisController):
         s = e + self.tau * (x2 - z2)
         rel = self.relay.step(s, th, h)
         if self.relay_out:
-            u = float(rel)
+            u = rel * self.u_max
         else:
             u = rel - z3 * self.inv_ac if self.compensate else float(rel)
             u = _clip(u, self.u_max)
@@ -136,6 +136,7 @@ class BaselineRelay(_AxisController):
         self.rate = _RateFilter(cfg.rate_filter_hz, cfg.dt_s)
         self.theta_d = cfg.relay_theta_d_deg
         self.h = cfg.relay_h
+        self.u_max = cfg.u_max
         self.s = 0.0
 
     def _reset(self, y: float) -> None:
@@ -148,7 +149,7 @@ class BaselineRelay(_AxisController):
         yd = self.rate.step(measured_deg)
         s = (setpoint_deg - measured_deg) - self.tau * yd
         rel = self.relay.step(s, self.theta_d, self.h)
-        self.s, self.relay_state, self.u = s, rel, float(rel)
+        self.s, self.relay_state, self.u = s, rel, rel * self.u_max
         return self.u
 
     def state(self):

@@ -1,0 +1,69 @@
+"""Each invalid controller or plant parameter is refused at construction, named."""
+import dataclasses
+
+import pytest
+
+from adrc_attitude.core.config import ControllerConfig
+from adrc_attitude.core.errors import ParameterError
+from sim_plant.config import PlantConfig
+
+BAD_CONTROLLER = [
+    ("rate_hz", 0.0), ("rate_hz", float("nan")), ("controller_type", "bangbang"),
+    ("output_mode", "pwm"), ("a_c_deg_s2", -1.0), ("u_max", 1.5), ("r_deg_s2", 0.0),
+    ("r_deg_s2", 5.0),                      # = a_c: MATH.md section 5
+    ("ntd_mode", "cubic"), ("beta01", 20.0), ("beta02", 0.0), ("beta03", 1.0),
+    ("delta_deg", 0.0), ("fal_alpha2", 1.5), ("theta_d0_deg", 0.0),
+    ("k_d_deg_per_deg_s2", -0.1), ("theta_d_max_deg", 0.0005), ("h0", 1.0),
+    ("e_max_deg", 0.0), ("switching_tau_s", -1.0), ("relay_theta_d_deg", 0.0),
+    ("relay_h", -0.1), ("rate_filter_hz", 600.0), ("ladrc_omega_o_rad_s", 2000.0),
+    ("ladrc_omega_c_rad_s", 0.0), ("pid_omega_rad_s", -2.0), ("compensate", "yes"),
+    ("h0", "0.1"),
+]
+
+
+@pytest.mark.parametrize("name,value", BAD_CONTROLLER)
+def test_bad_controller_parameter_is_refused_with_its_name(name, value):
+    with pytest.raises(ParameterError, match=name):
+        ControllerConfig.from_mapping({name: value})
+
+
+def test_unknown_controller_parameter_is_refused():
+    with pytest.raises(ParameterError, match="betaO1"):
+        ControllerConfig.from_mapping({"betaO1": -20.0})
+
+
+def test_observer_too_fast_for_the_rate_is_refused():
+    with pytest.raises(ParameterError, match="rate_hz = 50"):
+        ControllerConfig.from_mapping({"rate_hz": 50.0, "beta01": -60.0, "beta02": -1000.0,
+                                       "beta03": -60.0, "rate_filter_hz": 10.0})
+
+
+def test_integer_for_a_float_is_accepted():
+    assert ControllerConfig.from_mapping({"a_c_deg_s2": 5}).a_c_deg_s2 == 5.0
+
+
+def test_defaults_are_valid_and_frozen():
+    c = ControllerConfig()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        c.rate_hz = 1.0
+
+
+BAD_PLANT = [
+    ("axes", ["rx", "rq"]), ("axes", ["rx", "rx"]), ("axes", []), ("dynamics", "rigid"),
+    ("plant_rate_hz", -1.0), ("inertia_kgm2", [50.0]), ("inertia_kgm2", [50.0, -1.0]),
+    ("torque_limit_nm", [1.0, 0.0]), ("disturbance_axes", ["ry"]), ("seed", 1.5),
+    ("noise_rms_deg_s2", -0.1), ("noise_bandwidth_hz", 0.0), ("sensor_delay_s", 2.0),
+    ("sensor_quantisation_deg", -1e-4), ("event_durations_s", [0.2]),
+    ("actuator_mode", "pwm"), ("initial_deg", [0.0]), ("bias_deg_s2", float("inf")),
+]
+
+
+@pytest.mark.parametrize("name,value", BAD_PLANT)
+def test_bad_plant_parameter_is_refused_with_its_name(name, value):
+    with pytest.raises(ParameterError, match=name):
+        PlantConfig.from_mapping({name: value})
+
+
+def test_coupled_dynamics_needs_three_axes():
+    with pytest.raises(ParameterError, match="coupled"):
+        PlantConfig.from_mapping({"dynamics": "coupled"})

@@ -1,0 +1,54 @@
+"""Controller-level properties: bumpless start, reset, saturation, the LADRC observer's
+poles (checked against numpy), and relay output mode."""
+import math
+
+import numpy as np
+import pytest
+
+from adrc_attitude.core import ControllerConfig, make_axis_controller, CONTROLLER_TYPES
+from adrc_attitude.core.controllers import _current_estimator_gain
+
+
+@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
+def test_bumpless_start_and_reset(kind):
+    cfg = ControllerConfig(controller_type=kind)
+    c = make_axis_controller(cfg)
+    # setpoint = measurement: nothing to do, so no command
+    assert c.step(2.0, 2.0) == 0.0
+    for _ in range(200):
+        c.step(5.0, 2.0)
+    c.reset(3.0)
+    assert c.step(3.0, 3.0) == 0.0
+    assert all(math.isfinite(x) for x in c.state())
+
+
+@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
+def test_output_stays_within_u_max(kind):
+    c = make_axis_controller(ControllerConfig(controller_type=kind, u_max=0.8, r_deg_s2=3.0))
+    us = [c.step(20.0 * math.sin(0.01 * k), 0.0) for k in range(2000)]
+    assert max(abs(u) for u in us) <= 0.8
+
+
+@pytest.mark.parametrize("wo,dt", [(60.0, 1e-3), (200.0, 1e-3), (30.0, 1e-2)])
+def test_ladrc_current_estimator_poles(wo, dt):
+    p = math.exp(-wo * dt)
+    lc = np.array(_current_estimator_gain(dt, p))
+    Ad = np.array([[1, dt, dt * dt / 2], [0, 1, dt], [0, 0, 1]])
+    C = np.array([[1.0, 0, 0]])
+    eig = np.linalg.eigvals(Ad - Ad @ lc.reshape(3, 1) @ C)
+    # a triple root is ill-conditioned numerically: compare the characteristic polynomial
+    assert np.allclose(np.poly(eig).real, np.poly([p, p, p]), atol=1e-9)
+
+
+def test_enhanced_feeds_its_observer_the_saturated_command():
+    cfg = ControllerConfig(u_max=0.5, r_deg_s2=2.0)
+    c = make_axis_controller(cfg)
+    c.step(0.0, 0.0)
+    u = c.step(10.0, -5.0)
+    assert abs(u) <= 0.5 and c.u == u      # the u the NESO will see on the next step
+
+
+def test_relay_output_mode_gives_relay_levels_only():
+    c = make_axis_controller(ControllerConfig(output_mode="relay"))
+    us = {c.step(1.0, 0.0) for _ in range(500)}
+    assert us <= {-1.0, 0.0, 1.0}

@@ -1,0 +1,70 @@
+"""NESO and fal (MATH.md section 4): z3 converges to a constant disturbance, the
+Routh-Hurwitz rule refuses bad gains, and the closed-form checks agree with numpy."""
+import math
+
+import numpy as np
+import pytest
+
+from adrc_attitude.core.errors import ParameterError
+from adrc_attitude.core.neso import NESO, euler_stable, fal, hurwitz, linear_error_poly
+
+
+def test_fal_values_and_continuity():
+    # by the definition: linear slope delta**(alpha-1) inside, |e|**alpha outside
+    assert fal(0.005, 0.5, 0.01) == pytest.approx(0.005 / 0.01 ** 0.5)
+    assert fal(-0.04, 0.5, 0.01) == pytest.approx(-0.2)
+    d = 0.01
+    for a in (0.25, 0.5, 1.0):
+        assert fal(d, a, d) == pytest.approx(fal(d * (1 + 1e-12), a, d), rel=1e-9)
+
+
+@pytest.mark.parametrize("beta,a_d", [((-20.0, -300.0, -20.0), 0.3),
+                                      ((-60.0, -1000.0, -60.0), -0.5),
+                                      ((-40.0, -1000.0, -40.0), 0.1)])
+def test_z3_converges_to_a_constant_disturbance(beta, a_d):
+    # exact double integrator y_dd = a_c u + a_d with a known u; the observer must find a_d
+    dt, a_c = 1e-3, 5.0
+    obs = NESO(*beta, delta=0.005, a_c=a_c, dt_s=dt)
+    obs.reset(0.0)
+    y = v = 0.0
+    for k in range(40000):
+        u = 0.2 * math.sin(0.5 * k * dt)
+        obs.step(y, u)
+        acc = a_c * u + a_d
+        y += v * dt + 0.5 * acc * dt * dt
+        v += acc * dt
+    assert obs.z3 == pytest.approx(a_d, abs=0.01 * abs(a_d) + 1e-4)
+    assert obs.z2 == pytest.approx(v, abs=1e-3)
+
+
+def test_hurwitz_agrees_with_numpy_roots():
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        c = rng.uniform(-5, 50, size=3)
+        roots = np.roots([1.0, *c])
+        assert hurwitz(*c) == bool(np.all(roots.real < 0)), c
+
+
+def test_euler_stability_agrees_with_numpy():
+    for dt in (1e-3, 5e-3, 2e-2):
+        c = linear_error_poly(-60.0, -1000.0, -60.0, 0.005)
+        roots = np.roots([1.0, *c])
+        assert euler_stable(*c, dt) == bool(np.all(np.abs(1 + roots * dt) < 1)), dt
+
+
+def test_gains_failing_routh_hurwitz_are_refused():
+    # b1 k1 * b2 k2 = 1*1*(1*10) = 10 < b3 k3 = 100 * 0.01**-0.75 -> unstable
+    with pytest.raises(ParameterError, match="Routh-Hurwitz"):
+        NESO(-1.0, -1.0, -100.0, delta=0.01, a_c=5.0, dt_s=1e-3)
+
+
+def test_positive_gain_is_refused_with_its_name():
+    with pytest.raises(ParameterError, match="beta02"):
+        NESO(-20.0, 300.0, -20.0, delta=0.01, a_c=5.0, dt_s=1e-3)
+
+
+def test_reset_is_bumpless():
+    obs = NESO(-20.0, -300.0, -20.0, delta=0.005, a_c=5.0, dt_s=1e-3)
+    obs.reset(3.0)
+    z = obs.step(3.0, 0.0)
+    assert z == (3.0, 0.0, 0.0)

@@ -1,0 +1,73 @@
+"""Malformed phase files are refused with a message naming the file, section and parameter;
+the command line prints that one line and exits 2 (no traceback)."""
+import pathlib
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from adrc_attitude.phase import PhaseFileError, load_phase
+from conftest import PHASE_FILES, ROOT
+
+
+@pytest.mark.parametrize("path", PHASE_FILES, ids=lambda p: p.stem)
+def test_every_shipped_file_loads(path):
+    ph = load_phase(path)
+    assert ph.controller.axes and ph.schedule.duration_s > 0
+
+
+def mutate(tmp_path, fn):
+    doc = yaml.safe_load(PHASE_FILES[0].read_text())
+    fn(doc)
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    return p
+
+
+CASES = [
+    (lambda d: d.pop("plant"), "no 'plant' section"),
+    (lambda d: d["controller"].pop("ros__parameters"), "ros__parameters"),
+    (lambda d: d["controller"]["ros__parameters"].update(beta02=300.0), "beta02"),
+    (lambda d: d["controller"]["ros__parameters"].update(h0="0.1"), "h0"),
+    (lambda d: d["controller"]["ros__parameters"].update(gain=1.0), "gain"),
+    (lambda d: d["controller"]["ros__parameters"].update(inertia_kgm2=[1.0]), "inertia_kgm2"),
+    (lambda d: d["controller"]["ros__parameters"].update(axes=["rx", "ry"]), "'ry'"),
+    (lambda d: d["plant"]["ros__parameters"].update(seed="x"), "seed"),
+    (lambda d: d["sequencer"]["ros__parameters"].update(times_s=[8.0, 1.0]), "times_s"),
+    (lambda d: d["sequencer"]["ros__parameters"]["targets_deg"].update(rx=[1.0]),
+     "targets_deg.rx"),
+    (lambda d: d["scoring"]["ros__parameters"].update(tolerance_deg=-1.0), "tolerance_deg"),
+]
+
+
+@pytest.mark.parametrize("fn,needle", CASES)
+def test_malformed_file_is_refused_with_the_problem_named(tmp_path, fn, needle):
+    p = mutate(tmp_path, fn)
+    with pytest.raises(PhaseFileError, match=needle) as exc:
+        load_phase(p)
+    assert str(p) in str(exc.value)
+
+
+def test_not_yaml_and_missing_file(tmp_path):
+    p = tmp_path / "x.yaml"
+    p.write_text("controller: [unclosed\n")
+    with pytest.raises(PhaseFileError, match="not valid YAML"):
+        load_phase(p)
+    with pytest.raises(PhaseFileError, match="cannot read"):
+        load_phase(tmp_path / "missing.yaml")
+    p.write_text("- just\n- a list\n")
+    with pytest.raises(PhaseFileError, match="mapping"):
+        load_phase(p)
+
+
+def test_command_line_prints_one_line_and_exits_2(tmp_path):
+    p = mutate(tmp_path, lambda d: d["controller"]["ros__parameters"].update(r_deg_s2=9.0))
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.simulate", str(p)], cwd=ROOT,
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "r_deg_s2" in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.simulate", str(PHASE_FILES[0]),
+                        "--set", "delta_deg"], cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 2 and "NAME=VALUE" in r.stderr

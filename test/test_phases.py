@@ -1,0 +1,72 @@
+"""The paper's acceptance in the offline simulator, with sensor noise and quantisation on:
+met by the enhanced controller on every step of every shipped phase, and on variations
+that were not tuned for; failed by the baseline relay and the literal law where they fail."""
+from dataclasses import replace
+
+import pytest
+
+from adrc_attitude.phase import load_phase
+from adrc_attitude.simulation import run_phase, score_run, with_controller
+from conftest import PHASE_FILES
+
+
+def scores(phase, plant_kw=None, **core):
+    phase = with_controller(phase, **core) if core else phase
+    plant = phase.plant.from_mapping(plant_kw, base=phase.plant) if plant_kw else None
+    return score_run(phase, run_phase(phase, plant))
+
+
+@pytest.mark.parametrize("path", PHASE_FILES, ids=lambda p: p.stem)
+def test_enhanced_meets_the_acceptance_on_every_step(path):
+    phase = load_phase(path)
+    assert phase.plant.sensor_noise_deg > 0 and phase.plant.sensor_quantisation_deg > 0
+    sc = scores(phase)
+    assert sc, "no segment scored"
+    for s in sc:
+        assert s.passed, s
+        assert s.settling_time_s < 3.0 and s.overshoot_deg <= 0.01
+        assert s.steady_state_error_deg <= 0.01
+
+
+def _schedule(phase, times, targets):
+    return replace(phase, schedule=replace(phase.schedule, times_s=tuple(times),
+                                           targets_deg={a: tuple(v) for a, v in targets.items()}))
+
+
+@pytest.mark.parametrize("targets,plant_kw", [
+    # other step sizes and signs, other disturbance magnitudes and seeds than phase 1's
+    ({"rx": [3.0, -6.0], "rz": [-1.5, 2.5]}, {"bias_deg_s2": -0.3, "seed": 11}),
+    ({"rx": [6.5, 6.0], "rz": [0.5, -5.0]}, {"sine_amp_deg_s2": 0.3, "sine_freq_hz": 0.5,
+                                             "seed": 12}),
+    ({"rx": [-2.0, 0.0], "rz": [4.0, 0.0]}, {"noise_rms_deg_s2": 0.1, "coulomb_deg_s2": 0.1,
+                                             "seed": 13}),
+])
+def test_enhanced_holds_for_setpoints_and_disturbances_not_tuned_for(targets, plant_kw):
+    phase = _schedule(load_phase(PHASE_FILES[0]), [1.0, 8.0], targets)
+    for s in scores(phase, plant_kw):
+        # a step so small it is a hold (6.5 -> 6.0 is not) is scored the same way
+        assert s.passed, s
+
+
+@pytest.mark.parametrize("seed", [21, 22])
+def test_separation_hold_with_other_seeds_and_a_larger_impulse(seed):
+    phase = load_phase([p for p in PHASE_FILES if "phase2" in p.name][0])
+    for s in scores(phase, {"seed": seed, "event_magnitudes_deg_s2": [-7.0]}):
+        assert s.passed, s
+        assert s.hold_error_deg <= 0.01
+
+
+@pytest.mark.parametrize("kind", ["relay", "literal"])
+def test_baseline_relay_and_literal_law_fail_phase1(kind):
+    sc = scores(load_phase(PHASE_FILES[0]), controller_type=kind)
+    failed = [s for s in sc if not s.passed]
+    assert failed
+    # they fail by overshooting, as MATH.md section 5 says of the literal law
+    assert max(s.overshoot_deg for s in sc) > 0.1
+
+
+def test_same_phase_same_scores():
+    phase = load_phase(PHASE_FILES[-1])
+    a = [s.as_dict() for s in scores(phase)]
+    b = [s.as_dict() for s in scores(phase)]
+    assert a == b

@@ -1,0 +1,120 @@
+"""Plant core against analytic truth: double integrator, friction, sensor, actuator,
+coupled rigid body (torque-free Euler: kinetic energy and |H| conserved), determinism."""
+import math
+
+import numpy as np
+import pytest
+
+from sim_plant import Plant, PlantConfig
+
+DEG = math.pi / 180
+
+
+def plant(**kw):
+    base = dict(axes=["rx"], inertia_kgm2=[50.0], torque_limit_nm=[100.0],
+                relay_torque_nm=[10.0], disturbance_axes=["rx"])
+    base.update(kw)
+    return Plant(PlantConfig.from_mapping(base))
+
+
+def test_constant_torque_gives_the_double_integrator_parabola():
+    p = plant()
+    p.command([5.0])
+    p.advance(2.0)
+    a = 5.0 / 50.0                                  # rad/s^2
+    assert p.angle[0] == pytest.approx(0.5 * a * 2.0 ** 2, rel=1e-9)
+    assert p.rate[0] == pytest.approx(a * 2.0, rel=1e-9)
+
+
+def test_torque_saturation():
+    p = plant(torque_limit_nm=[2.0])
+    p.command([50.0])
+    p.advance(1.0)
+    assert p.rate[0] == pytest.approx(2.0 / 50.0, rel=1e-9)
+
+
+def test_first_order_lag_reaches_63_percent_at_tau():
+    p = plant(actuator_lag_s=0.1)
+    p.command([10.0])
+    p.advance(0.1)
+    assert p.torque[0] == pytest.approx(10.0 * (1 - math.exp(-1)), rel=2e-3)
+
+
+def test_coulomb_friction_holds_a_small_torque_and_opposes_motion():
+    p = plant(coulomb_deg_s2=0.05)
+    p.command([0.04 * DEG * 50.0])                   # below friction: stiction holds
+    p.advance(1.0)
+    assert p.angle[0] == 0.0 and p.rate[0] == 0.0
+    p.command([0.15 * DEG * 50.0])                   # above: accelerates at 0.10 deg/s^2
+    p.advance(1.0)
+    assert p.rate[0] == pytest.approx(0.10 * DEG, rel=1e-3)
+
+
+def test_bias_and_impulse_events():
+    p = plant(bias_deg_s2=0.2, event_times_s=[0.5], event_durations_s=[0.2],
+              event_magnitudes_deg_s2=[5.0])
+    p.advance(1.0)
+    # integral of the acceleration: 0.2*1 + 5*0.2 deg/s (one substep of rounding)
+    assert p.rate[0] / DEG == pytest.approx(0.2 + 1.0, abs=5.0 / 5000)
+
+
+def test_sensor_quantisation_noise_and_delay():
+    p = plant(sensor_quantisation_deg=0.001)
+    p.command([1.0])
+    p.advance(0.3)
+    m = p.measured[0][0] / DEG
+    assert round(m / 0.001) * 0.001 == pytest.approx(m, abs=1e-12)
+    p = plant(sensor_noise_deg=0.01, seed=3)
+    samples = []
+    for _ in range(3000):
+        p.advance(1e-3)
+        samples.append(p.measured[0][0] / DEG)
+    assert np.std(samples) == pytest.approx(0.01, rel=0.08)     # 3000 samples: ~1.3% sd
+    p = plant(sensor_delay_s=0.01)
+    p.command([5.0])
+    p.advance(0.5)
+    expected = 0.5 * 0.1 * (0.5 - 0.01) ** 2                    # the angle 10 ms ago
+    assert p.measured[0][0] == pytest.approx(expected, rel=1e-3)
+
+
+def test_relay_actuator_min_on_time():
+    p = plant(actuator_mode="relay", min_on_time_s=0.05)
+    p.command([1])
+    p.advance(0.01)
+    p.command([0])
+    p.advance(0.03)
+    assert p.torque[0] == 10.0                      # still held on (40 ms < 50 ms)
+    p.advance(0.02)
+    assert p.torque[0] == 0.0
+
+
+def test_same_seed_same_run_other_seed_other_run():
+    def run(seed):
+        p = plant(noise_rms_deg_s2=0.05, sensor_noise_deg=0.001, seed=seed)
+        out = []
+        for _ in range(200):
+            p.advance(1e-3)
+            out.append(p.measured[0][0])
+        return out
+    assert run(4) == run(4)
+    assert run(4) != run(5)
+
+
+def test_coupled_torque_free_motion_conserves_energy_and_momentum():
+    cfg = PlantConfig.from_mapping(dict(axes=["rx", "ry", "rz"], dynamics="coupled",
+                                        inertia_kgm2=[50.0, 200.0, 80.0],
+                                        torque_limit_nm=[1.0] * 3, relay_torque_nm=[1.0] * 3,
+                                        disturbance_axes=[], plant_rate_hz=20000.0))
+    p = Plant(cfg)
+    p.rate = [0.3, 0.05, 0.2]
+    I = np.array(cfg.inertia_kgm2)
+
+    def inv():
+        w = np.array(p.rate)
+        return 0.5 * np.sum(I * w * w), np.linalg.norm(I * w)
+    e0, h0 = inv()
+    p.advance(5.0)
+    e1, h1 = inv()
+    assert e1 == pytest.approx(e0, rel=1e-4)
+    assert h1 == pytest.approx(h0, rel=1e-4)
+    assert p.rate[1] != 0.05                          # the coupling did move the rates
