@@ -26,6 +26,10 @@ setup(
             "simulate = adrc_attitude.simulate:entry",
             "compare = adrc_attitude.compare:entry",
             "phase-plane = adrc_attitude.phase_plane:entry",
+            "controller = adrc_attitude.controller_node:main",
+            "sequencer = adrc_attitude.sequencer_node:main",
+            "plant = sim_plant.plant_node:main",
+            "bench = adrc_attitude.bench:entry",
         ],
     },
 )

@@ -5,7 +5,7 @@ controller:
   ros__parameters:
     axes: [rx, rz]
     inertia_kgm2: [50.0, 50.0]          # model inertia: torque = I * a_c * u
-    rate_hz: 1000.0
+    rate_hz: 500.0                      # what the Python graph holds on 2 cores (README)
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
@@ -28,7 +28,7 @@ plant:
     inertia_kgm2: [50.0, 50.0]
     torque_limit_nm: [4.3633, 4.3633]   # I * a_c = 50 * 5 deg/s^2
     relay_torque_nm: [4.3633, 4.3633]
-    plant_rate_hz: 5000.0
+    plant_rate_hz: 2500.0
     seed: 1
     disturbance_axes: [rx, rz]
     bias_deg_s2: 0.2
@@ -37,7 +37,7 @@ plant:
     noise_rms_deg_s2: 0.05
     noise_bandwidth_hz: 5.0
     coulomb_deg_s2: 0.05
-    sensor_rate_hz: 1000.0
+    sensor_rate_hz: 500.0
     sensor_noise_deg: 0.0005
     sensor_quantisation_deg: 0.0001
 sequencer:

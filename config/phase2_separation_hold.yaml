@@ -4,7 +4,7 @@ controller:
   ros__parameters:
     axes: [ry]
     inertia_kgm2: [200.0]
-    rate_hz: 1000.0
+    rate_hz: 500.0                      # what the Python graph holds on 2 cores (README)
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
@@ -27,7 +27,7 @@ plant:
     inertia_kgm2: [200.0]
     torque_limit_nm: [48.869]           # I * a_c = 200 * 14 deg/s^2
     relay_torque_nm: [48.869]
-    plant_rate_hz: 5000.0
+    plant_rate_hz: 2500.0
     seed: 2
     disturbance_axes: [ry]
     bias_deg_s2: 0.5
@@ -39,7 +39,7 @@ plant:
     event_times_s: [10.0]               # separation impulse
     event_durations_s: [0.2]
     event_magnitudes_deg_s2: [5.0]
-    sensor_rate_hz: 1000.0
+    sensor_rate_hz: 500.0
     sensor_noise_deg: 0.0005
     sensor_quantisation_deg: 0.0001
 sequencer:

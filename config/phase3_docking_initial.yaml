@@ -4,7 +4,7 @@ controller:
   ros__parameters:
     axes: [rx, rz]
     inertia_kgm2: [50.0, 50.0]
-    rate_hz: 1000.0
+    rate_hz: 500.0                      # what the Python graph holds on 2 cores (README)
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
@@ -27,12 +27,12 @@ plant:
     inertia_kgm2: [50.0, 50.0]
     torque_limit_nm: [8.7267, 8.7267]   # I * a_c = 50 * 10 deg/s^2
     relay_torque_nm: [8.7267, 8.7267]
-    plant_rate_hz: 5000.0
+    plant_rate_hz: 2500.0
     seed: 3
     disturbance_axes: [rx, rz]
     bias_deg_s2: 0.1
     coulomb_deg_s2: 0.02
-    sensor_rate_hz: 1000.0
+    sensor_rate_hz: 500.0
     sensor_noise_deg: 0.0005
     sensor_quantisation_deg: 0.0001
 sequencer:

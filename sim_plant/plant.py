@@ -46,11 +46,16 @@ class Plant:
         self.rate = [0.0] * self.n
         self.dist_acc = [0.0] * self.n      # true disturbance, incl. friction [rad/s^2]
         self.torque = [0.0] * self.n        # delivered torque [N m]
+        self.injected_nm = [0.0] * self.n   # operator-injected disturbance torque [N m]
         for a in self.act:
             a.reset()
         for i, s in enumerate(self.sensors):
             s.reset(self.angle[i], 0.0)
         self._sample()
+
+    def inject(self, torques_nm):
+        """Extra disturbance torque per axis [N m] on top of the profile, until changed."""
+        self.injected_nm = [float(x) for x in torques_nm]
 
     def command(self, values):
         """Torque per axis [N m] (torque mode) or relay state per axis (relay mode)."""
@@ -68,7 +73,7 @@ class Plant:
 
     def _substep(self):
         h, t, n = self.h, self.t, self.n
-        ext = [d.step(t) for d in self.dist]
+        ext = [d.step(t) + j / i for d, j, i in zip(self.dist, self.injected_nm, self.inertia)]
         tq = [a.step() for a in self.act]
         acc = [0.0] * n
         extra = [0.0] * n                       # gyroscopic acceleration (coupled only)

@@ -1,0 +1,241 @@
+"""``bench``: one whole test phase over DDS, scored from what crossed the wire.
+
+    bench config/phase3_docking_initial.yaml [--json] [--domain-id N]
+
+Starts ``plant`` and ``controller`` as separate processes with the phase file, waits until
+commands flow, starts ``sequencer``, waits for the schedule to end, stops the nodes with
+SIGINT, then scores the run from the received ``plant/truth`` (true angle, disturbance),
+``controller/state`` and ``attitude/setpoint`` messages, exactly as the offline simulator
+scores its log, and prints the loop's achieved rate and period jitter from the
+controller's ``/diagnostics``. DDS stays on this host (``ROS_AUTOMATIC_DISCOVERY_RANGE=
+LOCALHOST``) on a domain of its own.
+"""
+import argparse
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from .cli import run_main
+from .phase import load_phase
+from .scoring import format_table, score_axis
+
+EXECUTABLES = {"plant": "sim_plant.plant_node", "controller": "adrc_attitude.controller_node",
+               "sequencer": "adrc_attitude.sequencer_node"}
+
+
+def command_for(exe):
+    """How ``ros2 run adrc_attitude <exe>`` would start it: ``<prefix>/lib/adrc_attitude/exe``
+    found through the ament index; outside a colcon install, the module itself."""
+    try:
+        from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+        path = os.path.join(get_package_prefix("adrc_attitude"), "lib", "adrc_attitude", exe)
+        if os.access(path, os.X_OK):
+            return [path]
+    except (ImportError, PackageNotFoundError, ValueError):
+        pass
+    return [sys.executable, "-m", EXECUTABLES[exe]]
+
+
+def ros_env(domain_id):
+    env = dict(os.environ)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env["ROS_DOMAIN_ID"] = str(domain_id)
+    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+    return env
+
+
+class Collector:
+    """In-process listener: keeps what the scores need, stamped."""
+
+    def __init__(self, node):
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rclpy.qos import QoSProfile
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import Float64MultiArray
+        self.truth, self.state, self.setpoints, self.diag = [], [], [], {}
+        self.state_layout = None
+        node.create_subscription(JointState, "plant/truth", self.on_truth, QoSProfile(depth=1000))
+        node.create_subscription(Float64MultiArray, "controller/state", self.on_state,
+                                 QoSProfile(depth=1000))
+        node.create_subscription(JointState, "attitude/setpoint", self.on_setpoint,
+                                 QoSProfile(depth=100))
+        node.create_subscription(DiagnosticArray, "/diagnostics", self.on_diag, QoSProfile(depth=50))
+
+    @staticmethod
+    def _t(stamp):
+        return stamp.sec + stamp.nanosec * 1e-9
+
+    def on_truth(self, m):
+        self.truth.append((self._t(m.header.stamp), list(m.name), list(m.position),
+                           list(m.effort)))
+
+    def on_state(self, m):
+        if self.state_layout is None and len(m.layout.dim) == 2:
+            self.state_layout = (m.layout.dim[0].label.split(":", 1)[1].split(","),
+                                 m.layout.dim[1].label.split(":", 1)[1].split(","))
+        self.state.append(list(m.data))
+
+    def on_setpoint(self, m):
+        self.setpoints.append((self._t(m.header.stamp), list(m.name), list(m.position)))
+
+    def on_diag(self, m):
+        for st in m.status:
+            self.diag[st.name] = {kv.key: kv.value for kv in st.values}
+
+
+def score_wire(phase, col):
+    """Scores of every controlled axis from the collected messages."""
+    sched = phase.schedule
+    if not col.setpoints:
+        raise RuntimeError("no setpoint was received: the schedule did not run")
+    first = min(col.setpoints, key=lambda s: s[0])
+    t0 = first[0] - sched.times_s[0]
+    axes_s, fields = col.state_layout
+    nf = len(fields)
+    S = np.array([r for r in col.state if len(r) == nf * len(axes_s)])
+    inertia = dict(zip(phase.plant.axes, phase.plant.inertia_kgm2))
+    out = []
+    for a in phase.controller.axes:
+        tr = [(t - t0, p[n.index(a)], e[n.index(a)] if e else math.nan)
+              for t, n, p, e in col.truth if a in n]
+        tr = np.array([x for x in tr if x[0] >= 0.0 and x[0] <= sched.duration_s])
+        t, ang = tr[:, 0], np.degrees(tr[:, 1])
+        dist = np.degrees(tr[:, 2] / inertia[a])
+        j = axes_s.index(a)
+        blk = S[:, j * nf:(j + 1) * nf]
+        st_t = blk[:, fields.index("stamp_s")] - t0
+        order = np.argsort(st_t)
+        st_t, blk = st_t[order], blk[order]
+        # each truth sample takes the controller state last published before it
+        k = np.clip(np.searchsorted(st_t, t, side="right") - 1, 0, len(st_t) - 1)
+        col_of = lambda name: blk[k, fields.index(name)]
+        # the schedule as it came over the wire
+        times, targets = [], []
+        for ts, names, pos in sorted(col.setpoints):
+            if a in names:
+                v = math.degrees(pos[names.index(a)])
+                if not targets or abs(v - targets[-1]) > 1e-12:
+                    times.append(ts - t0)
+                    targets.append(v)
+        has_z3 = phase.controller.core.controller_type in ("enhanced", "literal", "ladrc")
+        out += score_axis(a, t, ang, [round(x, 3) for x in times], targets, float(ang[0]),
+                          phase.scoring, relay=col_of("relay"), u=col_of("u"),
+                          torque_nm=col_of("torque_nm"),
+                          z3=col_of("z3_deg_s2") if has_z3 else None, dist_true=dist,
+                          t_end_s=sched.duration_s)
+    return out
+
+
+def stop(proc, timeout=10.0):
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    return proc.returncode
+
+
+def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0):
+    """Run the phase over DDS; returns ``(phase, scores, loop_stats)``."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.experimental import EventsExecutor
+    from rclpy.node import Node
+    phase = load_phase(phase_file)         # refuse a bad file before starting anything
+    env = ros_env(domain_id)
+    os.environ.update({k: env[k] for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_DOMAIN_ID")})
+    args = ["--ros-args", "--params-file", str(phase_file)]
+    procs = {}
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=domain_id)
+    node = Node("bench", context=ctx)
+    ex = EventsExecutor(context=ctx)
+    ex.add_node(node)
+    col = Collector(node)
+    try:
+        for name in ("plant", "controller"):
+            procs[name] = subprocess.Popen(command_for(name) + args, env=env,
+                                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                           text=True)
+        t_end = time.monotonic() + ready_timeout_s
+        while not col.state and time.monotonic() < t_end:
+            ex.spin_once(timeout_sec=0.05)
+            for name, p in procs.items():
+                if p.poll() is not None:
+                    raise RuntimeError(f"{name} exited with {p.returncode}: "
+                                       f"{p.stderr.read().strip()[-2000:]}")
+        if not col.state:
+            raise RuntimeError(f"no controller state within {ready_timeout_s} s")
+        print(f"bench: plant and controller up on domain {domain_id}; running "
+              f"{phase.name} ({phase.schedule.duration_s} s)", file=log, flush=True)
+        col.truth.clear()
+        col.state.clear()
+        procs["sequencer"] = subprocess.Popen(command_for("sequencer") + args, env=env,
+                                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                              text=True)
+        t_end = time.monotonic() + phase.schedule.duration_s + ready_timeout_s
+        while procs["sequencer"].poll() is None and time.monotonic() < t_end:
+            ex.spin_once(timeout_sec=0.01)
+        if procs["sequencer"].poll() is None:
+            raise RuntimeError("sequencer did not finish in time")
+        if procs["sequencer"].returncode != 0:
+            raise RuntimeError(f"sequencer failed: {procs['sequencer'].stderr.read()[-2000:]}")
+        t_drain = time.monotonic() + 1.0      # the last diagnostics and messages
+        while time.monotonic() < t_drain:
+            ex.spin_once(timeout_sec=0.01)
+    finally:
+        for p in procs.values():
+            stop(p)
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    scores = score_wire(phase, col)
+    loop = col.diag.get("adrc_attitude: controller", {})
+    return phase, scores, loop
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="bench", description=__doc__.split("\n\n")[0])
+    p.add_argument("phase_file")
+    p.add_argument("--json", action="store_true", help="print the scores as JSON")
+    p.add_argument("--domain-id", type=int, default=None,
+                   help="ROS_DOMAIN_ID for this run (default: 40 + pid %% 50)")
+    args = p.parse_args(argv)
+    domain = args.domain_id if args.domain_id is not None else 40 + os.getpid() % 50
+    if not 0 <= domain <= 101:
+        p.error("--domain-id must be in 0..101")
+    phase, scores, loop = run_bench(args.phase_file, domain)
+    ok = all(s.passed for s in scores)
+    keys = ("rate_hz", "period_err_p50_us", "period_err_p99_us", "period_err_max_us", "overruns",
+            "missed_cycles", "ticks")
+    stats = {k: loop.get(k) for k in keys}
+    if args.json:
+        print(json.dumps({"phase": phase.name, "controller": phase.controller.core.controller_type,
+                          "passed": ok, "loop": stats, "steps": [s.as_dict() for s in scores]},
+                         indent=1))
+    else:
+        print(format_table(scores, f"phase {phase.name}, controller "
+                                   f"{phase.controller.core.controller_type}, live graph over DDS"))
+        print(f"loop: target {phase.controller.core.rate_hz:.0f} Hz, achieved "
+              f"{stats['rate_hz']} Hz; period error p50 {stats['period_err_p50_us']} us, p99 "
+              f"{stats['period_err_p99_us']} us, max {stats['period_err_max_us']} us; "
+              f"late ticks {stats['overruns']} of {stats['ticks']}, control periods caught up "
+              f"{stats['missed_cycles']}")
+        print(f"acceptance: {'PASS' if ok else 'FAIL'}")
+    return 0 if ok else 1
+
+
+def entry():
+    sys.exit(run_main(main))
+
+
+if __name__ == "__main__":
+    entry()

@@ -1,0 +1,349 @@
+"""``controller``: the attitude loop as a ROS 2 node, a thin shell around the core.
+
+Translates only: JointState feedback and setpoints in (rad), the per-axis controller core
+stepped on a fixed-rate timer (degrees inside, the paper's units), torque and relay
+commands out, its internal state and health published. The README's "ROS 2 interface"
+section is the contract (topics, types, units, QoS, behaviour at the edges).
+"""
+import math
+import sys
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, Int8MultiArray, MultiArrayDimension
+from std_srvs.srv import SetBool, Trigger
+
+from .core import STATE_FIELDS, make_axis_controller
+from .core.config import ControllerConfig
+from .core.errors import ParameterError
+from .phase import CONTROLLER_NODE_PARAMS, controller_section
+from .ros_params import declare, declare_from, param_value, values_of
+from sim_plant.config import AXES
+
+RAD2DEG = 180.0 / math.pi
+NODE_DOCS = {
+    "axes": "controlled axes, names from rx, ry, rz (read-only)",
+    "inertia_kgm2": "[kg m^2] model inertia per axis: torque = I * a_c * u",
+    "feedback_timeout_s": "[s] feedback older than this gives zero torque and ERROR",
+    "setpoint_min_deg": "[deg] setpoints below are clamped to it (counted, WARN)",
+    "setpoint_max_deg": "[deg] setpoints above are clamped to it (counted, WARN)",
+}
+RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
+          "relay_h": (0.0, 1.0)}
+MAX_CATCH_UP = 20          # control periods a late tick may catch up; beyond: restart the clock
+STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg")
+
+
+class RejectedInput(ValueError):
+    """A message that must not reach the observer; ``kind`` is what was wrong."""
+
+    def __init__(self, kind, detail):
+        self.kind = kind
+        super().__init__(f"{kind}: {detail}")
+
+
+def parse_joint_state(msg, wanted, require_all):
+    """``{axis: position_rad}`` for the axes of ``wanted`` in ``msg``.
+
+    Refuses (raises :class:`RejectedInput`) a message whose names and positions differ in
+    length, that names an axis outside rx, ry, rz, repeats one, carries NaN/inf, or (with
+    ``require_all``) lacks a wanted axis."""
+    names, pos = list(msg.name), list(msg.position)
+    if len(names) != len(pos):
+        raise RejectedInput("wrong_length", f"{len(names)} names, {len(pos)} positions")
+    if len(set(names)) != len(names):
+        raise RejectedInput("unknown_axis", f"repeated names {names}")
+    out = {}
+    for n, p in zip(names, pos):
+        if n not in AXES:
+            raise RejectedInput("unknown_axis", f"'{n}'")
+        if not math.isfinite(p):
+            raise RejectedInput("not_finite", f"{n} = {p}")
+        if n in wanted:
+            out[n] = p
+    if require_all:
+        missing = [a for a in wanted if a not in out]
+        if missing:
+            raise RejectedInput("missing_axis", f"{missing}")
+    elif not out:
+        raise RejectedInput("unknown_axis", f"none of {names} is controlled here")
+    return out
+
+
+class ControllerNode(Node):
+    def __init__(self, **kw):
+        super().__init__("controller", **kw)
+        node_names = []
+        for name, default in CONTROLLER_NODE_PARAMS.items():
+            declare(self, name, default, NODE_DOCS[name], read_only=(name == "axes"))
+            node_names.append(name)
+        core_names = declare_from(self, ControllerConfig, ranges=RANGES, read_only=("rate_hz",))
+        self._names = node_names + core_names
+        self.section = controller_section(values_of(self, self._names))   # raises if bad
+        self.axes = self.section.axes
+        self._build(self.section)
+        self.counts = {"not_finite": 0, "unknown_axis": 0, "wrong_length": 0,
+                       "missing_axis": 0, "setpoint_clamped": 0, "setpoint_rejected": 0}
+        self.enabled = True
+        self.measured = {}                  # axis -> deg, the last good feedback
+        self.feedback_at = None             # steady-clock time of the last good feedback
+        self.stale = True
+        self.setpoint = {}                  # axis -> deg
+        self.ticks = 0
+        self.overruns = 0
+        self.missed = 0                     # control periods stepped late (caught up)
+        self._core_t = None                 # wall time up to which the core has stepped
+        self.periods = []                   # recent timer periods [s], for diagnostics
+        self._last_tick = None
+        self.state_every = max(1, int(round(self.section.core.rate_hz / 200.0)))
+
+        self.pub_effort = self.create_publisher(Float64MultiArray, "turntable/effort_command",
+                                                qos_profile_sensor_data)
+        self.pub_relay = self.create_publisher(Int8MultiArray, "turntable/relay_command",
+                                               qos_profile_sensor_data)
+        self.pub_state = self.create_publisher(Float64MultiArray, "controller/state",
+                                               QoSProfile(depth=50))
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
+        self.create_subscription(JointState, "turntable/joint_states", self.on_feedback,
+                                 qos_profile_sensor_data)
+        self.create_subscription(JointState, "attitude/setpoint", self.on_setpoint,
+                                 QoSProfile(depth=10))
+        self.create_service(Trigger, "~/reset", self.on_reset)
+        self.create_service(SetBool, "~/enable", self.on_enable)
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.timer = self.create_timer(self.section.core.dt_s, self.on_tick)
+        self.diag_timer = self.create_timer(0.5, self.publish_diagnostics)
+        self._state_msg = self._make_state_msg()
+        self.get_logger().info(
+            f"controlling {list(self.axes)} with '{self.section.core.controller_type}' at "
+            f"{self.section.core.rate_hz:.0f} Hz")
+
+    # --- configuration -----------------------------------------------------------------
+    def _build(self, section):
+        self.controllers = [make_axis_controller(section.core) for _ in section.axes]
+        self.per_u = section.torque_per_u_nm()
+
+    def on_set_parameters(self, params):
+        values = values_of(self, self._names)
+        for p in params:
+            if p.name not in values:
+                continue
+            values[p.name] = param_value(p)
+        try:
+            section = controller_section(values)
+        except ParameterError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        # all or nothing: the new controllers start bumplessly on the current measurement
+        self.section = section
+        self._build(section)
+        for a, c in zip(self.axes, self.controllers):
+            if a in self.measured:
+                c.reset(self.measured[a])
+        return SetParametersResult(successful=True)
+
+    # --- inputs ------------------------------------------------------------------------
+    def on_feedback(self, msg):
+        try:
+            pos = parse_joint_state(msg, self.axes, require_all=True)
+        except RejectedInput as exc:
+            self.counts[exc.kind] += 1
+            return
+        self.measured = {a: p * RAD2DEG for a, p in pos.items()}
+        self.feedback_at = time.monotonic()
+
+    def on_setpoint(self, msg):
+        try:
+            pos = parse_joint_state(msg, self.axes, require_all=False)
+        except RejectedInput as exc:
+            self.counts["setpoint_rejected"] += 1
+            self.get_logger().warn(f"setpoint refused: {exc}", throttle_duration_sec=1.0)
+            return
+        lo, hi = self.section.setpoint_min_deg, self.section.setpoint_max_deg
+        for a, p in pos.items():
+            d = p * RAD2DEG
+            if d < lo or d > hi:
+                self.counts["setpoint_clamped"] += 1
+                self.get_logger().warn(f"setpoint {a} = {d:.4f} deg outside [{lo}, {hi}]: "
+                                       "clamped", throttle_duration_sec=1.0)
+                d = min(hi, max(lo, d))
+            self.setpoint[a] = d
+
+    # --- services ----------------------------------------------------------------------
+    def on_reset(self, request, response):
+        if not self.measured:
+            response.success = False
+            response.message = "no feedback yet: nothing to reset on"
+            return response
+        for a, c in zip(self.axes, self.controllers):
+            c.reset(self.measured[a])
+        response.success = True
+        response.message = "observer and differentiator reset on the current measurement"
+        return response
+
+    def on_enable(self, request, response):
+        if request.data and not self.enabled:
+            for a, c in zip(self.axes, self.controllers):
+                if a in self.measured:
+                    c.reset(self.measured[a])
+        self.enabled = bool(request.data)
+        response.success = True
+        response.message = "enabled" if self.enabled else "disabled: zero output"
+        return response
+
+    # --- the loop ----------------------------------------------------------------------
+    def on_tick(self):
+        now = time.monotonic()
+        if self._last_tick is not None:
+            period = now - self._last_tick
+            self.periods.append(period)
+            if period > 1.5 * self.section.core.dt_s:
+                self.overruns += 1
+            if len(self.periods) > 5000:
+                del self.periods[:2500]
+        self._last_tick = now
+        fresh = (self.feedback_at is not None
+                 and now - self.feedback_at <= self.section.feedback_timeout_s)
+        n = len(self.axes)
+        if not fresh:
+            if not self.stale:
+                self.get_logger().error("feedback stale: zero torque, relay off")
+            self.stale = True
+        if not fresh or not self.enabled:
+            self._publish([0.0] * n, [0] * n)
+            return
+        if self.stale:
+            self._core_t = None
+            # feedback is back: restart bumplessly on it
+            for a, c in zip(self.axes, self.controllers):
+                c.reset(self.measured[a])
+            if self.ticks:
+                self.get_logger().info("feedback back: control resumed")
+            self.stale = False
+        # The core is fixed-step: step it once per control period that has elapsed in wall
+        # time (a late tick catches up, at most MAX_CATCH_UP steps), so its NTD and observer
+        # time stay locked to the plant's even when the executor is late.
+        dt = self.section.core.dt_s
+        if self._core_t is None or now - self._core_t > MAX_CATCH_UP * dt:
+            self._core_t = now - dt
+        steps = max(1, int((now - self._core_t) / dt))
+        self._core_t += steps * dt
+        self.missed += steps - 1
+        torques, relays = [], []
+        for j, (a, c) in enumerate(zip(self.axes, self.controllers)):
+            y = self.measured[a]
+            sp = self.setpoint.get(a)
+            if sp is None:
+                sp = self.setpoint[a] = y          # no setpoint yet: hold where we are
+            for _ in range(steps):
+                u = c.step(sp, y)
+            torques.append(u * self.per_u[j])
+            relays.append(c.relay_state)
+        self._publish(torques, relays)
+        self.ticks += 1
+        if self.ticks % self.state_every == 0:
+            self._publish_state(torques)
+
+    def _publish(self, torques, relays):
+        self.pub_effort.publish(Float64MultiArray(data=torques))
+        self.pub_relay.publish(Int8MultiArray(data=relays))
+
+    def _make_state_msg(self):
+        m = Float64MultiArray()
+        m.layout.dim = [MultiArrayDimension(label="axis:" + ",".join(self.axes),
+                                            size=len(self.axes),
+                                            stride=len(self.axes) * len(STATE_COLUMNS)),
+                        MultiArrayDimension(label="field:" + ",".join(STATE_COLUMNS),
+                                            size=len(STATE_COLUMNS), stride=len(STATE_COLUMNS))]
+        return m
+
+    def _publish_state(self, torques):
+        stamp = self.get_clock().now().nanoseconds * 1e-9
+        row = []
+        for j, (a, c) in enumerate(zip(self.axes, self.controllers)):
+            row.append(stamp)
+            row.extend(c.state())
+            row.extend((torques[j], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0)))
+        self._state_msg.data = row
+        self.pub_state.publish(self._state_msg)
+
+    # --- health ------------------------------------------------------------------------
+    def loop_stats(self):
+        p = sorted(self.periods)
+        if not p:
+            return {}
+        dt = self.section.core.dt_s
+        err = sorted(abs(x - dt) for x in p)
+        q = lambda a, f: a[min(len(a) - 1, int(f * len(a)))]
+        return {"rate_hz": len(p) / sum(p), "period_err_p50_us": q(err, 0.5) * 1e6,
+                "period_err_p99_us": q(err, 0.99) * 1e6, "period_err_max_us": err[-1] * 1e6}
+
+    def publish_diagnostics(self):
+        st = DiagnosticStatus(name="adrc_attitude: controller", hardware_id="turntable")
+        rejected = sum(v for k, v in self.counts.items() if k != "setpoint_clamped")
+        if self.stale:
+            st.level, st.message = DiagnosticStatus.ERROR, "feedback stale: zero torque"
+        elif not self.enabled:
+            st.level, st.message = DiagnosticStatus.WARN, "disabled: zero output"
+        elif rejected or self.counts["setpoint_clamped"]:
+            st.level, st.message = DiagnosticStatus.WARN, "inputs rejected or clamped"
+        else:
+            st.level, st.message = DiagnosticStatus.OK, "controlling"
+        vals = dict(self.counts)
+        vals.update(ticks=self.ticks, overruns=self.overruns, missed_cycles=self.missed,
+                    enabled=self.enabled,
+                    controller_type=self.section.core.controller_type)
+        vals.update({k: round(v, 3) for k, v in self.loop_stats().items()})
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in vals.items()]
+        msg = DiagnosticArray(status=[st])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(msg)
+
+
+def make_executor():
+    """EventsExecutor (Jazzy's rclpy.experimental) unless ADRC_EXECUTOR=single: it holds the
+    loop rate for a fraction of the SingleThreadedExecutor's CPU (README, "Executor")."""
+    import os
+    if os.environ.get("ADRC_EXECUTOR", "events") == "single":
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
+
+
+def spin_node(factory, args=None):
+    """Shared main(): init, build, spin, clean up; a bad parameter exits 2 with its name."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        try:
+            node = factory()
+        except ParameterError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        ex = make_executor()
+        ex.add_node(node)
+        # EventsExecutor.spin() does not return on SIGINT/SIGTERM in Jazzy's rclpy 7.1.6;
+        # rclpy's signal handler does clear rclpy.ok(), which this loop watches.
+        while rclpy.ok(context=node.context):
+            ex.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def main(args=None):
+    sys.exit(spin_node(ControllerNode, args))
+
+
+if __name__ == "__main__":
+    main()

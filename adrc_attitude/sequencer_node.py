@@ -1,0 +1,99 @@
+"""``sequencer``: plays a phase file's setpoint schedule on ``attitude/setpoint``, then exits.
+
+Waits (up to ``wait_for_controller_s``) until a subscriber is matched so no setpoint is
+lost, then at ``times_s[k]`` after its start sends every axis to ``targets_deg.<axis>[k]``
+and repeats the current targets at 2 Hz (reliable, transient-local: a late joiner gets the
+latest). Exits after ``duration_s``.
+"""
+import math
+import sys
+import time
+
+from rcl_interfaces.msg import ParameterType
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from sensor_msgs.msg import JointState
+
+from .phase import schedule_section
+from .ros_params import declare, values_of
+
+
+class SequencerNode(Node):
+    def __init__(self, **kw):
+        super().__init__("sequencer", **kw)
+        S = ParameterType
+        declare(self, "axes", (), "axes of the schedule", ptype=S.PARAMETER_STRING_ARRAY)
+        declare(self, "duration_s", 10.0, "[s] length of the phase; the node exits after it")
+        declare(self, "times_s", (), "[s] schedule times from the start",
+                ptype=S.PARAMETER_DOUBLE_ARRAY)
+        declare(self, "wait_for_controller_s", 10.0, "[s] wait this long for a subscriber")
+        axes = values_of(self, ["axes"])["axes"]
+        for a in axes:
+            declare(self, f"targets_deg.{a}", (), f"[deg] target of {a} at each schedule time",
+                    ptype=S.PARAMETER_DOUBLE_ARRAY)
+        v = values_of(self, ["axes", "duration_s", "times_s", "wait_for_controller_s"] +
+                      [f"targets_deg.{a}" for a in axes])
+        self.schedule = schedule_section({
+            "axes": list(v["axes"]), "duration_s": v["duration_s"], "times_s": list(v["times_s"]),
+            "targets_deg": {a: list(v[f"targets_deg.{a}"]) for a in axes}})
+        self.wait_s = v["wait_for_controller_s"]
+        qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.pub = self.create_publisher(JointState, "attitude/setpoint", qos)
+        self.start = None
+        self.next_k = 0
+        self.current = None
+        self.done = False
+        self.created = time.monotonic()
+        self.create_timer(0.001, self.on_tick)
+        self.create_timer(0.5, self.republish)
+
+    def _send(self):
+        msg = JointState(name=list(self.schedule.axes),
+                         position=[math.radians(x) for x in self.current])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.pub.publish(msg)
+
+    def on_tick(self):
+        now = time.monotonic()
+        if self.start is None:
+            if self.pub.get_subscription_count() > 0 or now - self.created > self.wait_s:
+                self.start = now
+                self.get_logger().info("schedule started")
+            return
+        t = now - self.start
+        sch = self.schedule
+        while self.next_k < len(sch.times_s) and t >= sch.times_s[self.next_k]:
+            self.current = [sch.targets_deg[a][self.next_k] for a in sch.axes]
+            self.next_k += 1
+            self._send()
+        if t >= sch.duration_s:
+            self.done = True
+
+    def republish(self):
+        if self.current is not None:
+            self._send()
+
+
+def main(args=None):
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from .core.errors import ParameterError
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = SequencerNode()
+        while rclpy.ok() and not node.done:
+            rclpy.spin_once(node, timeout_sec=0.01)
+    except ParameterError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,137 @@
+"""``plant``: the simulated mock-up as a ROS 2 node, a thin shell around ``sim_plant.Plant``.
+
+Runs the plant core in real time on its own substep (the timer fires at the sensor rate and
+integrates as many substeps as wall time has advanced), applies the latest command (torque,
+or relay state for the on/off actuator; zero if commands stop for ``command_timeout_s``),
+publishes the measured joint states, and its true state and disturbance for scoring only.
+"""
+import math
+import sys
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Vector3Stamped
+from rcl_interfaces.msg import ParameterType
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, Int8MultiArray
+
+from adrc_attitude.core.errors import ParameterError, require
+from adrc_attitude.ros_params import declare, declare_from, values_of
+from .config import AXES, PlantConfig
+from .plant import Plant
+
+MAX_CATCH_UP_S = 0.05      # after a stall, integrate at most this much at once
+
+
+class PlantNode(Node):
+    def __init__(self, **kw):
+        super().__init__("plant", **kw)
+        names = declare_from(self, PlantConfig, read_only=("axes",),
+                             element_hints={"axes": str, "disturbance_axes": str})
+        declare(self, "command_axes", (), "axes of the command arrays, in order (empty: axes)",
+                ptype=ParameterType.PARAMETER_STRING_ARRAY)
+        declare(self, "command_timeout_s", 0.1, "[s] no command for this long: zero torque")
+        declare(self, "truth_rate_hz", 200.0, "[Hz] rate of plant/truth (scoring only)")
+        self.cfg = PlantConfig.from_mapping(values_of(self, names))
+        extra = values_of(self, ["command_axes", "command_timeout_s", "truth_rate_hz"])
+        cmd_axes = tuple(extra["command_axes"]) or self.cfg.axes
+        for a in cmd_axes:
+            require(a in self.cfg.axes, "command_axes", "each must be one of axes", a)
+        require(extra["command_timeout_s"] > 0, "command_timeout_s", "must be > 0",
+                extra["command_timeout_s"])
+        require(extra["truth_rate_hz"] > 0, "truth_rate_hz", "must be > 0",
+                extra["truth_rate_hz"])
+        self.cmd_idx = [self.cfg.axes.index(a) for a in cmd_axes]
+        self.cmd_timeout = extra["command_timeout_s"]
+        self.plant = Plant(self.cfg)
+        self.rejected = 0
+        self.cmd_at = None
+        self.timed_out = True
+        self.pub_js = self.create_publisher(JointState, "turntable/joint_states",
+                                            qos_profile_sensor_data)
+        self.pub_truth = self.create_publisher(JointState, "plant/truth", QoSProfile(depth=100))
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
+        if self.cfg.actuator_mode == "relay":
+            self.create_subscription(Int8MultiArray, "turntable/relay_command", self.on_command,
+                                     qos_profile_sensor_data)
+        else:
+            self.create_subscription(Float64MultiArray, "turntable/effort_command",
+                                     self.on_command, qos_profile_sensor_data)
+        self.create_subscription(Vector3Stamped, "plant/disturbance", self.on_disturbance,
+                                 QoSProfile(depth=10))
+        self.truth_every = max(1, int(round(self.cfg.sensor_rate_hz / extra["truth_rate_hz"])))
+        self.ticks = 0
+        self.js = JointState(name=list(self.cfg.axes))
+        self.truth = JointState(name=list(self.cfg.axes))
+        self.t0 = time.monotonic()
+        self.timer = self.create_timer(1.0 / self.cfg.sensor_rate_hz, self.on_tick)
+        self.create_timer(0.5, self.publish_diagnostics)
+
+    def on_command(self, msg):
+        data = list(msg.data)
+        if len(data) != len(self.cmd_idx) or not all(math.isfinite(x) for x in data):
+            self.rejected += 1
+            return
+        values = [0.0] * self.plant.n
+        for i, v in zip(self.cmd_idx, data):
+            values[i] = v
+        self.plant.command(values)
+        self.cmd_at = time.monotonic()
+
+    def on_disturbance(self, msg):
+        v = {"rx": msg.vector.x, "ry": msg.vector.y, "rz": msg.vector.z}
+        if not all(math.isfinite(x) for x in v.values()):
+            self.rejected += 1
+            return
+        self.plant.inject([v[a] for a in self.cfg.axes])
+
+    def on_tick(self):
+        now = time.monotonic()
+        if self.cmd_at is None or now - self.cmd_at > self.cmd_timeout:
+            if not self.timed_out:
+                self.get_logger().warn("commands stopped: zero torque")
+            self.timed_out = True
+            self.plant.command([0.0] * self.plant.n)
+        else:
+            self.timed_out = False
+        p = self.plant
+        due = int((now - self.t0) / p.h) - p.k
+        if due * p.h > MAX_CATCH_UP_S:            # a stall: do not spiral, drop the backlog
+            self.t0 += (due * p.h - MAX_CATCH_UP_S)
+            due = int(MAX_CATCH_UP_S / p.h)
+        for _ in range(max(0, due)):
+            p._substep()
+        stamp = self.get_clock().now().to_msg()
+        self.js.header.stamp = stamp
+        self.js.position = [m[0] for m in p.measured]
+        self.js.velocity = [m[1] for m in p.measured]
+        self.pub_js.publish(self.js)
+        self.ticks += 1
+        if self.ticks % self.truth_every == 0:
+            self.truth.header.stamp = stamp
+            self.truth.position = list(p.angle)
+            self.truth.velocity = list(p.rate)
+            # effort carries the true disturbance torque I*a_d [N m] (friction included)
+            self.truth.effort = [a * i for a, i in zip(p.dist_acc, p.inertia)]
+            self.pub_truth.publish(self.truth)
+
+    def publish_diagnostics(self):
+        st = DiagnosticStatus(name="adrc_attitude: plant", hardware_id="sim_plant")
+        st.level = DiagnosticStatus.WARN if self.timed_out else DiagnosticStatus.OK
+        st.message = "no command: zero torque" if self.timed_out else "simulating"
+        st.values = [KeyValue(key="sim_time_s", value=f"{self.plant.t:.3f}"),
+                     KeyValue(key="rejected_commands", value=str(self.rejected))]
+        msg = DiagnosticArray(status=[st])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(msg)
+
+
+def main(args=None):
+    from adrc_attitude.controller_node import spin_node
+    sys.exit(spin_node(PlantNode, args))
+
+
+if __name__ == "__main__":
+    main()
