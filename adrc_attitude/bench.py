@@ -11,6 +11,7 @@ controller's ``/diagnostics``. DDS stays on this host (``ROS_AUTOMATIC_DISCOVERY
 LOCALHOST``) on a domain of its own.
 """
 import argparse
+import gc
 import json
 import math
 import os
@@ -94,8 +95,8 @@ def score_wire(phase, col):
     sched = phase.schedule
     if not col.setpoints:
         raise RuntimeError("no setpoint was received: the schedule did not run")
-    first = min(col.setpoints, key=lambda s: s[0])
-    t0 = first[0] - sched.times_s[0]
+    # setpoints are stamped with the time their schedule event took effect (sequencer)
+    t0 = min(s[0] for s in col.setpoints) - sched.times_s[0]
     axes_s, fields = col.state_layout
     nf = len(fields)
     S = np.array([r for r in col.state if len(r) == nf * len(axes_s)])
@@ -132,6 +133,16 @@ def score_wire(phase, col):
     return out
 
 
+def cpu_seconds(pid):
+    """User + system CPU time of a process [s], from /proc (Linux); None elsewhere."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
 def stop(proc, timeout=10.0):
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
@@ -147,17 +158,26 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0):
     """Run the phase over DDS; returns ``(phase, scores, loop_stats)``."""
     import rclpy
     from rclpy.context import Context
-    from rclpy.experimental import EventsExecutor
+    from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     phase = load_phase(phase_file)         # refuse a bad file before starting anything
     env = ros_env(domain_id)
     os.environ.update({k: env[k] for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_DOMAIN_ID")})
     args = ["--ros-args", "--params-file", str(phase_file)]
     procs = {}
+    # The listener keeps ~10^5 small objects: a full cyclic-GC pass over them in the middle
+    # of the run stalls this process, and its reliable publishers' peers with it. Freeze
+    # what exists, pause the collector for the run (reference counting still frees).
+    gc.collect()
+    gc.freeze()
+    gc_was_enabled = gc.isenabled()
+    gc.disable()
     ctx = Context()
     rclpy.init(context=ctx, domain_id=domain_id)
     node = Node("bench", context=ctx)
-    ex = EventsExecutor(context=ctx)
+    # the bench only listens (~300 messages/s): the plain executor is enough, and unlike
+    # the EventsExecutor it runs where stderr has no file descriptor (pytest's capture)
+    ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     col = Collector(node)
     try:
@@ -178,7 +198,10 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0):
               f"{phase.name} ({phase.schedule.duration_s} s)", file=log, flush=True)
         col.truth.clear()
         col.state.clear()
-        procs["sequencer"] = subprocess.Popen(command_for("sequencer") + args, env=env,
+        cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
+        wall0 = time.monotonic()
+        seq_args = args + ["-p", "wait_for_nodes:=[controller, bench]"]
+        procs["sequencer"] = subprocess.Popen(command_for("sequencer") + seq_args, env=env,
                                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                               text=True)
         t_end = time.monotonic() + phase.schedule.duration_s + ready_timeout_s
@@ -188,17 +211,26 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0):
             raise RuntimeError("sequencer did not finish in time")
         if procs["sequencer"].returncode != 0:
             raise RuntimeError(f"sequencer failed: {procs['sequencer'].stderr.read()[-2000:]}")
+        wall = time.monotonic() - wall0
+        cpu = {}
+        for n, c0 in cpu0.items():
+            c1 = cpu_seconds(procs[n].pid)
+            cpu[n] = None if c0 is None or c1 is None else round(100.0 * (c1 - c0) / wall, 1)
         t_drain = time.monotonic() + 1.0      # the last diagnostics and messages
         while time.monotonic() < t_drain:
             ex.spin_once(timeout_sec=0.01)
     finally:
+        if gc_was_enabled:
+            gc.enable()
+        gc.unfreeze()
         for p in procs.values():
             stop(p)
         ex.shutdown()
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
     scores = score_wire(phase, col)
-    loop = col.diag.get("adrc_attitude: controller", {})
+    loop = dict(col.diag.get("adrc_attitude: controller", {}))
+    loop.update({f"cpu_{n}_pct": v for n, v in cpu.items()})
     return phase, scores, loop
 
 
@@ -215,7 +247,7 @@ def main(argv=None):
     phase, scores, loop = run_bench(args.phase_file, domain)
     ok = all(s.passed for s in scores)
     keys = ("rate_hz", "period_err_p50_us", "period_err_p99_us", "period_err_max_us", "overruns",
-            "missed_cycles", "ticks")
+            "missed_cycles", "ticks", "cpu_plant_pct", "cpu_controller_pct")
     stats = {k: loop.get(k) for k in keys}
     if args.json:
         print(json.dumps({"phase": phase.name, "controller": phase.controller.core.controller_type,
@@ -228,7 +260,8 @@ def main(argv=None):
               f"{stats['rate_hz']} Hz; period error p50 {stats['period_err_p50_us']} us, p99 "
               f"{stats['period_err_p99_us']} us, max {stats['period_err_max_us']} us; "
               f"late ticks {stats['overruns']} of {stats['ticks']}, control periods caught up "
-              f"{stats['missed_cycles']}")
+              f"{stats['missed_cycles']}; CPU of one core: controller "
+              f"{stats['cpu_controller_pct']} %, plant {stats['cpu_plant_pct']} %")
         print(f"acceptance: {'PASS' if ok else 'FAIL'}")
     return 0 if ok else 1
 

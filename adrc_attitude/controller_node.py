@@ -5,6 +5,7 @@ stepped on a fixed-rate timer (degrees inside, the paper's units), torque and re
 commands out, its internal state and health published. The README's "ROS 2 interface"
 section is the contract (topics, types, units, QoS, behaviour at the edges).
 """
+import gc
 import math
 import sys
 import time
@@ -328,6 +329,10 @@ def spin_node(factory, args=None):
             return 2
         ex = make_executor()
         ex.add_node(node)
+        # what start-up allocated stays: keep it out of the cyclic GC's scans, so a
+        # collection in the loop costs microseconds, not milliseconds
+        gc.collect()
+        gc.freeze()
         # EventsExecutor.spin() does not return on SIGINT/SIGTERM in Jazzy's rclpy 7.1.6;
         # rclpy's signal handler does clear rclpy.ok(), which this loop watches.
         while rclpy.ok(context=node.context):

@@ -1,7 +1,7 @@
 """``sequencer``: plays a phase file's setpoint schedule on ``attitude/setpoint``, then exits.
 
-Waits (up to ``wait_for_controller_s``) until a subscriber is matched so no setpoint is
-lost, then at ``times_s[k]`` after its start sends every axis to ``targets_deg.<axis>[k]``
+Waits (up to ``wait_for_controller_s``) until the nodes ``wait_for_nodes`` (the controller)
+subscribe, so no setpoint is lost, then at ``times_s[k]`` after its start sends every axis to ``targets_deg.<axis>[k]``
 and repeats the current targets at 2 Hz (reliable, transient-local: a late joiner gets the
 latest). Exits after ``duration_s``.
 """
@@ -10,6 +10,7 @@ import sys
 import time
 
 from rcl_interfaces.msg import ParameterType
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
@@ -26,7 +27,10 @@ class SequencerNode(Node):
         declare(self, "duration_s", 10.0, "[s] length of the phase; the node exits after it")
         declare(self, "times_s", (), "[s] schedule times from the start",
                 ptype=S.PARAMETER_DOUBLE_ARRAY)
-        declare(self, "wait_for_controller_s", 10.0, "[s] wait this long for a subscriber")
+        declare(self, "wait_for_controller_s", 10.0, "[s] wait this long for the subscriber")
+        declare(self, "wait_for_nodes", ("controller",),
+                "start once these nodes subscribe to attitude/setpoint (empty: any subscriber)",
+                ptype=S.PARAMETER_STRING_ARRAY)
         axes = values_of(self, ["axes"])["axes"]
         for a in axes:
             declare(self, f"targets_deg.{a}", (), f"[deg] target of {a} at each schedule time",
@@ -37,6 +41,7 @@ class SequencerNode(Node):
             "axes": list(v["axes"]), "duration_s": v["duration_s"], "times_s": list(v["times_s"]),
             "targets_deg": {a: list(v[f"targets_deg.{a}"]) for a in axes}})
         self.wait_s = v["wait_for_controller_s"]
+        self.wait_for = set(values_of(self, ["wait_for_nodes"])["wait_for_nodes"])
         qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.pub = self.create_publisher(JointState, "attitude/setpoint", qos)
         self.start = None
@@ -44,19 +49,21 @@ class SequencerNode(Node):
         self.current = None
         self.done = False
         self.created = time.monotonic()
-        self.create_timer(0.001, self.on_tick)
+        self.create_timer(0.005, self.on_tick)     # 5 ms: schedule resolution, little CPU
         self.create_timer(0.5, self.republish)
 
     def _send(self):
+        # the stamp is when this target took effect (its schedule time), also on repeats, so
+        # a listener that joins late still knows the schedule's time base
         msg = JointState(name=list(self.schedule.axes),
                          position=[math.radians(x) for x in self.current])
-        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.stamp = self.current_stamp
         self.pub.publish(msg)
 
     def on_tick(self):
         now = time.monotonic()
         if self.start is None:
-            if self.pub.get_subscription_count() > 0 or now - self.created > self.wait_s:
+            if self._subscriber_ready() or now - self.created > self.wait_s:
                 self.start = now
                 self.get_logger().info("schedule started")
             return
@@ -64,10 +71,20 @@ class SequencerNode(Node):
         sch = self.schedule
         while self.next_k < len(sch.times_s) and t >= sch.times_s[self.next_k]:
             self.current = [sch.targets_deg[a][self.next_k] for a in sch.axes]
+            lag_ns = int((t - sch.times_s[self.next_k]) * 1e9)
+            self.current_stamp = (self.get_clock().now() - Duration(nanoseconds=lag_ns)).to_msg()
             self.next_k += 1
             self._send()
         if t >= sch.duration_s:
             self.done = True
+
+    def _subscriber_ready(self):
+        # a volatile subscriber that matches late misses the first setpoint: wait for the
+        # one that matters, not for any listener (a recorder, the bench)
+        if not self.wait_for:
+            return self.pub.get_subscription_count() > 0
+        subs = {i.node_name for i in self.get_subscriptions_info_by_topic(self.pub.topic_name)}
+        return self.wait_for <= subs
 
     def republish(self):
         if self.current is not None:
@@ -83,7 +100,7 @@ def main(args=None):
     try:
         node = SequencerNode()
         while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.01)
+            rclpy.spin_once(node, timeout_sec=0.05)
     except ParameterError as exc:
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(2)

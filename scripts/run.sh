@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The main job: one test phase end to end on the built-in simulated plant.
+# The main job: one test phase end to end over DDS (plant, controller, sequencer as
+# processes) on the built-in simulated plant, scored from what crossed the wire.
 #   scripts/run.sh [PHASE_FILE] [options of the runner]
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -11,4 +12,4 @@ cd "$top"
 set +u; . install/setup.bash; set -u   # colcon scripts read unset variables
 phase="${1:-config/phase3_docking_initial.yaml}"
 shift || true
-exec install/adrc_attitude/lib/adrc_attitude/simulate "$phase" "$@"
+exec install/adrc_attitude/lib/adrc_attitude/bench "$phase" "$@"

@@ -1,0 +1,130 @@
+"""Whole-process tests, where the process boundary is the thing under test: the colcon
+install and ``ros2 run``'s resolution of executables, and a test phase over DDS."""
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import pytest
+
+from adrc_attitude import bench
+from adrc_attitude.phase import load_phase
+from adrc_attitude.simulation import run_phase, score_run
+from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
+
+PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
+EXECUTABLES = ("controller", "plant", "sequencer", "bench", "simulate", "compare",
+               "phase-plane")
+
+
+@pytest.fixture(scope="module")
+def install(tmp_path_factory):
+    """A colcon build of this checkout into a temporary directory."""
+    colcon = shutil.which("colcon")
+    if colcon is None:
+        pytest.fail("colcon is not on PATH: run the tests through scripts/test.sh")
+    tmp = tmp_path_factory.mktemp("colcon")
+    r = subprocess.run([colcon, "--log-base", str(tmp / "log"), "build", "--base-paths",
+                        str(ROOT), "--build-base", str(tmp / "build"), "--install-base",
+                        str(tmp / "install")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    r = subprocess.run([colcon, "--log-base", str(tmp / "log"), "list", "--base-paths",
+                        str(ROOT)], capture_output=True, text=True, timeout=60)
+    assert "adrc_attitude" in r.stdout and "(ros.ament_python)" in r.stdout, r.stdout
+    return tmp / "install"
+
+
+def resolve(install, monkeypatch, exe):
+    """What ``ros2 run adrc_attitude EXE`` does: the package prefix from the ament index
+    (AMENT_PREFIX_PATH, as install/setup.bash sets it), then <prefix>/lib/<pkg>/EXE."""
+    from ament_index_python.packages import get_package_prefix
+    monkeypatch.setenv("AMENT_PREFIX_PATH", str(install / "adrc_attitude"))
+    path = os.path.join(get_package_prefix("adrc_attitude"), "lib", "adrc_attitude", exe)
+    assert os.access(path, os.X_OK), path
+    return path
+
+
+def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
+    for exe in EXECUTABLES:
+        resolve(install, monkeypatch, exe)
+    from ament_index_python.packages import get_package_share_directory
+    share = get_package_share_directory("adrc_attitude")
+    assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(p.name for p in PHASE_FILES)
+
+
+def test_installed_controller_started_like_ros2_run_publishes_torque(install, monkeypatch,
+                                                                     ros_context):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from rclpy.node import Node
+    from rclpy.qos import QoSProfile, qos_profile_sensor_data
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64MultiArray
+    exe = resolve(install, monkeypatch, "controller")
+    ctx = ros_context()
+    domain = ctx.get_domain_id()
+    env = bench.ros_env(domain)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if "site-packages" in p)
+    proc = subprocess.Popen([exe, *params_args(PHASE3)], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, cwd=str(install.parent))
+    node = Node("probe", context=ctx)
+    torques, levels = [], []
+    node.create_subscription(Float64MultiArray, "turntable/effort_command",
+                             lambda m: torques.append(list(m.data)), qos_profile_sensor_data)
+    node.create_subscription(DiagnosticArray, "/diagnostics",
+                             lambda m: levels.extend(int.from_bytes(s.level, "little")
+                                                     if isinstance(s.level, bytes) else s.level
+                                                     for s in m.status
+                                                     if s.name.endswith("controller")), 10)
+    fb = node.create_publisher(JointState, "turntable/joint_states", qos_profile_sensor_data)
+    sp = node.create_publisher(JointState, "attitude/setpoint", QoSProfile(depth=10))
+    from rclpy.executors import SingleThreadedExecutor
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    try:
+        t_end = time.monotonic() + 30
+        while not levels and time.monotonic() < t_end:       # up, no feedback: ERROR
+            ex.spin_once(timeout_sec=0.05)
+            assert proc.poll() is None, proc.stdout.read()
+        assert levels and levels[-1] == int.from_bytes(DiagnosticStatus.ERROR, "little")
+        assert all(t == [0.0, 0.0] for t in torques)
+        t_end = time.monotonic() + 20
+        while time.monotonic() < t_end and not any(any(x != 0 for x in t) for t in torques):
+            fb.publish(JointState(name=["rx", "rz"], position=[0.0, 0.0]))
+            sp.publish(JointState(name=["rx", "rz"], position=[math.radians(1.0), 0.0]))
+            ex.spin_once(timeout_sec=0.005)
+        assert any(t[0] > 0 for t in torques), "no positive torque toward +1 deg"
+    finally:
+        proc.send_signal(2)
+        out = proc.communicate(timeout=20)[0]
+        ex.shutdown()
+        node.destroy_node()
+    assert proc.returncode == 0, out
+
+
+def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline():
+    """Tolerance on settling time: 0.1 s. The live plant integrates in wall time beside the
+    controller, so feedback is up to one sensor period plus DDS latency older than offline,
+    and the timer jitters (p99 of a few ms); settling is set by the NTD profile (2.8 s for
+    1 deg at r = 0.5), which both runs share, so they differ by a few control periods."""
+    # as a user runs it: its own process (not this one, which carries every earlier test)
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.bench", str(PHASE3), "--json",
+                        "--domain-id", str(next_domain_id())], capture_output=True, text=True,
+                       timeout=180, cwd=str(ROOT))
+    rc = r.returncode
+    assert rc in (0, 1), r.stderr[-3000:]
+    live = json.loads(r.stdout)
+    summary = [(s["axis"], s["settling_time_s"], s["overshoot_deg"], s["steady_state_error_deg"])
+               for s in live["steps"]]
+    assert rc == 0 and live["passed"], (summary, live["loop"])
+    assert live["loop"]["rate_hz"] is not None
+    phase = load_phase(PHASE3)
+    offline = {(s.axis, round(s.t_start_s, 1)): s for s in score_run(phase, run_phase(phase))}
+    assert len(live["steps"]) == len(offline)
+    for s in live["steps"]:
+        off = offline[(s["axis"], round(s["t_start_s"], 1))]
+        assert s["passed"] and off.passed
+        assert abs(s["settling_time_s"] - off.settling_time_s) <= 0.1, (s, off)
+        assert s["overshoot_deg"] <= 0.01 and s["steady_state_error_deg"] <= 0.01
