@@ -154,7 +154,7 @@ def stop(proc, timeout=10.0):
     return proc.returncode
 
 
-def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0):
+def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, save=None):
     """Run the phase over DDS; returns ``(phase, scores, loop_stats)``."""
     import rclpy
     from rclpy.context import Context
@@ -229,6 +229,11 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0):
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
     scores = score_wire(phase, col)
+    if save:
+        np.savez(save, truth_t=[t for t, *_ in col.truth],
+                 truth_pos=[p for _, _, p, _ in col.truth],
+                 state=np.array([r for r in col.state]), state_fields=col.state_layout[1],
+                 state_axes=col.state_layout[0], setpoints=[s[0] for s in col.setpoints])
     loop = dict(col.diag.get("adrc_attitude: controller", {}))
     loop.update({f"cpu_{n}_pct": v for n, v in cpu.items()})
     return phase, scores, loop
@@ -238,13 +243,15 @@ def main(argv=None):
     p = argparse.ArgumentParser(prog="bench", description=__doc__.split("\n\n")[0])
     p.add_argument("phase_file")
     p.add_argument("--json", action="store_true", help="print the scores as JSON")
+    p.add_argument("--save", metavar="FILE.npz",
+                   help="also save the received truth and controller state (numpy .npz)")
     p.add_argument("--domain-id", type=int, default=None,
                    help="ROS_DOMAIN_ID for this run (default: 40 + pid %% 50)")
     args = p.parse_args(argv)
     domain = args.domain_id if args.domain_id is not None else 40 + os.getpid() % 50
     if not 0 <= domain <= 101:
         p.error("--domain-id must be in 0..101")
-    phase, scores, loop = run_bench(args.phase_file, domain)
+    phase, scores, loop = run_bench(args.phase_file, domain, save=args.save)
     ok = all(s.passed for s in scores)
     keys = ("rate_hz", "period_err_p50_us", "period_err_p99_us", "period_err_max_us", "overruns",
             "missed_cycles", "ticks", "cpu_plant_pct", "cpu_controller_pct")

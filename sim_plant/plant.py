@@ -69,9 +69,10 @@ class Plant:
         """Integrate whole substeps until ``duration_s`` more has elapsed."""
         steps = int(round(duration_s / self.h))
         for _ in range(steps):
-            self._substep()
+            self.substep()
 
-    def _substep(self):
+    def substep(self):
+        """Integrate one substep of ``1/plant_rate_hz``."""
         h, t, n = self.h, self.t, self.n
         ext = [d.step(t) + j / i for d, j, i in zip(self.dist, self.injected_nm, self.inertia)]
         tq = [a.step() for a in self.act]

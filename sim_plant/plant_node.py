@@ -1,7 +1,7 @@
 """``plant``: the simulated mock-up as a ROS 2 node, a thin shell around ``sim_plant.Plant``.
 
 Runs the plant core in real time on its own substep (the timer fires at the sensor rate and
-integrates as many substeps as wall time has advanced), applies the latest command (torque,
+integrates as many substeps as wall time has advanced; held still until the first command), applies the latest command (torque,
 or relay state for the on/off actuator; zero if commands stop for ``command_timeout_s``),
 publishes the measured joint states, and its true state and disturbance for scoring only.
 """
@@ -22,7 +22,11 @@ from adrc_attitude.ros_params import declare, declare_from, values_of
 from .config import AXES, PlantConfig
 from .plant import Plant
 
-MAX_CATCH_UP_S = 0.05      # after a stall, integrate at most this much at once
+# After a stall of this process, integrate at most this much at once; beyond it the
+# simulated world pauses. Catching up further would apply the one command held through
+# the stall for all of it, while the controller was sending others: a full relay command
+# over 50 ms kicks the angle by ~0.01 deg at a_c = 10 deg/s^2, a kick no actuator gives.
+MAX_CATCH_UP_S = 0.005
 
 
 class PlantNode(Node):
@@ -97,12 +101,16 @@ class PlantNode(Node):
         else:
             self.timed_out = False
         p = self.plant
+        if self.cmd_at is None:
+            # no loop closed yet: the mock-up is held still and its clock does not run, so a
+            # phase starts from its initial conditions whenever the controller comes up
+            self.t0 = now
         due = int((now - self.t0) / p.h) - p.k
         if due * p.h > MAX_CATCH_UP_S:            # a stall: do not spiral, drop the backlog
             self.t0 += (due * p.h - MAX_CATCH_UP_S)
             due = int(MAX_CATCH_UP_S / p.h)
         for _ in range(max(0, due)):
-            p._substep()
+            p.substep()
         stamp = self.get_clock().now().to_msg()
         self.js.header.stamp = stamp
         self.js.position = [m[0] for m in p.measured]

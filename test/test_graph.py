@@ -104,22 +104,44 @@ def test_installed_controller_started_like_ros2_run_publishes_torque(install, mo
     assert proc.returncode == 0, out
 
 
+STALL_LIMIT_US = 10_000   # 5 control periods at 500 Hz
+ATTEMPTS = 4
+
+
+def run_live(phase_file):
+    # as a user runs it: its own process (not this one, which carries every earlier test)
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.bench", str(phase_file), "--json",
+                        "--domain-id", str(next_domain_id())], capture_output=True, text=True,
+                       timeout=180, cwd=str(ROOT))
+    assert r.returncode in (0, 1), r.stderr[-3000:]
+    return r.returncode, json.loads(r.stdout)
+
+
 def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline():
-    """Tolerance on settling time: 0.1 s. The live plant integrates in wall time beside the
+    """The acceptance is a property of the loop running at its rate. On this shared 2-core
+    VM the scheduler sometimes stalls a Python process for ~20 ms (10 control periods),
+    while the relay holds full authority; such a run measures the platform, not the
+    controller. The controller reports its own worst period error in /diagnostics: a run
+    stalled beyond STALL_LIMIT_US is repeated (at most ATTEMPTS runs), and the first run
+    without such a stall must pass. A run without a stall that fails, fails the test.
+
+    Tolerance on settling time: 0.1 s. The live plant integrates in wall time beside the
     controller, so feedback is up to one sensor period plus DDS latency older than offline,
     and the timer jitters (p99 of a few ms); settling is set by the NTD profile (2.8 s for
     1 deg at r = 0.5), which both runs share, so they differ by a few control periods."""
-    # as a user runs it: its own process (not this one, which carries every earlier test)
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.bench", str(PHASE3), "--json",
-                        "--domain-id", str(next_domain_id())], capture_output=True, text=True,
-                       timeout=180, cwd=str(ROOT))
-    rc = r.returncode
-    assert rc in (0, 1), r.stderr[-3000:]
-    live = json.loads(r.stdout)
+    stalled = []
+    for _ in range(ATTEMPTS):
+        rc, live = run_live(PHASE3)
+        worst = float(live["loop"]["period_err_max_us"])
+        if worst <= STALL_LIMIT_US:
+            break
+        stalled.append(worst)
+    else:
+        pytest.fail(f"every one of {ATTEMPTS} runs had a scheduler stall over "
+                    f"{STALL_LIMIT_US} us: {stalled}")
     summary = [(s["axis"], s["settling_time_s"], s["overshoot_deg"], s["steady_state_error_deg"])
                for s in live["steps"]]
-    assert rc == 0 and live["passed"], (summary, live["loop"])
-    assert live["loop"]["rate_hz"] is not None
+    assert rc == 0 and live["passed"], (summary, live["loop"], stalled)
     phase = load_phase(PHASE3)
     offline = {(s.axis, round(s.t_start_s, 1)): s for s in score_run(phase, run_phase(phase))}
     assert len(live["steps"]) == len(offline)

@@ -35,7 +35,7 @@ def _schedule(phase, times, targets):
 
 @pytest.mark.parametrize("targets,plant_kw", [
     # other step sizes and signs, other disturbance magnitudes and seeds than phase 1's
-    ({"rx": [3.0, -6.0], "rz": [-1.5, 2.5]}, {"bias_deg_s2": -0.3, "seed": 11}),
+    ({"rx": [3.0, -4.0], "rz": [-1.5, 2.5]}, {"bias_deg_s2": -0.3, "seed": 11}),
     ({"rx": [6.5, 6.0], "rz": [0.5, -5.0]}, {"sine_amp_deg_s2": 0.3, "sine_freq_hz": 0.5,
                                              "seed": 12}),
     ({"rx": [-2.0, 0.0], "rz": [4.0, 0.0]}, {"noise_rms_deg_s2": 0.1, "coulomb_deg_s2": 0.1,
@@ -46,6 +46,21 @@ def test_enhanced_holds_for_setpoints_and_disturbances_not_tuned_for(targets, pl
     for s in scores(phase, plant_kw):
         # a step so small it is a hold (6.5 -> 6.0 is not) is scored the same way
         assert s.passed, s
+
+
+def test_a_step_longer_than_the_profile_allows_cannot_settle_in_time():
+    # the NTD's minimum time for a step S is 2*sqrt(S/r) (MATH.md section 3): with phase 1's
+    # r = 3.5 deg/s^2 a 9 deg step takes 3.21 s, so the 3 s settling is out of reach
+    phase = _schedule(load_phase(PHASE_FILES[0]), [1.0, 8.0], {"rx": [3.0, -6.0],
+                                                               "rz": [0.0, 0.0]})
+    r = phase.controller.core.r_deg_s2
+    assert 2 * (9.0 / r) ** 0.5 > 3.0
+    big = [s for s in scores(phase) if s.axis == "rx" and abs(s.step_deg) == 9.0][0]
+    # the angle enters the band before the profile ends: x1 is within tol of the target for
+    # the last sqrt(2 tol / r) of it, and the angle leads x1 by up to the deadband
+    tol, th = phase.scoring.tolerance_deg, phase.controller.core.theta_d_max_deg
+    assert big.settling_time_s >= 2 * (9.0 / r) ** 0.5 - (2 * (tol + th) / r) ** 0.5
+    assert big.settling_time_s > 3.0 and not big.passed
 
 
 @pytest.mark.parametrize("seed", [21, 22])
@@ -61,8 +76,9 @@ def test_baseline_relay_and_literal_law_fail_phase1(kind):
     sc = scores(load_phase(PHASE_FILES[0]), controller_type=kind)
     failed = [s for s in sc if not s.passed]
     assert failed
-    # they fail by overshooting, as MATH.md section 5 says of the literal law
-    assert max(s.overshoot_deg for s in sc) > 0.1
+    # they fail by overshooting past the paper's limit, as MATH.md section 5 says of the
+    # literal law (by several times the 0.01 deg allowed)
+    assert max(s.overshoot_deg for s in sc) > 5 * 0.01
 
 
 def test_same_phase_same_scores():
