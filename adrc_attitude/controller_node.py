@@ -317,8 +317,9 @@ def make_executor():
     return EventsExecutor()
 
 
-def spin_node(factory, args=None):
-    """Shared main(): init, build, spin, clean up; a bad parameter exits 2 with its name."""
+def spin_node(factory, args=None, until=None):
+    """Shared main(): init, build, spin (until ``until(node)`` if given), clean up; a bad
+    parameter exits 2 with its name."""
     rclpy.init(args=args)
     node = None
     try:
@@ -335,7 +336,7 @@ def spin_node(factory, args=None):
         gc.freeze()
         # EventsExecutor.spin() does not return on SIGINT/SIGTERM in Jazzy's rclpy 7.1.6;
         # rclpy's signal handler does clear rclpy.ok(), which this loop watches.
-        while rclpy.ok(context=node.context):
+        while rclpy.ok(context=node.context) and not (until and until(node)):
             ex.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

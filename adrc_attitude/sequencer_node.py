@@ -92,24 +92,8 @@ class SequencerNode(Node):
 
 
 def main(args=None):
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
-    from .core.errors import ParameterError
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = SequencerNode()
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.05)
-    except ParameterError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        sys.exit(2)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    from .controller_node import spin_node
+    sys.exit(spin_node(SequencerNode, args, until=lambda node: node.done))
 
 
 if __name__ == "__main__":

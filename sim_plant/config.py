@@ -4,9 +4,10 @@ Scalar disturbance, sensor and actuator figures apply to every axis that the lis
 (``disturbance_axes``); inertias, torque limits and initial angles are per axis, in the
 order of ``axes``.
 """
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 
-from adrc_attitude.core.errors import ParameterError, finite, require
+from adrc_attitude.core.errors import finite, require
+from adrc_attitude.core.typed import check_finite_floats, from_mapping
 
 AXES = ("rx", "ry", "rz")   # body x, y, z of Euler's equation
 
@@ -44,11 +45,7 @@ class PlantConfig:
     min_on_time_s: float = 0.0                  #: [s] minimum on-time (relay mode)
 
     def __post_init__(self):
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if f.type in ("float", float):
-                require(isinstance(v, (int, float)) and not isinstance(v, bool) and finite(v),
-                        f.name, "must be a finite number", v)
+        check_finite_floats(self)
         require(len(self.axes) > 0, "axes", "must name at least one axis", self.axes)
         require(len(set(self.axes)) == len(self.axes), "axes", "must not repeat", self.axes)
         for a in self.axes:
@@ -106,21 +103,7 @@ class PlantConfig:
 
     @classmethod
     def from_mapping(cls, values: dict, base: "PlantConfig" = None) -> "PlantConfig":
-        """Build from a ``{name: value}`` mapping; lists become tuples, integers given for
-        floats are accepted, unknown names are refused."""
-        types = {f.name: f.type for f in fields(cls)}
-        clean = {}
-        for k, v in values.items():
-            if k not in types:
-                raise ParameterError(k, "is not a plant parameter")
-            t = types[k]
-            if t in ("tuple", tuple):
-                require(isinstance(v, (list, tuple)), k, "must be a list", v)
-                v = tuple(float(x) if isinstance(x, int) and not isinstance(x, bool) else x
-                          for x in v)
-            elif t in ("float", float) and isinstance(v, int) and not isinstance(v, bool):
-                v = float(v)
-            elif t in ("str", str):
-                require(isinstance(v, str), k, "must be a string", v)
-            clean[k] = v
-        return replace(base, **clean) if base is not None else cls(**clean)
+        """Build from a ``{name: value}`` mapping (a phase file's section, or a node's
+        parameters): unknown names are refused, missing ones keep ``base``'s (or the
+        defaults), integers given for floats are accepted, lists become tuples."""
+        return from_mapping(cls, values, base, "plant")

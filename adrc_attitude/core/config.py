@@ -5,10 +5,11 @@ Every rule is checked once, here, at construction, and a broken one raises
 declared parameters (at start-up and again on every runtime change), the offline simulator
 from the phase file; both go through :func:`ControllerConfig.from_mapping`.
 """
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 import math
 
-from .errors import ParameterError, finite, require
+from .errors import require
+from .typed import check_finite_floats, from_mapping
 from .neso import euler_stable, hurwitz, linear_error_poly
 
 CONTROLLER_TYPES = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
@@ -55,11 +56,7 @@ class ControllerConfig:
     pid_omega_rad_s: float = 4.0         #: [rad/s] closed-loop bandwidth
 
     def __post_init__(self):
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if f.type in ("float", float):
-                require(isinstance(v, (int, float)) and not isinstance(v, bool) and finite(v),
-                        f.name, "must be a finite number", v)
+        check_finite_floats(self)
         require(self.rate_hz > 0.0, "rate_hz", "must be > 0", self.rate_hz)
         require(self.controller_type in CONTROLLER_TYPES, "controller_type",
                 f"must be one of {', '.join(CONTROLLER_TYPES)}", self.controller_type)
@@ -129,20 +126,6 @@ class ControllerConfig:
     @classmethod
     def from_mapping(cls, values: dict, base: "ControllerConfig" = None) -> "ControllerConfig":
         """Build from a ``{name: value}`` mapping (a phase file's section, or a node's
-        parameters). Unknown names are refused; missing ones keep ``base``'s (defaults)."""
-        known = set(cls.field_names())
-        for k in values:
-            if k not in known:
-                raise ParameterError(k, "is not a controller parameter")
-        clean = {}
-        types = {f.name: f.type for f in fields(cls)}
-        for k, v in values.items():
-            t = types[k]
-            if t in ("float", float) and isinstance(v, int) and not isinstance(v, bool):
-                v = float(v)
-            if t in ("str", str):
-                require(isinstance(v, str), k, "must be a string", v)
-            if t in ("bool", bool):
-                require(isinstance(v, bool), k, "must be true or false", v)
-            clean[k] = v
-        return replace(base, **clean) if base is not None else cls(**clean)
+        parameters): unknown names are refused, missing ones keep ``base``'s (or the
+        defaults), integers given for floats are accepted, lists become tuples."""
+        return from_mapping(cls, values, base, "controller")
