@@ -30,6 +30,7 @@ setup(
             "sequencer = adrc_attitude.sequencer_node:main",
             "plant = sim_plant.plant_node:main",
             "bench = adrc_attitude.bench:entry",
+            "recorder = adrc_attitude.recorder_node:main",
         ],
     },
 )

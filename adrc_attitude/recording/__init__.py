@@ -1,0 +1,5 @@
+"""Recording: rosbag2-compatible MCAP bags (schemas, writer, metadata.yaml).
+
+Pure Python plus ``mcap``; the ROS side (the recorder node) only hands it serialized
+messages and their types.
+"""

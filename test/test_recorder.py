@@ -1,0 +1,95 @@
+"""The recorder's bag: every message published is in it, and decodes with ``mcap`` and
+``mcap-ros2-support`` alone (no rclpy on the reading side); metadata.yaml counts match;
+a writer killed without closing leaves every finished chunk readable."""
+import math
+import time
+
+import pytest
+import yaml
+from mcap.reader import make_reader
+from mcap.stream_reader import StreamReader
+from mcap_ros2.decoder import DecoderFactory
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from adrc_attitude.recorder_node import RecorderNode
+from adrc_attitude.recording.bag import BagWriter
+from adrc_attitude.recording.msgdefs import message_definition
+
+
+def read_all(path):
+    with open(path, "rb") as f:
+        r = make_reader(f, decoder_factories=[DecoderFactory()])
+        return [(ch.topic, m.log_time, dec) for _, ch, m, dec in r.iter_decoded_messages()]
+
+
+def test_recorded_messages_decode_without_rclpy_and_counts_match(ros_context, tmp_path):
+    ctx = ros_context()
+    out = tmp_path / "bag"
+    src = Node("source", context=ctx)
+    js = src.create_publisher(JointState, "turntable/joint_states", qos_profile_sensor_data)
+    arr = src.create_publisher(Float64MultiArray, "controller/state", QoSProfile(depth=50))
+    rec = RecorderNode(context=ctx, parameter_overrides=[
+        Parameter("output_dir", value=str(out)),
+        Parameter("topics", value=["/turntable/joint_states", "/controller/state"])])
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(src)
+    ex.add_node(rec)
+    t_end = time.monotonic() + 20
+    while len(rec.subs) < 2 and time.monotonic() < t_end:
+        rec.discover()
+        ex.spin_once(timeout_sec=0.05)
+    assert len(rec.subs) == 2
+    time.sleep(0.5)            # let the matching settle before the first message
+    for k in range(40):
+        js.publish(JointState(name=["rx", "rz"], position=[0.001 * k, -0.002 * k]))
+        arr.publish(Float64MultiArray(data=[float(k), math.pi]))
+        ex.spin_once(timeout_sec=0.01)
+    t_end = time.monotonic() + 10
+    while sum(rec.bag.counts.values()) < 80 and time.monotonic() < t_end:
+        ex.spin_once(timeout_sec=0.05)
+    rec.destroy_node()
+    src.destroy_node()
+    msgs = read_all(out / "bag_0.mcap")
+    by = {}
+    for topic, _, dec in msgs:
+        by.setdefault(topic, []).append(dec)
+    assert len(by["/controller/state"]) == 40                    # reliable: all of them
+    assert [d.data[0] for d in by["/controller/state"]] == [float(k) for k in range(40)]
+    got = by.get("/turntable/joint_states", [])
+    assert len(got) >= 38                                       # best effort, same host
+    assert got[-1].name == ["rx", "rz"] and got[-1].position[0] == pytest.approx(0.039)
+    meta = yaml.safe_load((out / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["version"] == 9 and meta["storage_identifier"] == "mcap"
+    counts = {t["topic_metadata"]["name"]: t["message_count"]
+              for t in meta["topics_with_message_count"]}
+    assert counts == {t: len(v) for t, v in by.items()}
+    assert meta["message_count"] == len(msgs)
+
+
+def test_a_killed_writer_leaves_every_finished_chunk_readable(tmp_path):
+    definition = message_definition("std_msgs/msg/Float64MultiArray")
+    w = BagWriter(tmp_path / "killed", chunk_size=4096)
+    w.add_topic("/x", "std_msgs/msg/Float64MultiArray", definition)
+    from rclpy.serialization import serialize_message
+    for k in range(2000):
+        w.write("/x", serialize_message(Float64MultiArray(data=[float(k)])), 1_000_000 * k)
+    written = w.out.tell()
+    # no close(): as after SIGKILL, the file ends after the last finished chunk
+    with open(tmp_path / "killed" / "killed_0.mcap", "rb") as f:
+        data = f.read()
+    assert len(data) == written
+    import io
+    n = 0
+    try:
+        for rec in StreamReader(io.BytesIO(data), skip_magic=False).records:
+            if type(rec).__name__ == "Message":
+                n += 1
+    except Exception:        # the truncated tail: no footer, maybe a partial record
+        pass
+    # everything but the unfinished chunk (< 4096 bytes of messages, ~40 bytes each)
+    assert 2000 - n <= 4096 // 30 and n > 1500
