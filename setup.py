@@ -31,6 +31,7 @@ setup(
             "plant = sim_plant.plant_node:main",
             "bench = adrc_attitude.bench:entry",
             "recorder = adrc_attitude.recorder_node:main",
+            "report = adrc_attitude.report:entry",
         ],
     },
 )

@@ -15,6 +15,8 @@ import gc
 import json
 import math
 import os
+import pathlib
+import shutil
 import signal
 import subprocess
 import sys
@@ -24,10 +26,12 @@ import numpy as np
 
 from .cli import run_main
 from .phase import load_phase
-from .scoring import format_table, score_axis
+from .scoring import format_table
+from .wire import WireData, score_wire
 
 EXECUTABLES = {"plant": "sim_plant.plant_node", "controller": "adrc_attitude.controller_node",
-               "sequencer": "adrc_attitude.sequencer_node"}
+               "sequencer": "adrc_attitude.sequencer_node",
+               "recorder": "adrc_attitude.recorder_node"}
 
 
 def command_for(exe):
@@ -52,85 +56,26 @@ def ros_env(domain_id):
 
 
 class Collector:
-    """In-process listener: keeps what the scores need, stamped."""
+    """In-process listener: fills a :class:`WireData` with what the scores need."""
 
     def __init__(self, node):
         from diagnostic_msgs.msg import DiagnosticArray
         from rclpy.qos import QoSProfile
         from sensor_msgs.msg import JointState
         from std_msgs.msg import Float64MultiArray
-        self.truth, self.state, self.setpoints, self.diag = [], [], [], {}
-        self.state_layout = None
-        node.create_subscription(JointState, "plant/truth", self.on_truth, QoSProfile(depth=1000))
-        node.create_subscription(Float64MultiArray, "controller/state", self.on_state,
+        self.data = WireData()
+        self.diag = {}
+        node.create_subscription(JointState, "plant/truth", self.data.add_truth,
                                  QoSProfile(depth=1000))
-        node.create_subscription(JointState, "attitude/setpoint", self.on_setpoint,
+        node.create_subscription(Float64MultiArray, "controller/state", self.data.add_state,
+                                 QoSProfile(depth=1000))
+        node.create_subscription(JointState, "attitude/setpoint", self.data.add_setpoint,
                                  QoSProfile(depth=100))
         node.create_subscription(DiagnosticArray, "/diagnostics", self.on_diag, QoSProfile(depth=50))
-
-    @staticmethod
-    def _t(stamp):
-        return stamp.sec + stamp.nanosec * 1e-9
-
-    def on_truth(self, m):
-        self.truth.append((self._t(m.header.stamp), list(m.name), list(m.position),
-                           list(m.effort)))
-
-    def on_state(self, m):
-        if self.state_layout is None and len(m.layout.dim) == 2:
-            self.state_layout = (m.layout.dim[0].label.split(":", 1)[1].split(","),
-                                 m.layout.dim[1].label.split(":", 1)[1].split(","))
-        self.state.append(list(m.data))
-
-    def on_setpoint(self, m):
-        self.setpoints.append((self._t(m.header.stamp), list(m.name), list(m.position)))
 
     def on_diag(self, m):
         for st in m.status:
             self.diag[st.name] = {kv.key: kv.value for kv in st.values}
-
-
-def score_wire(phase, col):
-    """Scores of every controlled axis from the collected messages."""
-    sched = phase.schedule
-    if not col.setpoints:
-        raise RuntimeError("no setpoint was received: the schedule did not run")
-    # setpoints are stamped with the time their schedule event took effect (sequencer)
-    t0 = min(s[0] for s in col.setpoints) - sched.times_s[0]
-    axes_s, fields = col.state_layout
-    nf = len(fields)
-    S = np.array([r for r in col.state if len(r) == nf * len(axes_s)])
-    inertia = dict(zip(phase.plant.axes, phase.plant.inertia_kgm2))
-    out = []
-    for a in phase.controller.axes:
-        tr = [(t - t0, p[n.index(a)], e[n.index(a)] if e else math.nan)
-              for t, n, p, e in col.truth if a in n]
-        tr = np.array([x for x in tr if x[0] >= 0.0 and x[0] <= sched.duration_s])
-        t, ang = tr[:, 0], np.degrees(tr[:, 1])
-        dist = np.degrees(tr[:, 2] / inertia[a])
-        j = axes_s.index(a)
-        blk = S[:, j * nf:(j + 1) * nf]
-        st_t = blk[:, fields.index("stamp_s")] - t0
-        order = np.argsort(st_t)
-        st_t, blk = st_t[order], blk[order]
-        # each truth sample takes the controller state last published before it
-        k = np.clip(np.searchsorted(st_t, t, side="right") - 1, 0, len(st_t) - 1)
-        col_of = lambda name: blk[k, fields.index(name)]
-        # the schedule as it came over the wire
-        times, targets = [], []
-        for ts, names, pos in sorted(col.setpoints):
-            if a in names:
-                v = math.degrees(pos[names.index(a)])
-                if not targets or abs(v - targets[-1]) > 1e-12:
-                    times.append(ts - t0)
-                    targets.append(v)
-        has_z3 = phase.controller.core.controller_type in ("enhanced", "literal", "ladrc")
-        out += score_axis(a, t, ang, [round(x, 3) for x in times], targets, float(ang[0]),
-                          phase.scoring, relay=col_of("relay"), u=col_of("u"),
-                          torque_nm=col_of("torque_nm"),
-                          z3=col_of("z3_deg_s2") if has_z3 else None, dist_true=dist,
-                          t_end_s=sched.duration_s)
-    return out
 
 
 def cpu_seconds(pid):
@@ -154,8 +99,9 @@ def stop(proc, timeout=10.0):
     return proc.returncode
 
 
-def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, save=None):
-    """Run the phase over DDS; returns ``(phase, scores, loop_stats)``."""
+def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_dir=None):
+    """Run the phase over DDS; returns ``(phase, scores, loop_stats)``. With ``run_dir``,
+    a recorder writes every topic to ``run_dir/bag`` and the phase file is kept beside it."""
     import rclpy
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
@@ -181,26 +127,33 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, save=
     ex.add_node(node)
     col = Collector(node)
     try:
+        waits = ["controller", "bench"]
+        if run_dir is not None:
+            run_dir = pathlib.Path(run_dir)
+            run_dir.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(phase_file, run_dir / "phase.yaml")
+            procs["recorder"] = subprocess.Popen(
+                command_for("recorder") + ["--ros-args", "-p", f"output_dir:={run_dir / 'bag'}"],
+                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            waits.append("recorder")
         for name in ("plant", "controller"):
             procs[name] = subprocess.Popen(command_for(name) + args, env=env,
                                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                            text=True)
         t_end = time.monotonic() + ready_timeout_s
-        while not col.state and time.monotonic() < t_end:
+        while not col.data.state and time.monotonic() < t_end:
             ex.spin_once(timeout_sec=0.05)
             for name, p in procs.items():
                 if p.poll() is not None:
                     raise RuntimeError(f"{name} exited with {p.returncode}: "
                                        f"{p.stderr.read().strip()[-2000:]}")
-        if not col.state:
+        if not col.data.state:
             raise RuntimeError(f"no controller state within {ready_timeout_s} s")
         print(f"bench: plant and controller up on domain {domain_id}; running "
               f"{phase.name} ({phase.schedule.duration_s} s)", file=log, flush=True)
-        col.truth.clear()
-        col.state.clear()
         cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
         wall0 = time.monotonic()
-        seq_args = args + ["-p", "wait_for_nodes:=[controller, bench]"]
+        seq_args = args + ["-p", f"wait_for_nodes:=[{', '.join(waits)}]"]
         procs["sequencer"] = subprocess.Popen(command_for("sequencer") + seq_args, env=env,
                                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                               text=True)
@@ -223,17 +176,13 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, save=
         if gc_was_enabled:
             gc.enable()
         gc.unfreeze()
-        for p in procs.values():
-            stop(p)
+        # the recorder last, so it has everything the others sent
+        for name in sorted(procs, key=lambda n: n == "recorder"):
+            stop(procs[name])
         ex.shutdown()
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
-    scores = score_wire(phase, col)
-    if save:
-        np.savez(save, truth_t=[t for t, *_ in col.truth],
-                 truth_pos=[p for _, _, p, _ in col.truth],
-                 state=np.array([r for r in col.state]), state_fields=col.state_layout[1],
-                 state_axes=col.state_layout[0], setpoints=[s[0] for s in col.setpoints])
+    scores = score_wire(phase, col.data)
     loop = dict(col.diag.get("adrc_attitude: controller", {}))
     loop.update({f"cpu_{n}_pct": v for n, v in cpu.items()})
     return phase, scores, loop
@@ -243,23 +192,33 @@ def main(argv=None):
     p = argparse.ArgumentParser(prog="bench", description=__doc__.split("\n\n")[0])
     p.add_argument("phase_file")
     p.add_argument("--json", action="store_true", help="print the scores as JSON")
-    p.add_argument("--save", metavar="FILE.npz",
-                   help="also save the received truth and controller state (numpy .npz)")
+    p.add_argument("--runs", default="runs", metavar="DIR",
+                   help="record the run to DIR/<phase>-<time>/ (bag, phase.yaml, report.md, "
+                        "figures); default: runs")
+    p.add_argument("--no-record", action="store_true", help="do not record the run")
     p.add_argument("--domain-id", type=int, default=None,
                    help="ROS_DOMAIN_ID for this run (default: 40 + pid %% 50)")
     args = p.parse_args(argv)
     domain = args.domain_id if args.domain_id is not None else 40 + os.getpid() % 50
     if not 0 <= domain <= 101:
         p.error("--domain-id must be in 0..101")
-    phase, scores, loop = run_bench(args.phase_file, domain, save=args.save)
+    run_dir = None
+    if not args.no_record:
+        stem = pathlib.Path(args.phase_file).stem
+        run_dir = pathlib.Path(args.runs) / f"{stem}-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}"
+    phase, scores, loop = run_bench(args.phase_file, domain, run_dir=run_dir)
+    if run_dir is not None:
+        from .report import report
+        _, rec_scores, counts, md = report(run_dir / "bag")
+        loop["recorded_messages"] = sum(counts.values())
     ok = all(s.passed for s in scores)
     keys = ("rate_hz", "period_err_p50_us", "period_err_p99_us", "period_err_max_us", "overruns",
             "missed_cycles", "ticks", "cpu_plant_pct", "cpu_controller_pct")
     stats = {k: loop.get(k) for k in keys}
     if args.json:
         print(json.dumps({"phase": phase.name, "controller": phase.controller.core.controller_type,
-                          "passed": ok, "loop": stats, "steps": [s.as_dict() for s in scores]},
-                         indent=1))
+                          "passed": ok, "loop": stats, "run_dir": str(run_dir) if run_dir else None,
+                          "steps": [s.as_dict() for s in scores]}, indent=1))
     else:
         print(format_table(scores, f"phase {phase.name}, controller "
                                    f"{phase.controller.core.controller_type}, live graph over DDS"))
@@ -270,6 +229,8 @@ def main(argv=None):
               f"{stats['missed_cycles']}; CPU of one core: controller "
               f"{stats['cpu_controller_pct']} %, plant {stats['cpu_plant_pct']} %")
         print(f"acceptance: {'PASS' if ok else 'FAIL'}")
+        if run_dir is not None:
+            print(f"recorded: {run_dir} ({loop['recorded_messages']} messages; report {md})")
     return 0 if ok else 1
 
 

@@ -108,16 +108,16 @@ STALL_LIMIT_US = 10_000   # 5 control periods at 500 Hz
 ATTEMPTS = 4
 
 
-def run_live(phase_file):
+def run_live(phase_file, runs_dir):
     # as a user runs it: its own process (not this one, which carries every earlier test)
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.bench", str(phase_file), "--json",
-                        "--domain-id", str(next_domain_id())], capture_output=True, text=True,
-                       timeout=180, cwd=str(ROOT))
+                        "--domain-id", str(next_domain_id()), "--runs", str(runs_dir)],
+                       capture_output=True, text=True, timeout=180, cwd=str(ROOT))
     assert r.returncode in (0, 1), r.stderr[-3000:]
     return r.returncode, json.loads(r.stdout)
 
 
-def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline():
+def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp_path):
     """The acceptance is a property of the loop running at its rate. On this shared 2-core
     VM the scheduler sometimes stalls a Python process for ~20 ms (10 control periods),
     while the relay holds full authority; such a run measures the platform, not the
@@ -131,7 +131,7 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline():
     1 deg at r = 0.5), which both runs share, so they differ by a few control periods."""
     stalled = []
     for _ in range(ATTEMPTS):
-        rc, live = run_live(PHASE3)
+        rc, live = run_live(PHASE3, tmp_path)
         worst = float(live["loop"]["period_err_max_us"])
         if worst <= STALL_LIMIT_US:
             break
@@ -150,3 +150,14 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline():
         assert s["passed"] and off.passed
         assert abs(s["settling_time_s"] - off.settling_time_s) <= 0.1, (s, off)
         assert s["overshoot_deg"] <= 0.01 and s["steady_state_error_deg"] <= 0.01
+
+    # the recording: the report computed from the bag alone equals the live scores
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.report",
+                        os.path.join(live["run_dir"], "bag"), "--json"], capture_output=True,
+                       text=True, timeout=120, cwd=str(ROOT))
+    assert r.returncode == 0, r.stderr[-2000:]
+    rec = json.loads(r.stdout)
+    assert rec["steps"] == live["steps"]
+    for topic in ("/plant/truth", "/controller/state", "/attitude/setpoint",
+                  "/turntable/joint_states", "/turntable/effort_command", "/diagnostics"):
+        assert rec["topics"].get(topic, 0) > 0, (topic, rec["topics"])

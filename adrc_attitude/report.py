@@ -1,0 +1,151 @@
+"""``report``: the scores of SCENARIOS.md, figures and a Markdown summary, from a bag alone.
+
+    report runs/<phase>-<time>/bag [--phase FILE] [--out DIR] [--json]
+
+Reads the bag with ``mcap`` and ``mcap-ros2-support`` (no rclpy), takes ``plant/truth``,
+``controller/state`` and ``attitude/setpoint`` (topics it does not know are counted and
+left alone), and scores them with the same code as the live bench. The phase file is the
+one the bench saved beside the bag (``../phase.yaml``) unless ``--phase`` names another.
+"""
+import argparse
+import dataclasses
+import json
+import pathlib
+import sys
+
+import numpy as np
+
+from .phase import PhaseFileError, load_phase
+from .scoring import format_table, score_axis
+from .wire import WireData, score_wire, series
+
+KNOWN = {"/plant/truth": "add_truth", "/controller/state": "add_state",
+         "/attitude/setpoint": "add_setpoint"}
+
+
+class BagError(ValueError):
+    """A bag that cannot be read; the message names the file and what is wrong."""
+
+
+def mcap_file(bag_dir):
+    bag_dir = pathlib.Path(bag_dir)
+    if bag_dir.is_file() and bag_dir.suffix == ".mcap":
+        return bag_dir
+    files = sorted(bag_dir.glob("*.mcap")) if bag_dir.is_dir() else []
+    if not files:
+        raise BagError(f"{bag_dir}: no .mcap file (expected a bag directory or a .mcap)")
+    return files[0]
+
+
+def read_bag(bag_dir):
+    """``(WireData, {topic: count})`` from a bag; a truncated file (no summary, after a
+    kill) is read as far as it goes."""
+    from mcap.exceptions import McapError
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    path = mcap_file(bag_dir)
+    data, counts = WireData(), {}
+    try:
+        with open(path, "rb") as f:
+            reader = make_reader(f, decoder_factories=[DecoderFactory()])
+            for _, channel, _, decoded in reader.iter_decoded_messages(
+                    topics=None, log_time_order=False):
+                counts[channel.topic] = counts.get(channel.topic, 0) + 1
+                fn = KNOWN.get(channel.topic)
+                if fn:
+                    getattr(data, fn)(decoded)
+    except (McapError, EOFError, ValueError) as exc:
+        if not counts:
+            raise BagError(f"{path}: not a readable MCAP file: {exc}") from None
+    return data, counts
+
+
+def phase_for(bag_dir, phase_file=None):
+    if phase_file:
+        return load_phase(phase_file)
+    p = pathlib.Path(bag_dir).resolve()
+    for cand in (p.parent / "phase.yaml", p / "phase.yaml"):
+        if cand.is_file():
+            # the bench's run folder is <phase>-<date>-<time>-<pid>: name the phase after it
+            run = cand.parent.name.rsplit("-", 3)[0] if cand.parent.name.count("-") >= 3 \
+                else cand.parent.name
+            return dataclasses.replace(load_phase(cand), name=run)
+    raise PhaseFileError(f"{bag_dir}: no phase.yaml beside the bag; name one with --phase")
+
+
+def write_report(out_dir, phase, scores, ser, counts):
+    from .plots import plot_axis, plot_error_phase_plane
+    out = pathlib.Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    figs = []
+    for a, d in ser.items():
+        target = np.array([_target_at(d["times_s"], d["targets_deg"], float(d["angle_deg"][0]), x)
+                           for x in d["t"]])
+        figs.append(plot_axis(out / f"{phase.name}_{a}.png", a, d["t"], target, d["angle_deg"],
+                              d["dist_deg_s2"], d["z3_deg_s2"], d["u"],
+                              title=f"{phase.name} / {a} (from the bag)"))
+        err = target - d["angle_deg"]
+        rate = np.gradient(err, d["t"]) if len(d["t"]) > 1 else np.zeros_like(err)
+        figs.append(plot_error_phase_plane(out / f"{phase.name}_{a}_phase_plane.png", a, err, rate))
+    ok = all(s.passed for s in scores)
+    md = [f"# {phase.name}: {'PASS' if ok else 'FAIL'}", "",
+          f"Controller `{phase.controller.core.controller_type}`, acceptance: settling < "
+          f"{phase.scoring.settle_limit_s} s, overshoot <= {phase.scoring.overshoot_limit_deg} "
+          f"deg, steady-state error within ±{phase.scoring.tolerance_deg} deg.", "", "```",
+          format_table(scores), "```", "", "| topic | messages |", "|---|---|"]
+    md += [f"| `{t}` | {n} |" for t, n in sorted(counts.items())]
+    md += [""] + [f"![{f.name}]({f.name})" for f in figs]
+    (out / "report.md").write_text("\n".join(md) + "\n")
+    return out / "report.md"
+
+
+def _target_at(times, targets, initial, t):
+    v = initial
+    for tk, x in zip(times, targets):
+        if t >= tk:
+            v = x
+    return v
+
+
+def report(bag_dir, phase_file=None, out_dir=None):
+    phase = phase_for(bag_dir, phase_file)
+    data, counts = read_bag(bag_dir)
+    try:
+        scores = score_wire(phase, data)
+        ser = series(phase, data)
+    except ValueError as exc:
+        raise BagError(f"{bag_dir}: {exc}") from None
+    md = write_report(out_dir or pathlib.Path(bag_dir).resolve().parent, phase, scores, ser,
+                      counts)
+    return phase, scores, counts, md
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="report", description=__doc__.split("\n\n")[0])
+    p.add_argument("bag", help="bag directory (or its .mcap file)")
+    p.add_argument("--phase", help="phase file (default: phase.yaml beside the bag)")
+    p.add_argument("--out", help="folder for report.md and figures (default: beside the bag)")
+    p.add_argument("--json", action="store_true", help="print the scores as JSON")
+    args = p.parse_args(argv)
+    phase, scores, counts, md = report(args.bag, args.phase, args.out)
+    ok = all(s.passed for s in scores)
+    if args.json:
+        print(json.dumps({"phase": phase.name, "passed": ok, "topics": counts,
+                          "steps": [s.as_dict() for s in scores]}, indent=1))
+    else:
+        print(format_table(scores, f"phase {phase.name}, from {args.bag}"))
+        print(f"acceptance: {'PASS' if ok else 'FAIL'}; report: {md}")
+    return 0 if ok else 1
+
+
+def entry():
+    from .cli import run_main
+    try:
+        sys.exit(run_main(main))
+    except BagError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    entry()

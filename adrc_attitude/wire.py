@@ -1,0 +1,99 @@
+"""What crossed the wire during a run, and its scores: the one computation behind the
+bench's live scores and the report's scores from a bag (pure Python, no rclpy).
+
+Messages come in as objects with the ROS attribute names (live rclpy messages, or the
+ones ``mcap_ros2`` decodes from a bag): ``plant/truth`` (JointState: true angle, and in
+``effort`` the true disturbance torque), ``controller/state`` (the self-describing
+Float64MultiArray) and ``attitude/setpoint`` (JointState stamped with the time each
+target took effect).
+"""
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+
+from .scoring import score_axis
+
+
+def stamp_s(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+@dataclass
+class WireData:
+    truth: list = field(default_factory=list)       # (t_s, names, positions, efforts)
+    state: list = field(default_factory=list)       # rows of controller/state data
+    state_layout: tuple = None                      # (axes, fields)
+    setpoints: list = field(default_factory=list)   # (t_s, names, positions)
+
+    def add_truth(self, m):
+        self.truth.append((stamp_s(m.header.stamp), list(m.name), list(m.position),
+                           list(m.effort)))
+
+    def add_state(self, m):
+        if self.state_layout is None and len(m.layout.dim) == 2:
+            self.state_layout = (m.layout.dim[0].label.split(":", 1)[1].split(","),
+                                 m.layout.dim[1].label.split(":", 1)[1].split(","))
+        self.state.append(list(m.data))
+
+    def add_setpoint(self, m):
+        self.setpoints.append((stamp_s(m.header.stamp), list(m.name), list(m.position)))
+
+
+def series(phase, col: WireData):
+    """Per controlled axis, the time series the scores and plots use, on the schedule's
+    time base (0 = the sequencer's start): ``{axis: dict(t, angle_deg, dist_deg_s2, relay,
+    u, torque_nm, z3_deg_s2, times_s, targets_deg)}``; controller signals are the state
+    last published before each truth sample."""
+    sched = phase.schedule
+    if not col.setpoints:
+        raise ValueError("no setpoint in the data: the schedule did not run")
+    if col.state_layout is None or not col.truth:
+        raise ValueError("no controller/state or plant/truth in the data")
+    # setpoints are stamped with the time their schedule event took effect (sequencer)
+    t0 = min(s[0] for s in col.setpoints) - sched.times_s[0]
+    axes_s, fields = col.state_layout
+    nf = len(fields)
+    S = np.array([r for r in col.state if len(r) == nf * len(axes_s)])
+    inertia = dict(zip(phase.plant.axes, phase.plant.inertia_kgm2))
+    out = {}
+    for a in phase.controller.axes:
+        tr = [(t - t0, p[n.index(a)], e[n.index(a)] if e else math.nan)
+              for t, n, p, e in col.truth if a in n]
+        tr = np.array([x for x in tr if 0.0 <= x[0] <= sched.duration_s])
+        if tr.ndim != 2 or len(tr) < 2:
+            raise ValueError(f"no plant/truth samples of axis {a} within the schedule")
+        tr = tr[np.argsort(tr[:, 0], kind="stable")]
+        t = tr[:, 0]
+        j = axes_s.index(a)
+        blk = S[:, j * nf:(j + 1) * nf]
+        st_t = blk[:, fields.index("stamp_s")] - t0
+        order = np.argsort(st_t, kind="stable")
+        st_t, blk = st_t[order], blk[order]
+        k = np.clip(np.searchsorted(st_t, t, side="right") - 1, 0, len(st_t) - 1)
+        times, targets = [], []
+        for ts, names, pos in sorted(col.setpoints, key=lambda x: x[0]):
+            if a in names:
+                v = math.degrees(pos[names.index(a)])
+                if not targets or abs(v - targets[-1]) > 1e-12:
+                    times.append(round(ts - t0, 3))
+                    targets.append(v)
+        d = {name: blk[k, fields.index(name)] for name in ("relay", "u", "torque_nm",
+                                                           "z3_deg_s2")}
+        d.update(t=t, angle_deg=np.degrees(tr[:, 1]),
+                 dist_deg_s2=np.degrees(tr[:, 2] / inertia[a]), times_s=times,
+                 targets_deg=targets)
+        out[a] = d
+    return out
+
+
+def score_wire(phase, col: WireData):
+    """SCENARIOS.md scores of every controlled axis from what crossed the wire."""
+    has_z3 = phase.controller.core.controller_type in ("enhanced", "literal", "ladrc")
+    out = []
+    for a, d in series(phase, col).items():
+        out += score_axis(a, d["t"], d["angle_deg"], d["times_s"], d["targets_deg"],
+                          float(d["angle_deg"][0]), phase.scoring, relay=d["relay"], u=d["u"],
+                          torque_nm=d["torque_nm"], z3=d["z3_deg_s2"] if has_z3 else None,
+                          dist_true=d["dist_deg_s2"], t_end_s=phase.schedule.duration_s)
+    return out
