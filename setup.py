@@ -32,6 +32,7 @@ setup(
             "bench = adrc_attitude.bench:entry",
             "recorder = adrc_attitude.recorder_node:main",
             "report = adrc_attitude.report:entry",
+            "replay = adrc_attitude.replay:entry",
         ],
     },
 )

@@ -45,7 +45,8 @@ class RecorderNode(Node):
         declare(self, "topics", (), "topics to record (empty: every topic discovered)",
                 ptype=ParameterType.PARAMETER_STRING_ARRAY)
         declare(self, "output_dir", "", "bag directory to create (empty: runs/bag-<time>)")
-        declare(self, "chunk_size_bytes", 65536, "MCAP chunk size: the most a kill can lose")
+        declare(self, "chunk_size_bytes", 16384,
+                "MCAP chunk size: the most a kill can lose (16 KiB ~ 57 ms of a bench run)")
         declare(self, "discovery_period_s", 0.5, "[s] how often new topics are looked for")
         v = values_of(self, ["topics", "output_dir", "chunk_size_bytes", "discovery_period_s"])
         self.wanted = set(v["topics"])

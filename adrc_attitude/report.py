@@ -11,6 +11,7 @@ import argparse
 import dataclasses
 import json
 import pathlib
+import struct
 import sys
 
 import numpy as np
@@ -54,7 +55,7 @@ def read_bag(bag_dir):
                 fn = KNOWN.get(channel.topic)
                 if fn:
                     getattr(data, fn)(decoded)
-    except (McapError, EOFError, ValueError) as exc:
+    except (McapError, EOFError, ValueError, struct.error) as exc:
         if not counts:
             raise BagError(f"{path}: not a readable MCAP file: {exc}") from None
     return data, counts

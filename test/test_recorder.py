@@ -93,3 +93,57 @@ def test_a_killed_writer_leaves_every_finished_chunk_readable(tmp_path):
         pass
     # everything but the unfinished chunk (< 4096 bytes of messages, ~40 bytes each)
     assert 2000 - n <= 4096 // 30 and n > 1500
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_sigkill_at_a_random_moment_loses_at_most_the_open_chunk(ros_context, tmp_path, seed):
+    """The recorder process, killed with SIGKILL at a random moment while recording 1 kHz:
+    what reads back is exactly the first n messages published (no hole), and the missing
+    tail is at most one chunk's worth of records (16 KiB / ~60 bytes) plus those still
+    in flight."""
+    import random
+    import signal
+    import subprocess
+    import sys
+    import io
+    from adrc_attitude.bench import ros_env
+    from conftest import ROOT
+    ctx = ros_context()
+    out = tmp_path / "bag"
+    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.recorder_node", "--ros-args",
+                             "-p", f"output_dir:={out}", "-p", "topics:=[/seq]"],
+                            env=ros_env(ctx.get_domain_id()), cwd=str(ROOT),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    src = Node("source", context=ctx)
+    pub = src.create_publisher(Float64MultiArray, "/seq", QoSProfile(depth=1000))
+    t_end = time.monotonic() + 30
+    while pub.get_subscription_count() == 0 and time.monotonic() < t_end:
+        time.sleep(0.05)
+    assert pub.get_subscription_count() > 0, "recorder never subscribed"
+    time.sleep(0.3)
+    kill_after = random.Random(seed).uniform(0.5, 2.0)
+    sent = 0
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < kill_after:
+        pub.publish(Float64MultiArray(data=[float(sent)]))
+        sent += 1
+        time.sleep(0.001)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=10)
+    src.destroy_node()
+    data = (out / "bag_0.mcap").read_bytes()
+    got = []
+    decode = None
+    try:
+        for rec in StreamReader(io.BytesIO(data)).records:
+            name = type(rec).__name__
+            if name == "Schema":
+                decode = DecoderFactory().decoder_for("cdr", rec)
+            elif name == "Message":
+                got.append(decode(rec.data).data[0])
+    except Exception:        # the truncated tail: no footer, maybe a partial record
+        pass
+    print(f"seed {seed}: killed after {kill_after:.2f} s, sent {sent}, read back {len(got)}")
+    assert got == [float(k) for k in range(len(got))], "a hole in the recording"
+    assert sent - len(got) <= 16384 // 60 + 50, (sent, len(got))
+    assert len(got) > 0

@@ -1,0 +1,84 @@
+"""Replay into a fresh subscriber: the recorded sequence comes back whole and in order, with
+its inter-arrival times. Tolerance: 2 ms on the median and 5 ms on the 95th percentile of
+the spacing error (the replayer sleeps to within ~1 ms, and DDS on this host adds well
+under a millisecond, except when the scheduler stalls a process, as measured in
+test_graph); with --rate 2 the spacing halves; --start skips; bad bags exit 2."""
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rclpy.serialization import serialize_message
+from std_msgs.msg import Float64MultiArray
+
+from adrc_attitude.bench import ros_env
+from adrc_attitude.recording.bag import BagWriter
+from adrc_attitude.recording.msgdefs import message_definition
+from conftest import ROOT
+
+N, PERIOD_NS = 100, 20_000_000       # 100 messages at 50 Hz: 2 s
+
+
+@pytest.fixture
+def bag(tmp_path):
+    w = BagWriter(tmp_path / "b")
+    qos = "- history: 1\n  depth: 10\n  reliability: 1\n  durability: 2\n"
+    w.add_topic("/x", "std_msgs/msg/Float64MultiArray",
+                message_definition("std_msgs/msg/Float64MultiArray"), qos)
+    for k in range(N):
+        w.write("/x", serialize_message(Float64MultiArray(data=[float(k)])),
+                1_800_000_000_000_000_000 + k * PERIOD_NS)
+    w.close()
+    return tmp_path / "b"
+
+
+def replay_into(ros_context, bag, *extra):
+    ctx = ros_context()
+    node = Node("listener", context=ctx)
+    got = []
+    node.create_subscription(Float64MultiArray, "/x",
+                             lambda m: got.append((time.monotonic(), m.data[0])),
+                             QoSProfile(depth=1000))
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.replay", str(bag),
+                             "--wait-s", "2.0", *extra],
+                            env=ros_env(ctx.get_domain_id()), cwd=str(ROOT),
+                            stderr=subprocess.PIPE, text=True)
+    t_end = time.monotonic() + 30
+    while proc.poll() is None and time.monotonic() < t_end:
+        ex.spin_once(timeout_sec=0.005)
+    for _ in range(50):
+        ex.spin_once(timeout_sec=0.01)
+    err = proc.communicate(timeout=10)[1]
+    ex.shutdown()
+    node.destroy_node()
+    assert proc.returncode == 0, err
+    return got
+
+
+def test_replay_reproduces_the_sequence_and_its_timing(ros_context, bag):
+    got = replay_into(ros_context, bag)
+    assert [v for _, v in got] == [float(k) for k in range(N)]
+    err = np.abs(np.diff([t for t, _ in got]) - PERIOD_NS * 1e-9)
+    assert np.median(err) < 0.002 and np.percentile(err, 95) < 0.005, err
+
+
+def test_rate_factor_and_start_offset(ros_context, bag):
+    got = replay_into(ros_context, bag, "--rate", "2.0", "--start", "1.0")
+    values = [v for _, v in got]
+    assert values == [float(k) for k in range(50, N)]            # 1.0 s at 50 Hz skipped
+    assert np.median(np.diff([t for t, _ in got])) == pytest.approx(0.010, abs=0.002)
+
+
+def test_bad_bag_exits_2_with_the_file_named(tmp_path):
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"nope")
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.replay", str(junk)],
+                       capture_output=True, text=True, cwd=str(ROOT), timeout=60)
+    assert r.returncode == 2 and "junk.mcap" in r.stderr
