@@ -87,8 +87,10 @@ class RecorderNode(Node):
 
     def destroy_node(self):
         self.bag.close()
-        self.get_logger().info("bag closed: " + ", ".join(
-            f"{t} {n}" for t, n in self.bag.counts.items()))
+        for t, g in self.bag.gaps().items():
+            log = self.get_logger().warn if g["gaps"] else self.get_logger().info
+            log(f"{t}: {g['count']} messages, median period {g['median_period_ms']} ms, "
+                f"{g['gaps']} gaps (longest interval {g['longest_gap_ms']} ms)")
         return super().destroy_node()
 
 

@@ -18,6 +18,7 @@ import numpy as np
 
 from .phase import PhaseFileError, load_phase
 from .scoring import format_table, score_axis
+from .recording.gaps import gap_report
 from .wire import WireData, score_wire, series
 
 KNOWN = {"/plant/truth": "add_truth", "/controller/state": "add_state",
@@ -39,26 +40,27 @@ def mcap_file(bag_dir):
 
 
 def read_bag(bag_dir):
-    """``(WireData, {topic: count})`` from a bag; a truncated file (no summary, after a
-    kill) is read as far as it goes."""
+    """``(WireData, {topic: count}, {topic: gap report})`` from a bag; a truncated file (no
+    summary, after a kill) is read as far as it goes."""
     from mcap.exceptions import McapError
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
     path = mcap_file(bag_dir)
-    data, counts = WireData(), {}
+    data, counts, times = WireData(), {}, {}
     try:
         with open(path, "rb") as f:
             reader = make_reader(f, decoder_factories=[DecoderFactory()])
-            for _, channel, _, decoded in reader.iter_decoded_messages(
+            for _, channel, message, decoded in reader.iter_decoded_messages(
                     topics=None, log_time_order=False):
                 counts[channel.topic] = counts.get(channel.topic, 0) + 1
+                times.setdefault(channel.topic, []).append(message.log_time)
                 fn = KNOWN.get(channel.topic)
                 if fn:
                     getattr(data, fn)(decoded)
     except (McapError, EOFError, ValueError, struct.error) as exc:
         if not counts:
             raise BagError(f"{path}: not a readable MCAP file: {exc}") from None
-    return data, counts
+    return data, counts, {t: gap_report(v) for t, v in times.items()}
 
 
 def phase_for(bag_dir, phase_file=None):
@@ -74,7 +76,7 @@ def phase_for(bag_dir, phase_file=None):
     raise PhaseFileError(f"{bag_dir}: no phase.yaml beside the bag; name one with --phase")
 
 
-def write_report(out_dir, phase, scores, ser, counts):
+def write_report(out_dir, phase, scores, ser, counts, gaps):
     from .plots import plot_axis, plot_error_phase_plane
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -93,8 +95,13 @@ def write_report(out_dir, phase, scores, ser, counts):
           f"Controller `{phase.controller.core.controller_type}`, acceptance: settling < "
           f"{phase.scoring.settle_limit_s} s, overshoot <= {phase.scoring.overshoot_limit_deg} "
           f"deg, steady-state error within ±{phase.scoring.tolerance_deg} deg.", "", "```",
-          format_table(scores), "```", "", "| topic | messages |", "|---|---|"]
-    md += [f"| `{t}` | {n} |" for t, n in sorted(counts.items())]
+          format_table(scores), "```", "",
+          "| topic | messages | median period [ms] | gaps (> 3x median) | longest interval [ms] |",
+          "|---|---|---|---|---|"]
+    for t, n in sorted(counts.items()):
+        g = gaps.get(t, {})
+        md.append(f"| `{t}` | {n} | {g.get('median_period_ms')} | {g.get('gaps')} | "
+                  f"{g.get('longest_gap_ms')} |")
     md += [""] + [f"![{f.name}]({f.name})" for f in figs]
     (out / "report.md").write_text("\n".join(md) + "\n")
     return out / "report.md"
@@ -110,14 +117,14 @@ def _target_at(times, targets, initial, t):
 
 def report(bag_dir, phase_file=None, out_dir=None):
     phase = phase_for(bag_dir, phase_file)
-    data, counts = read_bag(bag_dir)
+    data, counts, gaps = read_bag(bag_dir)
     try:
         scores = score_wire(phase, data)
         ser = series(phase, data)
     except ValueError as exc:
         raise BagError(f"{bag_dir}: {exc}") from None
     md = write_report(out_dir or pathlib.Path(bag_dir).resolve().parent, phase, scores, ser,
-                      counts)
+                      counts, gaps)
     return phase, scores, counts, md
 
 

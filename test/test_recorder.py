@@ -147,3 +147,14 @@ def test_sigkill_at_a_random_moment_loses_at_most_the_open_chunk(ros_context, tm
     assert got == [float(k) for k in range(len(got))], "a hole in the recording"
     assert sent - len(got) <= 16384 // 60 + 50, (sent, len(got))
     assert len(got) > 0
+
+
+def test_gap_report_finds_a_hole_and_not_jitter():
+    from adrc_attitude.recording.gaps import gap_report
+    import numpy as np
+    rng = np.random.default_rng(0)
+    t = np.cumsum(2_000_000 + rng.integers(-300_000, 300_000, 1000))   # 2 ms +-0.3 ms
+    assert gap_report(t)["gaps"] == 0
+    holed = np.concatenate([t[:500], t[520:]])                          # 20 messages lost
+    g = gap_report(holed)
+    assert g["gaps"] == 1 and g["longest_gap_ms"] == pytest.approx(42.0, abs=6.0)

@@ -6,14 +6,16 @@ Crash safety: messages go into chunks of ``chunk_size`` bytes; each finished chu
 written and flushed to the OS at once, so after SIGKILL everything up to the last
 finished chunk is on disk, readable with ``mcap``'s non-seeking reader (the summary and
 index at the end are then missing). ``close()`` writes the summary, the indexes and
-``metadata.yaml``.
+``metadata.yaml``; its ``custom_data`` holds each topic's gap report (``gaps.py``).
 """
-import os
+import json
 import pathlib
 
 import yaml
 from mcap.well_known import MessageEncoding, Profile, SchemaEncoding
 from mcap.writer import CompressionType, Writer
+
+from .gaps import gap_report
 
 ROSBAG2_VERSION = 9
 
@@ -50,6 +52,7 @@ class BagWriter:
         self.channels = {}         # topic -> (channel id, type, qos yaml)
         self.counts = {}
         self.seq = {}
+        self.times = {}           # topic -> receive times [ns], for the gap report
         self.first_ns = None
         self.last_ns = None
         self.closed = False
@@ -68,6 +71,7 @@ class BagWriter:
         self.channels[topic] = (cid, type_name, offered_qos_yaml)
         self.counts[topic] = 0
         self.seq[topic] = 0
+        self.times[topic] = []
 
     def write(self, topic, data: bytes, log_time_ns: int, publish_time_ns: int = None):
         cid = self.channels[topic][0]
@@ -76,6 +80,7 @@ class BagWriter:
                            else publish_time_ns, sequence=self.seq[topic])
         self.seq[topic] += 1
         self.counts[topic] += 1
+        self.times[topic].append(log_time_ns)
         if self.first_ns is None:
             self.first_ns = log_time_ns
         self.last_ns = log_time_ns
@@ -105,4 +110,10 @@ class BagWriter:
             "relative_file_paths": [self.file_name],
             "files": [{"path": self.file_name, "starting_time": {"nanoseconds_since_epoch": start},
                        "duration": {"nanoseconds": dur}, "message_count": total}],
-            "custom_data": {}, "ros_distro": "jazzy"}}
+            "custom_data": {f"adrc_attitude.gaps.{t}": json.dumps(gap_report(v))
+                            for t, v in self.times.items()},
+            "ros_distro": "jazzy"}}
+
+    def gaps(self):
+        """``{topic: gap_report}`` of what was received so far."""
+        return {t: gap_report(v) for t, v in self.times.items()}
