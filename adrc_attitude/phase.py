@@ -155,12 +155,13 @@ def scoring_section(values: dict) -> Scoring:
     known = Scoring.__dataclass_fields__
     for k, v in values.items():
         require(k in known, k, "is not a scoring parameter")
-        if isinstance(v, list):
-            require(all(isinstance(x, (int, float)) and finite(x) for x in v), k,
-                    "must be finite numbers", v)
+        if known[k].type in ("tuple", tuple):
+            require(isinstance(v, list) and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) and finite(x)
+                for x in v), k, "must be a list of finite numbers", v)
         else:
-            require(isinstance(v, (int, float)) and finite(v) and v > 0, k,
-                    "must be a number > 0", v)
+            require(isinstance(v, (int, float)) and not isinstance(v, bool) and finite(v)
+                    and v > 0, k, "must be a number > 0", v)
     clean = {k: (tuple(float(x) for x in v) if isinstance(v, list) else float(v))
              for k, v in values.items()}
     sc = Scoring(**clean)

@@ -67,3 +67,9 @@ def test_bad_plant_parameter_is_refused_with_its_name(name, value):
 def test_coupled_dynamics_needs_three_axes():
     with pytest.raises(ParameterError, match="coupled"):
         PlantConfig.from_mapping({"dynamics": "coupled"})
+
+
+def test_absurd_observer_gain_is_refused_not_overflowed():
+    # found by the long fuzz run: -7e51 overflowed the stability analysis
+    with pytest.raises(ParameterError, match="beta01"):
+        ControllerConfig.from_mapping({"beta01": -7.127006934688732e+51})

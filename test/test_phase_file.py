@@ -38,6 +38,8 @@ CASES = [
     (lambda d: d["sequencer"]["ros__parameters"]["targets_deg"].update(rx=[1.0]),
      "targets_deg.rx"),
     (lambda d: d["scoring"]["ros__parameters"].update(tolerance_deg=-1.0), "tolerance_deg"),
+    # found by the long fuzz run: a bool slipped through as the number 1.0
+    (lambda d: d["scoring"]["ros__parameters"].update(hold_window_s=True), "hold_window_s"),
 ]
 
 

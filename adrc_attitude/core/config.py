@@ -8,7 +8,7 @@ from the phase file; both go through :func:`ControllerConfig.from_mapping`.
 from dataclasses import dataclass, fields
 import math
 
-from .errors import require
+from .errors import ParameterError, require
 from .typed import check_finite_floats, from_mapping
 from .neso import euler_stable, hurwitz, linear_error_poly
 
@@ -78,13 +78,20 @@ class ControllerConfig:
         for name in ("fal_alpha1", "fal_alpha2", "fal_alpha3"):
             require(0.0 < getattr(self, name) <= 1.0, name, "must be in (0, 1]",
                     getattr(self, name))
-        poly = linear_error_poly(self.beta01, self.beta02, self.beta03, self.delta_deg,
-                                 self.fal_alpha1, self.fal_alpha2, self.fal_alpha3)
-        require(hurwitz(*poly), "beta01, beta02, beta03",
+        try:
+            poly = linear_error_poly(self.beta01, self.beta02, self.beta03, self.delta_deg,
+                                     self.fal_alpha1, self.fal_alpha2, self.fal_alpha3)
+            routh = hurwitz(*poly)
+            euler = routh and euler_stable(*poly, self.dt_s)
+        except (OverflowError, ZeroDivisionError):
+            raise ParameterError("beta01, beta02, beta03",
+                                 "observer gains too large to analyse (overflow); "
+                                 "no such observer can run at any rate") from None
+        require(routh, "beta01, beta02, beta03",
                 "observer gains fail Routh-Hurwitz: need b1*k1 * b2*k2 > b3*k3 with "
                 "b_i = -beta0i, k_i = delta_deg**(alpha_i - 1) (MATH.md section 4)",
                 tuple(round(c, 6) for c in poly))
-        require(euler_stable(*poly, self.dt_s), "beta01, beta02, beta03",
+        require(euler, "beta01, beta02, beta03",
                 f"observer too fast for rate_hz = {self.rate_hz}: its forward-Euler "
                 "discretisation is unstable (raise rate_hz or lower the gains)",
                 tuple(round(c, 6) for c in poly))

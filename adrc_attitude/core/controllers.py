@@ -99,6 +99,8 @@ class EnhancedADRC(_AxisController):
         self.ntd.reset(y, 0.0)
         self.neso.reset(y)
         self.relay.reset()
+        self.theta_d = self.cfg.theta_d0_deg
+        self.h = self.cfg.h0
         self.s = 0.0
 
     def step(self, setpoint_deg: float, measured_deg: float) -> float:
@@ -142,6 +144,7 @@ class BaselineRelay(_AxisController):
     def _reset(self, y: float) -> None:
         self.relay.reset()
         self.rate.reset(y)
+        self.s = 0.0
 
     def step(self, setpoint_deg: float, measured_deg: float) -> float:
         if not self.started:
