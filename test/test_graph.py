@@ -52,7 +52,8 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
         resolve(install, monkeypatch, exe)
     from ament_index_python.packages import get_package_share_directory
     share = get_package_share_directory("adrc_attitude")
-    assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(p.name for p in PHASE_FILES)
+    assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(
+        [p.name for p in PHASE_FILES] + ["foxglove_layout.json"])
 
 
 def test_installed_controller_started_like_ros2_run_publishes_torque(install, monkeypatch,
@@ -161,3 +162,25 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
     for topic in ("/plant/truth", "/controller/state", "/attitude/setpoint",
                   "/turntable/joint_states", "/turntable/effort_command", "/diagnostics"):
         assert rec["topics"].get(topic, 0) > 0, (topic, rec["topics"])
+
+    # the Foxglove layout in config/ names only topics and fields this recording holds
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    from adrc_attitude.recording.paths import resolve, split
+    layout = json.loads((ROOT / "config" / "foxglove_layout.json").read_text())
+    paths = [p["value"] for c in layout["configById"].values() for p in c.get("paths", [])]
+    topics = [c[k] for c in layout["configById"].values() for k in ("topicToRender", "topicPath")
+              if k in c]
+    last = {}
+    bag = os.path.join(live["run_dir"], "bag", "bag_0.mcap")
+    with open(bag, "rb") as f:
+        for _, ch, _, dec in make_reader(f, decoder_factories=[DecoderFactory()]) \
+                .iter_decoded_messages():
+            last[ch.topic] = dec
+    for t in topics:
+        assert t in last, t
+    for path in paths:
+        topic, steps = split(path)
+        assert topic in last, path
+        value = resolve(last[topic], steps)
+        assert isinstance(value, (int, float)), (path, value)
