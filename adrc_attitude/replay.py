@@ -141,6 +141,10 @@ def main(argv=None):
         while time.monotonic() < t_end:
             rclpy.spin_once(node, timeout_sec=0.05)
         n = play(pubs, msgs, args.rate, args.start, args.loop, clock_pub)
+        # reliable subscribers must have everything before the publishers go away
+        from rclpy.duration import Duration
+        for pub in pubs.values():
+            pub.wait_for_all_acked(Duration(seconds=2.0))
         print(f"replay: {n} messages on {len(channels)} topics", file=sys.stderr)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
