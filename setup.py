@@ -33,6 +33,7 @@ setup(
             "recorder = adrc_attitude.recorder_node:main",
             "report = adrc_attitude.report:entry",
             "replay = adrc_attitude.replay:entry",
+            "rerun = adrc_attitude.rerun:entry",
         ],
     },
 )

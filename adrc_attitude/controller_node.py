@@ -38,7 +38,11 @@ NODE_DOCS = {
 RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
           "relay_h": (0.0, 1.0)}
 MAX_CATCH_UP = 20          # control periods a late tick may catch up; beyond: restart the clock
-STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg")
+# One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
+# was stepped on, steps how many times (a late tick catches up), epoch counts resets: with
+# them a recording can be fed through the core again (adrc_attitude.rerun).
+STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg",
+                                               "steps", "epoch")
 
 
 class RejectedInput(ValueError):
@@ -102,7 +106,7 @@ class ControllerNode(Node):
         self._core_t = None                 # wall time up to which the core has stepped
         self.periods = []                   # recent timer periods [s], for diagnostics
         self._last_tick = None
-        self.state_every = max(1, int(round(self.section.core.rate_hz / 200.0)))
+        self.epoch = 0                      # incremented on every reset of the core
 
         self.pub_effort = self.create_publisher(Float64MultiArray, "turntable/effort_command",
                                                 qos_profile_sensor_data)
@@ -126,6 +130,13 @@ class ControllerNode(Node):
             f"{self.section.core.rate_hz:.0f} Hz")
 
     # --- configuration -----------------------------------------------------------------
+    def _reset_all(self):
+        """Reset every axis on its current measurement (bumpless); a new epoch."""
+        for a, c in zip(self.axes, self.controllers):
+            if a in self.measured:
+                c.reset(self.measured[a])
+        self.epoch += 1
+
     def _build(self, section):
         self.controllers = [make_axis_controller(section.core) for _ in section.axes]
         self.per_u = section.torque_per_u_nm()
@@ -143,9 +154,7 @@ class ControllerNode(Node):
         # all or nothing: the new controllers start bumplessly on the current measurement
         self.section = section
         self._build(section)
-        for a, c in zip(self.axes, self.controllers):
-            if a in self.measured:
-                c.reset(self.measured[a])
+        self._reset_all()
         return SetParametersResult(successful=True)
 
     # --- inputs ------------------------------------------------------------------------
@@ -181,17 +190,14 @@ class ControllerNode(Node):
             response.success = False
             response.message = "no feedback yet: nothing to reset on"
             return response
-        for a, c in zip(self.axes, self.controllers):
-            c.reset(self.measured[a])
+        self._reset_all()
         response.success = True
         response.message = "observer and differentiator reset on the current measurement"
         return response
 
     def on_enable(self, request, response):
         if request.data and not self.enabled:
-            for a, c in zip(self.axes, self.controllers):
-                if a in self.measured:
-                    c.reset(self.measured[a])
+            self._reset_all()
         self.enabled = bool(request.data)
         response.success = True
         response.message = "enabled" if self.enabled else "disabled: zero output"
@@ -221,8 +227,7 @@ class ControllerNode(Node):
         if self.stale:
             self._core_t = None
             # feedback is back: restart bumplessly on it
-            for a, c in zip(self.axes, self.controllers):
-                c.reset(self.measured[a])
+            self._reset_all()
             if self.ticks:
                 self.get_logger().info("feedback back: control resumed")
             self.stale = False
@@ -247,8 +252,7 @@ class ControllerNode(Node):
             relays.append(c.relay_state)
         self._publish(torques, relays)
         self.ticks += 1
-        if self.ticks % self.state_every == 0:
-            self._publish_state(torques)
+        self._publish_state(torques, steps)
 
     def _publish(self, torques, relays):
         self.pub_effort.publish(Float64MultiArray(data=torques))
@@ -263,13 +267,14 @@ class ControllerNode(Node):
                                             size=len(STATE_COLUMNS), stride=len(STATE_COLUMNS))]
         return m
 
-    def _publish_state(self, torques):
+    def _publish_state(self, torques, steps):
         stamp = self.get_clock().now().nanoseconds * 1e-9
         row = []
         for j, (a, c) in enumerate(zip(self.axes, self.controllers)):
             row.append(stamp)
             row.extend(c.state())
-            row.extend((torques[j], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0)))
+            row.extend((torques[j], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0),
+                        float(steps), float(self.epoch)))
         self._state_msg.data = row
         self.pub_state.publish(self._state_msg)
 

@@ -52,3 +52,15 @@ def test_relay_output_mode_gives_relay_levels_only():
     c = make_axis_controller(ControllerConfig(output_mode="relay"))
     us = {c.step(1.0, 0.0) for _ in range(500)}
     assert us <= {-1.0, 0.0, 1.0}
+
+
+@pytest.mark.parametrize("kind", ["enhanced", "literal"])
+def test_restore_resumes_exactly_where_state_left_off(kind):
+    cfg = ControllerConfig(controller_type=kind)
+    a, b = make_axis_controller(cfg), make_axis_controller(cfg)
+    for k in range(300):
+        a.step(2.0, 0.004 * k)
+    b.restore(a.state())
+    for k in range(300, 600):
+        y = 0.004 * k
+        assert b.step(2.0, y) == a.step(2.0, y)

@@ -184,3 +184,16 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
         assert topic in last, path
         value = resolve(last[topic], steps)
         assert isinstance(value, (int, float)), (path, value)
+
+    # the recording fed through the core again: identical commands on every tick, and a
+    # what-if with other parameters runs and differs
+    bagdir = os.path.join(live["run_dir"], "bag")
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.rerun", bagdir, "--json"],
+                       capture_output=True, text=True, timeout=120, cwd=str(ROOT))
+    assert r.returncode == 0, r.stdout + r.stderr[-2000:]
+    same = json.loads(r.stdout)
+    assert same["identical"] and all(a["ticks"] > 1000 for a in same["axes"].values())
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.rerun", bagdir, "--json",
+                        "--set", "h0=0.05"], capture_output=True, text=True, timeout=120,
+                       cwd=str(ROOT))
+    assert r.returncode == 0 and not json.loads(r.stdout)["identical"]

@@ -126,6 +126,16 @@ class EnhancedADRC(_AxisController):
         return (n.x1, n.x2, o.z1, o.z2, o.z3, self.theta_d, self.h, self.s,
                 float(self.relay_state), self.u)
 
+    def restore(self, state) -> None:
+        """Resume from a tuple that :meth:`state` returned: it holds the whole internal
+        state of this controller, so the next step is the one that would have followed."""
+        x1, x2, z1, z2, z3, th, h, s, rel, u = state
+        self.ntd.reset(x1, x2)
+        self.neso.reset(z1, z2, z3)
+        self.relay.reset(int(rel))
+        self.theta_d, self.h, self.s, self.relay_state, self.u = th, h, s, int(rel), u
+        self.started = True
+
 
 class BaselineRelay(_AxisController):
     """Deadband-hysteresis relay of paper section 3 on ``e = v - y`` (``rate=True`` adds

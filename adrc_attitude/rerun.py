@@ -1,0 +1,113 @@
+"""``rerun``: feed a recorded run's controller inputs through the controller core again.
+
+    rerun BAG [--phase FILE] [--set NAME=VALUE ...] [--json]
+
+Every ``controller/state`` row carries the setpoint and measurement the core was stepped
+on, how many times (``steps``) and the reset ``epoch``. A fresh core built from the phase
+file (plus ``--set`` overrides) is reset where the epoch changes and stepped the same way.
+The recorder joins a running controller, so the first recorded row's full internal state
+(enhanced and literal controllers record all of it) is where the re-run resumes. With the
+recorded parameters every later command must come out identical: a determinism check.
+With new ones it is a what-if, and the differences are reported. Runtime parameter changes
+made during the recording (``ros2 param set``) are not replayed.
+"""
+import argparse
+import json
+import math
+import sys
+
+from .cli import parse_overrides, run_main
+from .core import STATE_FIELDS, make_axis_controller
+from .report import BagError, mcap_file, phase_for
+from .simulation import with_controller
+
+
+def recorded_state(bag):
+    """``(axes, fields, rows)`` of controller/state, in the order it was received."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    rows, layout = [], None
+    with open(mcap_file(bag), "rb") as f:
+        r = make_reader(f, decoder_factories=[DecoderFactory()])
+        for _, ch, _, dec in r.iter_decoded_messages(topics=["/controller/state"]):
+            if layout is None:
+                layout = ([x for x in dec.layout.dim[0].label.split(":", 1)[1].split(",")],
+                          dec.layout.dim[1].label.split(":", 1)[1].split(","))
+            rows.append(list(dec.data))
+    if layout is None:
+        raise BagError(f"{bag}: no /controller/state messages")
+    for need in ("steps", "epoch", "setpoint_deg", "measured_deg", "u"):
+        if need not in layout[1]:
+            raise BagError(f"{bag}: controller/state has no '{need}' column (an older recording)")
+    return layout[0], layout[1], rows
+
+
+def rerun(bag, phase, overrides=None):
+    """Per axis: ``dict(ticks, identical, max_abs_du)`` of the re-run against the record."""
+    axes, fields, rows = recorded_state(bag)
+    phase = with_controller(phase, **(overrides or {}))
+    nf = len(fields)
+    ix = {n: fields.index(n) for n in ("steps", "epoch", "setpoint_deg", "measured_deg", "u")}
+    out = {}
+    state_cols = [fields.index(n) for n in STATE_FIELDS]
+    for j, a in enumerate(axes):
+        c = make_axis_controller(phase.controller.core)
+        epoch, same, worst, n = None, 0, 0.0, 0
+        for k, row in enumerate(rows):
+            r = row[j * nf:(j + 1) * nf]
+            sp, y = r[ix["setpoint_deg"]], r[ix["measured_deg"]]
+            if k == 0:
+                # the recorder joins a running controller: resume from its recorded state
+                if not hasattr(c, "restore"):
+                    raise BagError(f"{bag}: the recording starts mid-run and a "
+                                   f"'{phase.controller.core.controller_type}' controller "
+                                   "cannot be resumed from its recorded state")
+                c.restore(tuple(r[i] for i in state_cols))
+                epoch = r[ix["epoch"]]
+                continue
+            if r[ix["epoch"]] != epoch:
+                epoch = r[ix["epoch"]]
+                c.reset(y)
+            for _ in range(int(r[ix["steps"]])):
+                u = c.step(sp, y)
+            du = abs(u - r[ix["u"]])
+            same += du == 0.0
+            worst = max(worst, du)
+            n += 1
+        out[a] = {"ticks": n, "identical": same, "max_abs_du": worst}
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="rerun", description=__doc__.split("\n\n")[0])
+    p.add_argument("bag")
+    p.add_argument("--phase", help="phase file (default: phase.yaml beside the bag)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="a controller core parameter for a what-if (repeatable)")
+    p.add_argument("--json", action="store_true")
+    args = p.parse_args(argv)
+    phase = phase_for(args.bag, args.phase)
+    overrides = parse_overrides(args.set)
+    res = rerun(args.bag, phase, overrides)
+    all_same = all(r["identical"] == r["ticks"] for r in res.values())
+    if args.json:
+        print(json.dumps({"overrides": overrides, "identical": all_same, "axes": res}, indent=1))
+    else:
+        for a, r in res.items():
+            print(f"{a}: {r['identical']} of {r['ticks']} ticks identical, max |du| "
+                  f"{r['max_abs_du']:.3g}")
+        print(("determinism check: " if not overrides else "what-if: ") +
+              ("identical" if all_same else "differs"))
+    return 0 if (all_same or overrides) else 1
+
+
+def entry():
+    try:
+        sys.exit(run_main(main))
+    except BagError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    entry()
