@@ -97,6 +97,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(prog="benchmarks", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default="BENCHMARKS.md")
     p.add_argument("--steps", type=int, default=20000, help="controller steps per variant")
+    p.add_argument("--no-ros", action="store_true", help="skip the recorder benchmark (DDS)")
     args = p.parse_args(argv)
     phase = load_phase(CONFIG / "phase1_attitude_setting.yaml")
     cfg = phase.controller.core
@@ -124,6 +125,10 @@ def main(argv=None):
         sims.append((ph.name, n_axis_steps / el, ph.schedule.duration_s / el, el))
         print(f"simulate {ph.name}: {n_axis_steps / el:,.0f} axis-steps/s, real-time x "
               f"{ph.schedule.duration_s / el:.1f}", flush=True)
+    rec_rows = []
+    if not args.no_ros:
+        from .recorder_bench import main as recorder_bench
+        rec_rows = recorder_bench()
     m = machine()
     md = ["# Benchmarks", "",
           "Written by `scripts/bench.sh` (`python -m adrc_attitude.benchmarks`); every figure "
@@ -144,11 +149,19 @@ def main(argv=None):
            "## Offline simulator (scalar, one core)", "",
            "| phase | axis-steps/s | real-time factor | wall [s] |", "|---|---|---|---|"]
     md += [f"| {n} | {a:,.0f} | {r:.1f} | {e:.2f} |" for n, a, r, e in sims]
+    if rec_rows:
+        md += ["", "## Recorder (a process recording 4 reliable JointState topics, 3 s per rate)",
+               "", "| asked [msg/s] | sent [msg/s] | recorded [msg/s] | written [MB/s] | lost [%] |",
+               "|---|---|---|---|---|"]
+        md += [f"| {r['asked_hz']} | {r['sent_hz']:.0f} | {r['recorded_hz']:.0f} | "
+               f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} |" for r in rec_rows]
+        md += ["", "A bench run records about 1,800 messages/s on all its topics (a docking run: "
+               "33,027 messages in 18.3 s)."]
     md += ["", "## Not measured yet", "",
-           "The ROS loop at 100/500/1000 Hz over 60 s with latency, the vectorised batch "
-           "simulator, the recorder's throughput until it breaks, per-node peak memory, and how "
-           "the costs grow with axes, batch size and run length. The bench (`scripts/run.sh`) "
-           "already prints the loop's rate, period error and CPU for each run.", ""]
+           "The ROS loop at 100/500/1000 Hz over 60 s with feedback-to-command latency, the "
+           "vectorised batch simulator, per-node peak memory, and how the costs grow with axes, "
+           "batch size and run length. The bench (`scripts/run.sh`) already prints the loop's "
+           "rate, period error and CPU for each run.", ""]
     pathlib.Path(args.out).write_text("\n".join(md))
     print(f"wrote {args.out}")
     return 0

@@ -1,0 +1,83 @@
+"""Recorder throughput and loss as the message rate rises (part of scripts/bench.sh).
+
+A publisher in this process sends JointState messages (the size of the bench's
+``turntable/joint_states``) on 4 reliable topics at a rising total rate, a ``recorder``
+process records them, and the bag is counted afterwards: messages/s and MB/s written, and
+the share lost, for each rate. DDS stays on this host on a domain of its own.
+"""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+from .bench import command_for, ros_env
+
+TOPICS = [f"/load/t{i}" for i in range(4)]
+
+
+def run_rate(total_hz, seconds, domain):
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from rclpy.qos import QoSProfile
+    from sensor_msgs.msg import JointState
+    from .report import read_bag
+    out = os.path.join(tempfile.mkdtemp(prefix="recbench-"), "bag")
+    env = ros_env(domain)
+    rec = subprocess.Popen(command_for("recorder") + [
+        "--ros-args", "-p", f"output_dir:={out}", "-p",
+        "topics:=[" + ", ".join(TOPICS) + "]"], env=env, stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL)
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=domain)
+    node = Node("load", context=ctx)
+    pubs = [node.create_publisher(JointState, t, QoSProfile(depth=1000)) for t in TOPICS]
+    t_end = time.monotonic() + 30
+    while min(p.get_subscription_count() for p in pubs) == 0 and time.monotonic() < t_end:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    msg = JointState(name=["rx", "ry", "rz"], position=[0.1] * 3, velocity=[0.0] * 3)
+    period = len(pubs) / total_hz
+    sent = 0
+    t0 = time.monotonic()
+    nxt = t0
+    while time.monotonic() - t0 < seconds:
+        for p in pubs:
+            p.publish(msg)
+            sent += 1
+        nxt += period
+        delay = nxt - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+    wall = time.monotonic() - t0
+    for p in pubs:
+        from rclpy.duration import Duration
+        p.wait_for_all_acked(Duration(seconds=2.0))
+    time.sleep(0.5)
+    rec.send_signal(signal.SIGINT)
+    rec.wait(timeout=30)
+    node.destroy_node()
+    rclpy.try_shutdown(context=ctx)
+    _, counts, _ = read_bag(out)
+    got = sum(counts.get(t, 0) for t in TOPICS)
+    size = os.path.getsize(os.path.join(out, "bag_0.mcap"))
+    return {"asked_hz": total_hz, "sent_hz": sent / wall, "recorded_hz": got / wall,
+            "mb_s": size / wall / 1e6, "lost_pct": 100.0 * (sent - got) / sent if sent else 0.0}
+
+
+def main(rates=(1000, 2000, 5000, 10000, 20000, 40000), seconds=3.0):
+    rows = []
+    domain = 20 + os.getpid() % 60
+    for hz in rates:
+        r = run_rate(hz, seconds, domain)
+        rows.append(r)
+        print(f"recorder at {hz} msg/s asked: sent {r['sent_hz']:.0f}/s, recorded "
+              f"{r['recorded_hz']:.0f}/s, {r['mb_s']:.2f} MB/s, lost {r['lost_pct']:.2f} %",
+              flush=True)
+    return rows
+
+
+if __name__ == "__main__":
+    main()
