@@ -92,7 +92,7 @@ def test_installed_controller_started_like_ros2_run_publishes_torque(install, mo
         assert levels and levels[-1] == int.from_bytes(DiagnosticStatus.ERROR, "little")
         assert all(t == [0.0, 0.0] for t in torques)
         t_end = time.monotonic() + 20
-        while time.monotonic() < t_end and not any(any(x != 0 for x in t) for t in torques):
+        while time.monotonic() < t_end and not any(t[0] > 0 for t in torques):
             fb.publish(JointState(name=["rx", "rz"], position=[0.0, 0.0]))
             sp.publish(JointState(name=["rx", "rz"], position=[math.radians(1.0), 0.0]))
             ex.spin_once(timeout_sec=0.005)
@@ -120,26 +120,27 @@ def run_live(phase_file, runs_dir):
 
 def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp_path):
     """The acceptance is a property of the loop running at its rate. On this shared 2-core
-    VM the scheduler sometimes stalls a Python process for ~20 ms (10 control periods),
-    while the relay holds full authority; such a run measures the platform, not the
-    controller. The controller reports its own worst period error in /diagnostics: a run
-    stalled beyond STALL_LIMIT_US is repeated (at most ATTEMPTS runs), and the first run
-    without such a stall must pass. A run without a stall that fails, fails the test.
+    VM the scheduler often stalls a Python process for ~20 ms (10 control periods) while the
+    relay holds full authority. A run that passes counts, stall or not; a run without a
+    stall over STALL_LIMIT_US (the controller reports its worst period error) that fails,
+    fails the test; only a run that stalled and failed is inconclusive and repeated, at
+    most ATTEMPTS runs in all.
 
     Tolerance on settling time: 0.1 s. The live plant integrates in wall time beside the
     controller, so feedback is up to one sensor period plus DDS latency older than offline,
     and the timer jitters (p99 of a few ms); settling is set by the NTD profile (2.8 s for
     1 deg at r = 0.5), which both runs share, so they differ by a few control periods."""
-    stalled = []
+    inconclusive = []
     for _ in range(ATTEMPTS):
         rc, live = run_live(PHASE3, tmp_path)
         worst = float(live["loop"]["period_err_max_us"])
-        if worst <= STALL_LIMIT_US:
+        if live["passed"] or worst <= STALL_LIMIT_US:
             break
-        stalled.append(worst)
+        inconclusive.append(worst)
     else:
-        pytest.fail(f"every one of {ATTEMPTS} runs had a scheduler stall over "
-                    f"{STALL_LIMIT_US} us: {stalled}")
+        pytest.fail(f"every one of {ATTEMPTS} runs stalled over {STALL_LIMIT_US} us and "
+                    f"failed: {inconclusive}")
+    stalled = inconclusive
     summary = [(s["axis"], s["settling_time_s"], s["overshoot_deg"], s["steady_state_error_deg"])
                for s in live["steps"]]
     assert rc == 0 and live["passed"], (summary, live["loop"], stalled)
@@ -173,6 +174,11 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
               if k in c]
     last = {}
     bag = os.path.join(live["run_dir"], "bag", "bag_0.mcap")
+    # stopped with SIGINT: a complete file, with its summary and chunk indexes
+    with open(bag, "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and summary.chunk_indexes and summary.statistics
+    assert summary.statistics.message_count == sum(rec["topics"].values())
     with open(bag, "rb") as f:
         for _, ch, _, dec in make_reader(f, decoder_factories=[DecoderFactory()]) \
                 .iter_decoded_messages():

@@ -82,3 +82,26 @@ def test_bad_bag_exits_2_with_the_file_named(tmp_path):
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.replay", str(junk)],
                        capture_output=True, text=True, cwd=str(ROOT), timeout=60)
     assert r.returncode == 2 and "junk.mcap" in r.stderr
+
+
+def test_clock_carries_the_bag_time(ros_context, bag):
+    from rosgraph_msgs.msg import Clock
+    ctx = ros_context()
+    node = Node("clock_listener", context=ctx)
+    stamps = []
+    node.create_subscription(Clock, "/clock",
+                             lambda m: stamps.append(m.clock.sec + m.clock.nanosec * 1e-9), 10)
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.replay", str(bag), "--clock",
+                             "--wait-s", "2.0"], env=ros_env(ctx.get_domain_id()),
+                            cwd=str(ROOT), stderr=subprocess.PIPE, text=True)
+    while proc.poll() is None:
+        ex.spin_once(timeout_sec=0.01)
+    proc.communicate(timeout=10)
+    ex.shutdown()
+    node.destroy_node()
+    t_first = 1_800_000_000.0                    # the bag's first log time [s]
+    assert len(stamps) > 50                      # 100 Hz over the 2 s bag
+    assert min(stamps) >= t_first - 1e-6 and max(stamps) <= t_first + 2.1
+    assert all(b >= a for a, b in zip(stamps, stamps[1:]))
