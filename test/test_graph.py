@@ -16,7 +16,8 @@ from adrc_attitude.simulation import run_phase, score_run
 from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
-EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "simulate", "compare",
+EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay", "rerun",
+               "simulate", "compare",
                "phase-plane")
 
 
