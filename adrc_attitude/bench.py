@@ -13,7 +13,6 @@ LOCALHOST``) on a domain of its own.
 import argparse
 import gc
 import json
-import math
 import os
 import pathlib
 import shutil
@@ -22,7 +21,6 @@ import subprocess
 import sys
 import time
 
-import numpy as np
 
 from .cli import run_main
 from .phase import load_phase

@@ -8,7 +8,6 @@ the share lost, for each rate. DDS stays on this host on a domain of its own.
 import os
 import signal
 import subprocess
-import sys
 import tempfile
 import time
 

@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 from .phase import PhaseFileError, load_phase
-from .scoring import format_table, score_axis
+from .scoring import format_table
 from .recording.gaps import gap_report
 from .wire import WireData, score_wire, series
 

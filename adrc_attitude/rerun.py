@@ -13,7 +13,6 @@ made during the recording (``ros2 param set``) are not replayed.
 """
 import argparse
 import json
-import math
 import sys
 
 from .cli import parse_overrides, run_main

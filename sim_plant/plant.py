@@ -7,7 +7,6 @@ angles as the integrals of the body rates (small angles), to test the paper's de
 Coulomb friction opposes the rate, and holds the axis at rest while the other torques are
 below it (stiction). Deterministic for a given seed.
 """
-import math
 
 from .actuator import Actuator
 from .config import AXES, PlantConfig

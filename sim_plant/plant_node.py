@@ -17,9 +17,9 @@ from rclpy.qos import QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Int8MultiArray
 
-from adrc_attitude.core.errors import ParameterError, require
+from adrc_attitude.core.errors import require
 from adrc_attitude.ros_params import declare, declare_from, values_of
-from .config import AXES, PlantConfig
+from .config import PlantConfig
 from .plant import Plant
 
 # After a stall of this process, integrate at most this much at once; beyond it the

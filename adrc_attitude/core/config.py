@@ -6,7 +6,6 @@ declared parameters (at start-up and again on every runtime change), the offline
 from the phase file; both go through :func:`ControllerConfig.from_mapping`.
 """
 from dataclasses import dataclass, fields
-import math
 
 from .errors import ParameterError, require
 from .typed import check_finite_floats, from_mapping
