@@ -3,13 +3,14 @@ import sys
 
 from .core.errors import ParameterError
 from .phase import PhaseFileError
+from .recording.bag import BagError
 
 
 def run_main(main, argv=None):
     """Call ``main(argv)``; a known input error prints one line to stderr and exits 2."""
     try:
         return main(argv)
-    except (PhaseFileError, ParameterError) as exc:
+    except (PhaseFileError, ParameterError, BagError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
 

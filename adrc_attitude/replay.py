@@ -17,7 +17,8 @@ import time
 import yaml
 
 from .recorder_node import message_class
-from .report import BagError, mcap_file
+from .recording.bag import BagError
+from .report import mcap_file
 
 CLOCK_PERIOD_S = 0.01
 

@@ -18,15 +18,12 @@ import numpy as np
 
 from .phase import PhaseFileError, load_phase
 from .scoring import format_table
+from .recording.bag import BagError
 from .recording.gaps import gap_report
 from .wire import WireData, score_wire, series
 
 KNOWN = {"/plant/truth": "add_truth", "/controller/state": "add_state",
          "/attitude/setpoint": "add_setpoint"}
-
-
-class BagError(ValueError):
-    """A bag that cannot be read; the message names the file and what is wrong."""
 
 
 def mcap_file(bag_dir):
@@ -148,11 +145,7 @@ def main(argv=None):
 
 def entry():
     from .cli import run_main
-    try:
-        sys.exit(run_main(main))
-    except BagError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        sys.exit(2)
+    sys.exit(run_main(main))
 
 
 if __name__ == "__main__":

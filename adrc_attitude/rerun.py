@@ -17,7 +17,8 @@ import sys
 
 from .cli import parse_overrides, run_main
 from .core import STATE_FIELDS, make_axis_controller
-from .report import BagError, mcap_file, phase_for
+from .recording.bag import BagError
+from .report import mcap_file, phase_for
 from .simulation import with_controller
 
 
@@ -101,11 +102,7 @@ def main(argv=None):
 
 
 def entry():
-    try:
-        sys.exit(run_main(main))
-    except BagError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        sys.exit(2)
+    sys.exit(run_main(main))
 
 
 if __name__ == "__main__":

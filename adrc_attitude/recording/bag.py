@@ -20,6 +20,10 @@ from .gaps import gap_report
 ROSBAG2_VERSION = 9
 
 
+class BagError(ValueError):
+    """A bag that cannot be read or used; the message names the file and what is wrong."""
+
+
 class _FlushingFile:
     """A file whose every write is flushed to the OS (not fsync'd): a killed process
     loses nothing it wrote; a power cut may lose what the OS had not written back."""
