@@ -18,28 +18,21 @@ import sys
 from .cli import parse_overrides, run_main
 from .core import STATE_FIELDS, make_axis_controller
 from .recording.bag import BagError
-from .report import mcap_file, phase_for
+from .report import phase_for, read_bag
 from .simulation import with_controller
 
 
 def recorded_state(bag):
-    """``(axes, fields, rows)`` of controller/state, in the order it was received."""
-    from mcap.reader import make_reader
-    from mcap_ros2.decoder import DecoderFactory
-    rows, layout = [], None
-    with open(mcap_file(bag), "rb") as f:
-        r = make_reader(f, decoder_factories=[DecoderFactory()])
-        for _, ch, _, dec in r.iter_decoded_messages(topics=["/controller/state"]):
-            if layout is None:
-                layout = ([x for x in dec.layout.dim[0].label.split(":", 1)[1].split(",")],
-                          dec.layout.dim[1].label.split(":", 1)[1].split(","))
-            rows.append(list(dec.data))
-    if layout is None:
+    """``(axes, fields, rows)`` of controller/state, in the order it was received (read
+    with the report's reader, so a bad or truncated bag is handled the same way)."""
+    data, _, _ = read_bag(bag)
+    if data.state_layout is None:
         raise BagError(f"{bag}: no /controller/state messages")
+    axes, fields = data.state_layout
     for need in ("steps", "epoch", "setpoint_deg", "measured_deg", "u"):
-        if need not in layout[1]:
+        if need not in fields:
             raise BagError(f"{bag}: controller/state has no '{need}' column (an older recording)")
-    return layout[0], layout[1], rows
+    return axes, fields, data.state
 
 
 def rerun(bag, phase, overrides=None):

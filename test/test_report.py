@@ -98,3 +98,14 @@ def test_bad_bags_are_refused_with_the_file_named(tmp_path, capsys):
         rep.entry()
     assert exc.value.code == 2
     assert "junk.mcap" in capsys.readouterr().err
+
+
+def test_rerun_refuses_a_bad_bag_with_the_file_named(tmp_path):
+    import subprocess
+    import sys
+    from conftest import ROOT
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"nope")
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.rerun", str(junk), "--phase",
+                        str(PHASE3)], capture_output=True, text=True, cwd=str(ROOT), timeout=60)
+    assert r.returncode == 2 and "junk.mcap" in r.stderr and "Traceback" not in r.stderr
