@@ -1,11 +1,14 @@
 """Actuator of one axis: torque saturation and optional first-order lag, or an on/off
-(relay) actuator with a minimum on-time."""
+(relay) actuator with a minimum on-time. ``gain`` is the delivered torque per commanded
+torque (1: the model is right; the robustness campaign varies it as authority mismatch);
+saturation applies to the delivered torque."""
 import math
 
 
 class Actuator:
-    def __init__(self, mode, limit_nm, lag_s, relay_torque_nm, min_on_s, dt_s):
+    def __init__(self, mode, limit_nm, lag_s, relay_torque_nm, min_on_s, dt_s, gain=1.0):
         self.mode = mode
+        self.gain = gain
         self.limit = limit_nm
         self.alpha = 1.0 - math.exp(-dt_s / lag_s) if lag_s > 0.0 else 1.0
         self.relay_torque = relay_torque_nm
@@ -30,6 +33,7 @@ class Actuator:
             target = self.state * self.relay_torque
         else:
             target = self.command
+        target = self.gain * target
         target = max(-self.limit, min(self.limit, target))
         self.torque += self.alpha * (target - self.torque)
         return self.torque

@@ -40,6 +40,7 @@ class PlantConfig:
     # actuator
     actuator_mode: str = "torque"               #: "torque" or "relay" (on/off)
     torque_limit_nm: tuple = (4.363, 4.363)     #: [N m] saturation per axis
+    torque_gain: float = 1.0                    #: delivered / commanded torque (authority)
     actuator_lag_s: float = 0.0                 #: [s] first-order lag (0: none)
     relay_torque_nm: tuple = (4.363, 4.363)     #: [N m] on-level per axis (relay mode)
     min_on_time_s: float = 0.0                  #: [s] minimum on-time (relay mode)
@@ -78,6 +79,7 @@ class PlantConfig:
                      "sensor_quantisation_deg", "sensor_delay_s", "rate_noise_deg_s",
                      "actuator_lag_s", "min_on_time_s"):
             require(getattr(self, name) >= 0.0, name, "must be >= 0", getattr(self, name))
+        require(self.torque_gain > 0.0, "torque_gain", "must be > 0", self.torque_gain)
         require(self.noise_bandwidth_hz > 0.0, "noise_bandwidth_hz", "must be > 0",
                 self.noise_bandwidth_hz)
         require(self.sensor_rate_hz > 0.0, "sensor_rate_hz", "must be > 0", self.sensor_rate_hz)

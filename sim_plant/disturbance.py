@@ -1,11 +1,12 @@
 """External disturbance profile of one axis, as angular acceleration [rad/s^2].
 
 bias + sinusoid + seeded band-limited noise (first-order Gauss-Markov, exact discretisation,
-started stationary) + scheduled steps and impulses. Coulomb friction depends on the state,
+started stationary; draws from :mod:`sim_plant.noise`) + scheduled steps and impulses. Coulomb friction depends on the state,
 so it lives in the dynamics, not here.
 """
 import math
-import random
+
+from .noise import NormalStream
 
 DEG = math.pi / 180.0
 
@@ -21,8 +22,8 @@ class DisturbanceProfile:
         self.b = math.sqrt(1.0 - self.a * self.a)
         self.events = [(t, d, m * k) for t, d, m in zip(cfg.event_times_s, cfg.event_durations_s,
                                                        cfg.event_magnitudes_deg_s2)]
-        self.rng = random.Random(seed)
-        self.noise = self.noise_rms * self.rng.gauss(0.0, 1.0) if self.noise_rms else 0.0
+        self.rng = NormalStream(seed)
+        self.noise = self.noise_rms * self.rng.next() if self.noise_rms else 0.0
 
     def step(self, t: float) -> float:
         """Disturbance at time ``t``; advances the noise by one substep."""
@@ -31,7 +32,7 @@ class DisturbanceProfile:
             a += self.amp * math.sin(self.w * t)
         if self.noise_rms:
             a += self.noise
-            self.noise = self.a * self.noise + self.b * self.noise_rms * self.rng.gauss(0.0, 1.0)
+            self.noise = self.a * self.noise + self.b * self.noise_rms * self.rng.next()
         for t0, d, m in self.events:
             if t >= t0 and (d <= 0.0 or t < t0 + d):
                 a += m

@@ -14,6 +14,12 @@ from .disturbance import DEG, DisturbanceProfile
 from .sensor import Sensor
 
 
+def stream_keys(seed: int, i: int):
+    """Noise stream keys of axis ``i``: disturbance, sensor angle, sensor rate."""
+    b = seed * 1000 + 17 * i
+    return b + 1, b + 2, b + 3
+
+
 class Plant:
     def __init__(self, cfg: PlantConfig):
         self.cfg = cfg
@@ -26,14 +32,15 @@ class Plant:
                              for a in self.axes)
         delay_steps = int(round(cfg.sensor_delay_s / h))
         self.sensor_every = max(1, int(round(cfg.plant_rate_hz / cfg.sensor_rate_hz)))
-        self.dist = [DisturbanceProfile(cfg, h, cfg.seed * 1000 + 17 * i + 1,
+        self.dist = [DisturbanceProfile(cfg, h, stream_keys(cfg.seed, i)[0],
                                         a in cfg.disturbance_axes)
                      for i, a in enumerate(self.axes)]
         self.sensors = [Sensor(cfg.sensor_noise_deg * DEG, cfg.sensor_quantisation_deg * DEG,
-                               cfg.rate_noise_deg_s * DEG, delay_steps,
-                               cfg.seed * 1000 + 17 * i + 2) for i in range(self.n)]
+                               cfg.rate_noise_deg_s * DEG, delay_steps, *stream_keys(cfg.seed, i)[1:])
+                        for i in range(self.n)]
         self.act = [Actuator(cfg.actuator_mode, cfg.torque_limit_nm[i], cfg.actuator_lag_s,
-                             cfg.relay_torque_nm[i], cfg.min_on_time_s, h) for i in range(self.n)]
+                             cfg.relay_torque_nm[i], cfg.min_on_time_s, h, cfg.torque_gain)
+                    for i in range(self.n)]
         if cfg.dynamics == "coupled":
             self.body = [self.axes.index(a) for a in AXES]   # index of body x, y, z
         self.reset()

@@ -2,16 +2,18 @@
 a digital encoder read over a bus would add them)."""
 import collections
 import math
-import random
+
+from .noise import NormalStream
 
 
 class Sensor:
-    def __init__(self, noise_rad, quant_rad, rate_noise_rad_s, delay_steps, seed):
+    def __init__(self, noise_rad, quant_rad, rate_noise_rad_s, delay_steps, seed, rate_seed):
         self.noise = noise_rad
         self.quant = quant_rad
         self.rate_noise = rate_noise_rad_s
         self.buf = collections.deque(maxlen=delay_steps + 1)
-        self.rng = random.Random(seed)
+        self.rng = NormalStream(seed)
+        self.rate_rng = NormalStream(rate_seed)
 
     def reset(self, angle, rate):
         self.buf.clear()
@@ -25,9 +27,9 @@ class Sensor:
         """``(angle, rate)`` as the sensor reports them now."""
         angle, rate = self.buf[0]
         if self.noise:
-            angle += self.noise * self.rng.gauss(0.0, 1.0)
+            angle += self.noise * self.rng.next()
         if self.quant:
             angle = self.quant * math.floor(angle / self.quant + 0.5)
         if self.rate_noise:
-            rate += self.rate_noise * self.rng.gauss(0.0, 1.0)
+            rate += self.rate_noise * self.rate_rng.next()
         return angle, rate

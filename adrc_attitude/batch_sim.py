@@ -1,0 +1,108 @@
+"""The offline simulator of :mod:`adrc_attitude.simulation`, for many runs at once.
+
+``run_batch(phase, plant_cfgs, controller_cfgs)`` runs one phase's schedule on every pair
+``(plant_cfgs[i], controller_cfgs[i])`` in lockstep, with :class:`BatchPlant` and
+:class:`BatchController`. The loop is :func:`run_phase`'s, step for step: read the latest
+sensor sample, step the controllers, command torque (or the relay state), advance the plant
+by one control period. Run ``i`` is therefore the scalar run of
+``replace(phase, plant=plant_cfgs[i])`` with ``controller_cfgs[i]``; :func:`scalar_phase`
+builds that phase so any run of a campaign can be replayed alone.
+"""
+from dataclasses import dataclass, replace
+import math
+
+import numpy as np
+
+from .core.batch import BatchController
+from .phase import Phase
+from .scoring import score_axis
+from sim_plant.batch import BatchPlant
+
+RAD2DEG = 180.0 / math.pi
+
+
+@dataclass
+class BatchLog:
+    axes: tuple
+    t: np.ndarray            # (steps,)
+    angle_deg: np.ndarray    # (steps, runs, axes) true angle
+    u: np.ndarray            # (steps, runs, axes) normalised command (None unless recorded)
+    setpoint_deg: np.ndarray  # (steps, runs, axes)
+
+
+def scalar_phase(phase: Phase, plant_cfg, controller_cfg) -> Phase:
+    """The phase that replays one run of a batch in :func:`run_phase`."""
+    return replace(phase, plant=plant_cfg,
+                   controller=replace(phase.controller, core=controller_cfg))
+
+
+def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=False,
+              progress=None) -> BatchLog:
+    """Simulate every run; the lists default to the phase's own configs (one run) and a
+    list of length 1 is used for every run."""
+    plant_cfgs = list(plant_cfgs or [phase.plant])
+    controller_cfgs = list(controller_cfgs or [phase.controller.core])
+    B = max(len(plant_cfgs), len(controller_cfgs))
+    for name, lst in (("plant_cfgs", plant_cfgs), ("controller_cfgs", controller_cfgs)):
+        if len(lst) not in (1, B):
+            raise ValueError(f"run_batch: {name} has {len(lst)} entries, expected 1 or {B}")
+    plant_cfgs = plant_cfgs * (B // len(plant_cfgs))
+    controller_cfgs = controller_cfgs * (B // len(controller_cfgs))
+    ctrl = phase.controller
+    plant = BatchPlant(plant_cfgs)
+    idx = [plant.axes.index(a) for a in ctrl.axes]
+    na = len(idx)
+    bc = BatchController(controller_cfgs, na)
+    dt = controller_cfgs[0].dt_s
+    n_steps = int(round(phase.schedule.duration_s / dt))
+    per_u = np.array([[i * math.radians(c.a_c_deg_s2) for i in ctrl.inertia_kgm2]
+                      for c in controller_cfgs])
+    relay_mode = plant.relay_mode
+    lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
+    sched = phase.schedule
+    initial = plant.angle[:, idx] * RAD2DEG
+    targets = np.array([[sched.targets_deg[a][k] for a in ctrl.axes]
+                        for k in range(len(sched.times_s))]).reshape(len(sched.times_s), na)
+    T = np.arange(n_steps) * dt
+    ANG = np.empty((n_steps, B, na))
+    U = np.empty((n_steps, B, na)) if record_u else None
+    SP = np.empty((n_steps, B, na))
+    cmd = np.zeros((B, plant.n))
+    substeps = int(round(dt / plant.h))
+    sp = np.minimum(hi, np.maximum(lo, initial))
+    nxt = 0
+    every = max(1, n_steps // 20)
+    for k in range(n_steps):
+        t = k * dt
+        while nxt < len(sched.times_s) and t >= sched.times_s[nxt]:
+            sp = np.minimum(hi, np.maximum(lo, np.broadcast_to(targets[nxt], (B, na))))
+            nxt += 1
+        y = plant.measured[:, idx] * RAD2DEG
+        if k == 0:
+            bc.reset(y)
+        u = bc.step(sp, y)
+        cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
+        ANG[k] = plant.angle[:, idx] * RAD2DEG
+        SP[k] = sp
+        if record_u:
+            U[k] = u
+        plant.command(cmd)
+        for _ in range(substeps):
+            plant.substep()
+        if progress is not None and (k + 1) % every == 0:
+            progress(k + 1, n_steps)
+    return BatchLog(tuple(ctrl.axes), T, ANG, U, SP)
+
+
+def score_batch(phase: Phase, log: BatchLog):
+    """Per run: the list of segment scores (every axis), as :func:`score_run` gives them."""
+    sched = phase.schedule
+    out = []
+    for b in range(log.angle_deg.shape[1]):
+        runs = []
+        for j, a in enumerate(log.axes):
+            runs += score_axis(a, log.t, log.angle_deg[:, b, j], sched.times_s,
+                               sched.targets_deg[a], log.setpoint_deg[0, b, j], phase.scoring,
+                               t_end_s=sched.duration_s)
+        out.append(runs)
+    return out
