@@ -27,7 +27,7 @@ class BatchLog:
     t: np.ndarray            # (steps,)
     angle_deg: np.ndarray    # (steps, runs, axes) true angle
     u: np.ndarray            # (steps, runs, axes) normalised command (None unless recorded)
-    setpoint_deg: np.ndarray  # (steps, runs, axes)
+    initial_setpoint_deg: np.ndarray  # (runs, axes) setpoint before the first schedule time
 
 
 def scalar_phase(phase: Phase, plant_cfg, controller_cfg) -> Phase:
@@ -37,9 +37,10 @@ def scalar_phase(phase: Phase, plant_cfg, controller_cfg) -> Phase:
 
 
 def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=False,
-              progress=None) -> BatchLog:
+              progress=None, dtype=np.float64) -> BatchLog:
     """Simulate every run; the lists default to the phase's own configs (one run) and a
-    list of length 1 is used for every run."""
+    list of length 1 is used for every run. ``dtype`` is the storage type of the logged
+    angle (float32 halves a campaign's memory; the simulation itself is float64)."""
     plant_cfgs = list(plant_cfgs or [phase.plant])
     controller_cfgs = list(controller_cfgs or [phase.controller.core])
     B = max(len(plant_cfgs), len(controller_cfgs))
@@ -64,12 +65,11 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     targets = np.array([[sched.targets_deg[a][k] for a in ctrl.axes]
                         for k in range(len(sched.times_s))]).reshape(len(sched.times_s), na)
     T = np.arange(n_steps) * dt
-    ANG = np.empty((n_steps, B, na))
+    ANG = np.empty((n_steps, B, na), dtype=dtype)
     U = np.empty((n_steps, B, na)) if record_u else None
-    SP = np.empty((n_steps, B, na))
     cmd = np.zeros((B, plant.n))
     substeps = int(round(dt / plant.h))
-    sp = np.minimum(hi, np.maximum(lo, initial))
+    sp = sp0 = np.minimum(hi, np.maximum(lo, initial))
     nxt = 0
     every = max(1, n_steps // 20)
     for k in range(n_steps):
@@ -83,7 +83,6 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
         u = bc.step(sp, y)
         cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
         ANG[k] = plant.angle[:, idx] * RAD2DEG
-        SP[k] = sp
         if record_u:
             U[k] = u
         plant.command(cmd)
@@ -91,7 +90,7 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
             plant.substep()
         if progress is not None and (k + 1) % every == 0:
             progress(k + 1, n_steps)
-    return BatchLog(tuple(ctrl.axes), T, ANG, U, SP)
+    return BatchLog(tuple(ctrl.axes), T, ANG, U, sp0)
 
 
 def score_batch(phase: Phase, log: BatchLog):
@@ -102,7 +101,7 @@ def score_batch(phase: Phase, log: BatchLog):
         runs = []
         for j, a in enumerate(log.axes):
             runs += score_axis(a, log.t, log.angle_deg[:, b, j], sched.times_s,
-                               sched.targets_deg[a], log.setpoint_deg[0, b, j], phase.scoring,
+                               sched.targets_deg[a], log.initial_setpoint_deg[b, j], phase.scoring,
                                t_end_s=sched.duration_s)
         out.append(runs)
     return out

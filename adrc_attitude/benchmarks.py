@@ -6,7 +6,14 @@ offline simulator runs, measured now, written to BENCHMARKS.md with the machine 
   it). Its wheel only imports with its own folder on ``sys.path`` (``from TD import TD``).
   Steps are timed in blocks of 100 with ``perf_counter_ns``; median and p99 of the block
   means, in microseconds.
-- Offline simulator: axis-steps per second and the real-time factor of each phase.
+- Offline simulator: axis-steps per second and the real-time factor of each phase, scalar
+  and batch (:mod:`adrc_attitude.batch_sim`), and the batch/scalar ratio per variant.
+- The ROS loop at 100, 500 and 1000 Hz with plant and recorder running
+  (:mod:`adrc_attitude.loop_bench`), and the recorder as the rate rises until it loses
+  messages (:mod:`adrc_attitude.recorder_bench`), with every node's peak memory.
+- Growth: the tick's cost with the number of axes, the batch simulator's throughput with
+  the batch size, and time and memory with the run length.
+- A profile (pyinstrument, if installed) of the batch simulator's step.
 
 Numbers only; nothing here asserts a time.
 """
@@ -19,12 +26,15 @@ import pathlib
 import platform
 import sys
 import time
+import resource
+from dataclasses import replace
 
 import numpy as np
 
 from .core import CONTROLLER_TYPES, make_axis_controller
 from .phase import load_phase
-from .simulation import run_phase
+from .batch_sim import run_batch
+from .simulation import run_phase, with_controller
 
 CONFIG = pathlib.Path(__file__).resolve().parent.parent / "config"
 BLOCK = 100
@@ -93,12 +103,72 @@ def pypi_adrc_stepper(dt, b0):
     return c.step
 
 
+def _shorter(phase, seconds):
+    return replace(phase, schedule=replace(phase.schedule, duration_s=seconds))
+
+
+def batch_rate(phase, runs, kind=None):
+    """Axis-steps per second of the batch simulator on ``runs`` seeds of ``phase``."""
+    ph = with_controller(phase, kind) if kind else phase
+    cfgs = [replace(ph.plant, seed=i) for i in range(runs)]
+    t0 = time.perf_counter()
+    run_batch(ph, cfgs, dtype=np.float32)
+    el = time.perf_counter() - t0
+    n = runs * len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
+    return n / el, el
+
+
+def scalar_rate(phase, kind=None):
+    ph = with_controller(phase, kind) if kind else phase
+    t0 = time.perf_counter()
+    run_phase(ph)
+    el = time.perf_counter() - t0
+    n = len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
+    return n / el, el
+
+
+def tick_cost(cfg, n_axes, sp, y):
+    """[us] one controller tick over ``n_axes`` enhanced axes (the node's inner loop)."""
+    cs = [make_axis_controller(cfg) for _ in range(n_axes)]
+    clock = time.perf_counter_ns
+    per = []
+    for b in range(0, len(sp) - BLOCK, BLOCK):
+        t0 = clock()
+        for k in range(b, b + BLOCK):
+            for c in cs:
+                c.step(sp[k], y[k])
+        per.append((clock() - t0) / BLOCK / 1000.0)
+    return float(np.median(per))
+
+
+def profile_batch(phase, runs):
+    """pyinstrument's text profile of a short batch run, or None if it is not installed."""
+    try:
+        from pyinstrument import Profiler
+    except ImportError:
+        return None
+    cfgs = [replace(phase.plant, seed=i) for i in range(runs)]
+    prof = Profiler(interval=0.001)
+    prof.start()
+    run_batch(phase, cfgs, dtype=np.float32)
+    prof.stop()
+    return prof.output_text(unicode=False, color=False, show_all=False)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="benchmarks", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default="BENCHMARKS.md")
     p.add_argument("--steps", type=int, default=20000, help="controller steps per variant")
-    p.add_argument("--no-ros", action="store_true", help="skip the recorder benchmark (DDS)")
+    p.add_argument("--batch", type=int, default=2000, help="runs per batch in the "
+                   "simulator throughput rows")
+    p.add_argument("--loop-seconds", type=float, default=60.0, help="length of each ROS "
+                   "loop run")
+    p.add_argument("--loop-rates", default="100,500,1000", help="ROS loop rates [Hz]")
+    p.add_argument("--no-ros", action="store_true", help="skip everything that needs DDS")
+    p.add_argument("--quick", action="store_true", help="small sizes (the test suite's smoke "
+                   "run): the figures are not worth quoting")
     args = p.parse_args(argv)
+    quick = args.quick
     phase = load_phase(CONFIG / "phase1_attitude_setting.yaml")
     cfg = phase.controller.core
     sp, y = inputs(args.steps, cfg.dt_s)
@@ -115,25 +185,57 @@ def main(argv=None):
         time_steps(theirs, sp[:2000], y[:2000])
         t_med, t_p99 = time_steps(theirs, sp, y)
         print(f"step PyPI adrc 1.0.3 median {t_med:6.2f} us  p99 {t_p99:6.2f} us", flush=True)
+    # --- simulators ---------------------------------------------------------------------
     sims = []
     for f in sorted(CONFIG.glob("phase*.yaml")):
         ph = load_phase(f)
-        t0 = time.perf_counter()
-        run_phase(ph)
-        el = time.perf_counter() - t0
-        n_axis_steps = len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
-        sims.append((ph.name, n_axis_steps / el, ph.schedule.duration_s / el, el))
-        print(f"simulate {ph.name}: {n_axis_steps / el:,.0f} axis-steps/s, real-time x "
-              f"{ph.schedule.duration_s / el:.1f}", flush=True)
-    rec_rows = []
+        rate, el = scalar_rate(_shorter(ph, 2.0) if quick else ph)
+        sims.append((ph.name, rate, rate / len(ph.controller.axes) / ph.controller.core.rate_hz,
+                     el))
+        print(f"simulate {ph.name}: {rate:,.0f} axis-steps/s", flush=True)
+    B = 20 if quick else args.batch
+    short = _shorter(phase, 0.5 if quick else 3.0)
+    per_kind = []
+    for kind in CONTROLLER_TYPES:
+        s_rate, _ = scalar_rate(short, kind)
+        b_rate, el = batch_rate(short, B, kind)
+        per_kind.append((kind, s_rate, b_rate, b_rate / s_rate))
+        print(f"batch {kind:<10} {B} runs: {b_rate:,.0f} axis-steps/s, scalar {s_rate:,.0f}: "
+              f"x{b_rate / s_rate:.0f}", flush=True)
+    # --- growth -------------------------------------------------------------------------
+    axes_rows = [(n, tick_cost(cfg, n, sp[:5000], y[:5000])) for n in (1, 2, 3)]
+    sizes = (1, 10, 100) if quick else (1, 10, 100, 1000, 4000)
+    size_rows = []
+    for b in sizes:
+        r, el = batch_rate(_shorter(phase, 0.3 if quick else 2.0), b)
+        size_rows.append((b, r, el))
+        print(f"batch size {b}: {r:,.0f} axis-steps/s", flush=True)
+    lengths = (0.5, 1.0) if quick else (2.5, 5.0, 10.0, 20.0)
+    len_rows = []
+    for L in lengths:
+        ph = _shorter(phase, L)
+        s_rate, s_el = scalar_rate(ph)
+        b_rate, b_el = batch_rate(ph, 10 if quick else 500)
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        len_rows.append((L, s_el, b_el, peak))
+        print(f"run length {L} s: scalar {s_el:.2f} s, batch of "
+              f"{10 if quick else 500} {b_el:.2f} s, peak {peak:.0f} MB", flush=True)
+    prof = None if quick else profile_batch(_shorter(phase, 1.0), B)
+    # --- ROS --------------------------------------------------------------------------
+    loop_rows, rec_rows = [], []
     if not args.no_ros:
+        from .loop_bench import run_loop
+        domain = 20 + os.getpid() % 60
+        for hz in (float(x) for x in args.loop_rates.split(",")):
+            loop_rows.append(run_loop(hz, args.loop_seconds, domain, log=sys.stdout))
         from .recorder_bench import main as recorder_bench
         rec_rows = recorder_bench()
     m = machine()
     md = ["# Benchmarks", "",
-          "Written by `scripts/bench.sh` (`python -m adrc_attitude.benchmarks`); every figure "
-          "below was measured in that run. Targets are the benchmarks issue's; nothing here is "
-          "asserted by the test suite.", "",
+          "Written by `scripts/bench.sh` (`python -m adrc_attitude.benchmarks"
+          + (" " + " ".join(argv) if argv else "") + "`); every figure below was measured in "
+          "that run. Targets are the benchmarks issue's; nothing here is asserted by the test "
+          "suite.", "",
           "| machine | |", "|---|---|"] + [f"| {k} | {v} |" for k, v in m.items()] + [
           "", "## Controller step, per axis (phase 1 parameters, "
           f"{args.steps} steps, blocks of {BLOCK})", "",
@@ -143,25 +245,76 @@ def main(argv=None):
         md.append(f"| {kind} | {med:.2f} | {p99:.2f} | {ratio:.2f} |")
     md.append(f"| PyPI `adrc` 1.0.3 linear ADRC (order 2) | {t_med:.2f} | {t_p99:.2f} | 1 |")
     enh = dict((k, m_) for k, m_, _ in rows)["enhanced"]
-    md += ["", f"Target: at most 5 us per axis and at least 3x faster than the PyPI step. "
+    md += ["", (f"Target: at most 5 us per axis and at least 3x faster than the PyPI step. "
            f"Enhanced: {enh:.2f} us ({'met' if enh <= 5 else 'missed'}); speed-up over PyPI "
-           f"{t_med / enh:.1f}x." if math.isfinite(t_med) else "PyPI adrc not installed.", "",
-           "## Offline simulator (scalar, one core)", "",
+           f"{t_med / enh:.1f}x ({'met' if t_med / enh >= 3 else 'missed'}). The PyPI wheel "
+           "only imports with its own folder on `sys.path` (its modules import each other by "
+           "bare name); the benchmark puts it there.") if math.isfinite(t_med)
+           else "PyPI adrc not installed.", "",
+           "## Offline simulator, scalar (one core, whole phases)", "",
            "| phase | axis-steps/s | real-time factor | wall [s] |", "|---|---|---|---|"]
     md += [f"| {n} | {a:,.0f} | {r:.1f} | {e:.2f} |" for n, a, r, e in sims]
+    best = max(r for _, _, r, _ in per_kind)
+    enh_b = dict((k, (s_, b_, r_)) for k, s_, b_, r_ in per_kind)["enhanced"]
+    md += ["", f"## Batch simulator against scalar, per variant (phase 1, {short.schedule.duration_s:g} s, "
+           f"{B} runs per batch, same run)", "",
+           "| controller | scalar [axis-steps/s] | batch [axis-steps/s] | batch / scalar | "
+           "batch real-time factor (runs x sim s / wall s) |", "|---|---|---|---|---|"]
+    na = len(phase.controller.axes)
+    md += [f"| {k} | {s_:,.0f} | {b_:,.0f} | {r_:.0f} | {b_ / na / cfg.rate_hz:,.0f} |"
+           for k, s_, b_, r_ in per_kind]
+    md += ["", f"Targets: at least 1e7 axis-steps/s on one core and 100x the scalar simulator. "
+           f"Enhanced: {enh_b[1]:,.0f} axis-steps/s ({enh_b[1] / 1e7:.2f} of the target) and "
+           f"{enh_b[2]:.0f}x scalar ({'met' if enh_b[2] >= 100 else 'missed'}); best variant "
+           f"{best:.0f}x. The batch and scalar simulators agree bit for bit (test/test_batch.py)."]
+    md += ["", "## Growth", "", "Controller tick (enhanced, scalar core) with the number of axes:",
+           "", "| axes | tick [us] | per axis [us] |", "|---|---|---|"]
+    md += [f"| {n} | {t:.2f} | {t / n:.2f} |" for n, t in axes_rows]
+    md += ["", "Batch simulator with the batch size (phase 1, 2 s; below ~100 runs numpy's "
+           "per-call overhead dominates):", "", "| runs | axis-steps/s | wall [s] |",
+           "|---|---|---|"]
+    md += [f"| {b} | {r:,.0f} | {el:.2f} |" for b, r, el in size_rows]
+    md += ["", f"Run length (phase 1 schedule cut to the length; batch of "
+           f"{10 if quick else 500} runs, log stored as float32):", "",
+           "| simulated [s] | scalar wall [s] | batch wall [s] | peak RSS of this process so far [MB] |",
+           "|---|---|---|---|"]
+    md += [f"| {L:g} | {s_el:.2f} | {b_el:.2f} | {pk:.0f} |" for L, s_el, b_el, pk in len_rows]
+    md += ["", "The rows run in order of length, so the peak RSS column is the largest "
+           "footprint so far; the batch's log is steps x runs x axes x 4 bytes (20 s, 500 runs, "
+           "2 axes: 40 MB)."]
+    if loop_rows:
+        md += ["", f"## The ROS loop (plant, controller and recorder processes over DDS, "
+               f"holding phase 3's axes, {args.loop_seconds:g} s per rate)", "",
+               "| rate [Hz] | achieved [Hz] | period error p50 / p99 / max [us] | late ticks | "
+               "missed cycles | latency p50 / p99 [us] | CPU controller / plant / recorder "
+               "[% of a core] | peak RSS controller / plant / recorder [MB] |",
+               "|---|---|---|---|---|---|---|---|"]
+        for r in loop_rows:
+            md.append(f"| {r['rate_hz_target']:.0f} | {r['rate_hz']:.1f} | "
+                      f"{r['period_err_p50_us']:.0f} / {r['period_err_p99_us']:.0f} / "
+                      f"{r['period_err_max_us']:.0f} | {r['late_ticks']} | {r['missed_cycles']} | "
+                      f"{r['latency_p50_us']:.0f} / {r['latency_p99_us']:.0f} | "
+                      f"{r.get('cpu_controller_pct')} / {r.get('cpu_plant_pct')} / "
+                      f"{r.get('cpu_recorder_pct')} | {r.get('peak_rss_controller_mb')} / "
+                      f"{r.get('peak_rss_plant_mb')} / {r.get('peak_rss_recorder_mb')} |")
+        k1 = [r for r in loop_rows if r["rate_hz_target"] == 1000.0]
+        if k1:
+            r = k1[0]
+            md += ["", "1 kHz targets: p99 period error <= 100 us (measured "
+                   f"{r['period_err_p99_us']:.0f}), no missed cycles in 60 s (measured "
+                   f"{r['missed_cycles']}), controller <= 20 % of a core (measured "
+                   f"{r.get('cpu_controller_pct')}), latency p99 < 500 us (measured "
+                   f"{r['latency_p99_us']:.0f})."]
     if rec_rows:
         md += ["", "## Recorder (a process recording 4 reliable JointState topics, 3 s per rate)",
-               "", "| asked [msg/s] | sent [msg/s] | recorded [msg/s] | written [MB/s] | lost [%] |",
-               "|---|---|---|---|---|"]
+               "", "| asked [msg/s] | sent [msg/s] | recorded [msg/s] | written [MB/s] | lost [%] "
+               "| recorder peak RSS [MB] |", "|---|---|---|---|---|---|"]
         md += [f"| {r['asked_hz']} | {r['sent_hz']:.0f} | {r['recorded_hz']:.0f} | "
-               f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} |" for r in rec_rows]
-        md += ["", "A bench run records about 1,800 messages/s on all its topics (a docking run: "
-               "33,027 messages in 18.3 s)."]
-    md += ["", "## Not measured yet", "",
-           "The ROS loop at 100/500/1000 Hz over 60 s with feedback-to-command latency, the "
-           "vectorised batch simulator, per-node peak memory, and how the costs grow with axes, "
-           "batch size and run length. The bench (`scripts/run.sh`) already prints the loop's "
-           "rate, period error and CPU for each run.", ""]
+               f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} | {r['peak_rss_mb']} |" for r in rec_rows]
+    if prof:
+        md += ["", "## Profile of the batch simulator (pyinstrument, phase 1, 1 s, "
+               f"{B} runs)", "", "```", prof.strip(), "```"]
+    md.append("")
     pathlib.Path(args.out).write_text("\n".join(md))
     print(f"wrote {args.out}")
     return 0

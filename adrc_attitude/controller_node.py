@@ -37,12 +37,15 @@ NODE_DOCS = {
 }
 RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
           "relay_h": (0.0, 1.0)}
+SETPOINT_FLOOD_HZ = 200    # setpoints/s above which diagnostics warn of a flood
 MAX_CATCH_UP = 20          # control periods a late tick may catch up; beyond: restart the clock
 # One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
 # was stepped on, steps how many times (a late tick catches up), epoch counts resets: with
 # them a recording can be fed through the core again (adrc_attitude.rerun).
+# feedback_age_s is the feedback-to-command latency of the tick: from the stamp of the
+# sample used to the command (NaN for unstamped feedback).
 STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg",
-                                               "steps", "epoch")
+                                               "steps", "epoch", "feedback_age_s")
 
 
 class RejectedInput(ValueError):
@@ -94,7 +97,13 @@ class ControllerNode(Node):
         self.axes = self.section.axes
         self._build(self.section)
         self.counts = {"not_finite": 0, "unknown_axis": 0, "wrong_length": 0,
-                       "missing_axis": 0, "setpoint_clamped": 0, "setpoint_rejected": 0}
+                       "missing_axis": 0, "out_of_order": 0, "setpoint_clamped": 0,
+                       "setpoint_rejected": 0}
+        self.duplicates = 0                 # feedback with the stamp already used (dropped)
+        self.feedback_stamp_ns = 0          # header stamp of the last good feedback
+        self.ages = []                      # feedback age at each command [s] (stamped input)
+        self.setpoints_received = 0         # every message on attitude/setpoint
+        self._setpoints_seen = 0            # ... at the last diagnostics
         self.enabled = True
         self.measured = {}                  # axis -> deg, the last good feedback
         self.feedback_at = None             # steady-clock time of the last good feedback
@@ -159,6 +168,17 @@ class ControllerNode(Node):
 
     # --- inputs ------------------------------------------------------------------------
     def on_feedback(self, msg):
+        # Stamped feedback must move forward: an older sample arriving after a newer one
+        # (reordered) is refused, a repeated one (duplicated) dropped. Unstamped feedback
+        # (stamp 0) is taken as it comes.
+        st = msg.header.stamp
+        stamp = st.sec * 1_000_000_000 + st.nanosec
+        if stamp and stamp <= self.feedback_stamp_ns:
+            if stamp == self.feedback_stamp_ns:
+                self.duplicates += 1
+            else:
+                self.counts["out_of_order"] += 1
+            return
         try:
             pos = parse_joint_state(msg, self.axes, require_all=True)
         except RejectedInput as exc:
@@ -166,8 +186,11 @@ class ControllerNode(Node):
             return
         self.measured = {a: p * RAD2DEG for a, p in pos.items()}
         self.feedback_at = time.monotonic()
+        if stamp:
+            self.feedback_stamp_ns = stamp
 
     def on_setpoint(self, msg):
+        self.setpoints_received += 1
         try:
             pos = parse_joint_state(msg, self.axes, require_all=False)
         except RejectedInput as exc:
@@ -251,8 +274,16 @@ class ControllerNode(Node):
             torques.append(u * self.per_u[j])
             relays.append(c.relay_state)
         self._publish(torques, relays)
+        age = math.nan
+        if self.feedback_stamp_ns:
+            # feedback-to-command latency: from the sample's stamp (the plant's clock, the
+            # same host's) to the command computed from it
+            age = time.time() - self.feedback_stamp_ns * 1e-9
+            self.ages.append(age)
+            if len(self.ages) > 5000:
+                del self.ages[:2500]
         self.ticks += 1
-        self._publish_state(torques, steps)
+        self._publish_state(torques, steps, age)
 
     def _publish(self, torques, relays):
         self.pub_effort.publish(Float64MultiArray(data=torques))
@@ -267,14 +298,14 @@ class ControllerNode(Node):
                                             size=len(STATE_COLUMNS), stride=len(STATE_COLUMNS))]
         return m
 
-    def _publish_state(self, torques, steps):
+    def _publish_state(self, torques, steps, age):
         stamp = self.get_clock().now().nanoseconds * 1e-9
         row = []
         for j, (a, c) in enumerate(zip(self.axes, self.controllers)):
             row.append(stamp)
             row.extend(c.state())
             row.extend((torques[j], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0),
-                        float(steps), float(self.epoch)))
+                        float(steps), float(self.epoch), age))
         self._state_msg.data = row
         self.pub_state.publish(self._state_msg)
 
@@ -286,22 +317,34 @@ class ControllerNode(Node):
         dt = self.section.core.dt_s
         err = sorted(abs(x - dt) for x in p)
         q = lambda a, f: a[min(len(a) - 1, int(f * len(a)))]
-        return {"rate_hz": len(p) / sum(p), "period_err_p50_us": q(err, 0.5) * 1e6,
-                "period_err_p99_us": q(err, 0.99) * 1e6, "period_err_max_us": err[-1] * 1e6}
+        out = {"rate_hz": len(p) / sum(p), "period_err_p50_us": q(err, 0.5) * 1e6,
+               "period_err_p99_us": q(err, 0.99) * 1e6, "period_err_max_us": err[-1] * 1e6}
+        if self.ages:
+            ages = sorted(self.ages)
+            out.update(latency_p50_us=q(ages, 0.5) * 1e6, latency_p99_us=q(ages, 0.99) * 1e6)
+        return out
 
     def publish_diagnostics(self):
         st = DiagnosticStatus(name="adrc_attitude: controller", hardware_id="turntable")
         rejected = sum(v for k, v in self.counts.items() if k != "setpoint_clamped")
+        # more than SETPOINT_FLOOD_HZ setpoints a second since the last report: a flood
+        new_sp = self.setpoints_received - self._setpoints_seen
+        self._setpoints_seen = self.setpoints_received
+        flood = new_sp > SETPOINT_FLOOD_HZ * 0.5
         if self.stale:
             st.level, st.message = DiagnosticStatus.ERROR, "feedback stale: zero torque"
         elif not self.enabled:
             st.level, st.message = DiagnosticStatus.WARN, "disabled: zero output"
+        elif flood:
+            st.level, st.message = DiagnosticStatus.WARN, (
+                f"setpoint flood: {2 * new_sp} setpoints/s (the loop shares the CPU with them)")
         elif rejected or self.counts["setpoint_clamped"]:
             st.level, st.message = DiagnosticStatus.WARN, "inputs rejected or clamped"
         else:
             st.level, st.message = DiagnosticStatus.OK, "controlling"
         vals = dict(self.counts)
-        vals.update(ticks=self.ticks, overruns=self.overruns, missed_cycles=self.missed,
+        vals.update(duplicates=self.duplicates, setpoints_received=self.setpoints_received,
+                    ticks=self.ticks, overruns=self.overruns, missed_cycles=self.missed,
                     enabled=self.enabled,
                     controller_type=self.section.core.controller_type)
         vals.update({k: round(v, 3) for k, v in self.loop_stats().items()})

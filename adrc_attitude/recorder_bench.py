@@ -55,6 +55,8 @@ def run_rate(total_hz, seconds, domain):
         from rclpy.duration import Duration
         p.wait_for_all_acked(Duration(seconds=2.0))
     time.sleep(0.5)
+    from .loop_bench import peak_rss_mb
+    mem = peak_rss_mb(rec.pid)
     rec.send_signal(signal.SIGINT)
     rec.wait(timeout=30)
     node.destroy_node()
@@ -63,7 +65,8 @@ def run_rate(total_hz, seconds, domain):
     got = sum(counts.get(t, 0) for t in TOPICS)
     size = os.path.getsize(os.path.join(out, "bag_0.mcap"))
     return {"asked_hz": total_hz, "sent_hz": sent / wall, "recorded_hz": got / wall,
-            "mb_s": size / wall / 1e6, "lost_pct": 100.0 * (sent - got) / sent if sent else 0.0}
+            "mb_s": size / wall / 1e6, "lost_pct": 100.0 * (sent - got) / sent if sent else 0.0,
+            "peak_rss_mb": mem}
 
 
 def main(rates=(1000, 2000, 5000, 10000, 20000, 40000), seconds=3.0):
@@ -73,7 +76,8 @@ def main(rates=(1000, 2000, 5000, 10000, 20000, 40000), seconds=3.0):
         r = run_rate(hz, seconds, domain)
         rows.append(r)
         print(f"recorder at {hz} msg/s asked: sent {r['sent_hz']:.0f}/s, recorded "
-              f"{r['recorded_hz']:.0f}/s, {r['mb_s']:.2f} MB/s, lost {r['lost_pct']:.2f} %",
+              f"{r['recorded_hz']:.0f}/s, {r['mb_s']:.2f} MB/s, lost {r['lost_pct']:.2f} %, "
+              f"peak memory {r['peak_rss_mb']} MB",
               flush=True)
     return rows
 

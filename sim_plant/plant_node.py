@@ -27,6 +27,9 @@ from .plant import Plant
 # the stall for all of it, while the controller was sending others: a full relay command
 # over 50 ms kicks the angle by ~0.01 deg at a_c = 10 deg/s^2, a kick no actuator gives.
 MAX_CATCH_UP_S = 0.005
+# An injected disturbance beyond this [N m] is refused as not physical (and so that no
+# injection can overflow the integration): 1e4 N m is 50x the largest torque limit here.
+MAX_INJECT_NM = 1e4
 
 
 class PlantNode(Node):
@@ -86,8 +89,10 @@ class PlantNode(Node):
 
     def on_disturbance(self, msg):
         v = {"rx": msg.vector.x, "ry": msg.vector.y, "rz": msg.vector.z}
-        if not all(math.isfinite(x) for x in v.values()):
+        if not all(math.isfinite(x) and abs(x) <= MAX_INJECT_NM for x in v.values()):
             self.rejected += 1
+            self.get_logger().warn(f"plant/disturbance refused: {v} (finite, |x| <= "
+                                   f"{MAX_INJECT_NM:g} N m)", throttle_duration_sec=1.0)
             return
         self.plant.inject([v[a] for a in self.cfg.axes])
 

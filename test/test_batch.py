@@ -51,7 +51,7 @@ def compare(phase, plant_cfgs, ctrl_cfg=None):
         for j, a in enumerate(lg.axes):
             assert np.max(np.abs(ref[a].angle_deg - lg.angle_deg[:, b, j])) <= TOL, (b, a)
             assert np.max(np.abs(ref[a].col("u") - lg.u[:, b, j])) <= TOL, (b, a)
-            assert np.array_equal(ref[a].setpoint_deg, lg.setpoint_deg[:, b, j])
+            assert ref[a].setpoint_deg[0] == lg.initial_setpoint_deg[b, j]
     return lg
 
 

@@ -6,7 +6,7 @@ from adrc_attitude.core import CONTROLLER_TYPES
 
 def test_benchmark_command_writes_a_row_per_controller(tmp_path, capsys):
     out = tmp_path / "B.md"
-    assert benchmarks.main(["--steps", "400", "--out", str(out), "--no-ros"]) == 0
+    assert benchmarks.main(["--steps", "400", "--out", str(out), "--no-ros", "--quick"]) == 0
     text = out.read_text()
     for kind in CONTROLLER_TYPES:
         assert f"| {kind} |" in text

@@ -4,12 +4,15 @@
 - controller cores: no NaN or inf ever leaves them, the command stays within u_max, and
   ``reset(y)`` leaves exactly the state of a fresh controller reset on y;
 - plant core: finite state and measurements for any finite command sequence;
+- message callbacks of the controller and plant nodes: any JointState, command or
+  disturbance message is taken or refused whole and counted; nothing non-finite gets in;
 - phase-file loader: any mutation of a valid file either loads or is refused with a
   PhaseFileError naming the problem; no other exception escapes.
 """
 import math
 import os
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings, strategies as st
 
@@ -101,3 +104,73 @@ def test_any_text_as_a_phase_file_is_refused_cleanly(tmp_path_factory, text):
         load_phase(out)
     except PhaseFileError as exc:
         assert str(out) in str(exc)
+
+
+# --- message callbacks -------------------------------------------------------------------
+# The nodes' callbacks, driven with arbitrary messages (rclpy message objects built from
+# fuzzed fields; only the field types the IDL enforces are respected). One node per test,
+# reused across examples: each example checks what that one message did.
+axis_names = st.one_of(st.sampled_from(["rx", "ry", "rz"]), st.text(max_size=4))
+any_float = st.floats(allow_nan=True, allow_infinity=True)
+
+
+@pytest.fixture(scope="module")
+def fuzz_nodes():
+    import rclpy
+    from rclpy.context import Context
+    from adrc_attitude.controller_node import ControllerNode
+    from conftest import next_domain_id, params_args
+    from sim_plant.plant_node import PlantNode
+    path = PHASE_FILES[-1]
+    ctx = Context()
+    rclpy.init(args=params_args(path), context=ctx, domain_id=next_domain_id())
+    ctrl, plant = ControllerNode(context=ctx), PlantNode(context=ctx)
+    ctrl._publish = lambda t, r: ctrl.published.append(list(t))
+    ctrl.published = []
+    yield ctrl, plant
+    ctrl.destroy_node()
+    plant.destroy_node()
+    rclpy.try_shutdown(context=ctx)
+
+
+@given(names=st.lists(axis_names, max_size=4), pos=st.lists(any_float, max_size=4),
+       sec=st.integers(0, 2 ** 31 - 1), nanosec=st.integers(0, 999_999_999),
+       as_setpoint=st.booleans())
+def test_controller_callbacks_take_any_joint_state(fuzz_nodes, names, pos, sec, nanosec,
+                                                   as_setpoint):
+    from sensor_msgs.msg import JointState
+    ctrl, _ = fuzz_nodes
+    m = JointState(name=names, position=pos)
+    m.header.stamp.sec, m.header.stamp.nanosec = sec, nanosec
+    before = sum(ctrl.counts.values()) + ctrl.duplicates
+    measured, setpoint = dict(ctrl.measured), dict(ctrl.setpoint)
+    (ctrl.on_setpoint if as_setpoint else ctrl.on_feedback)(m)      # never raises
+    after = sum(ctrl.counts.values()) + ctrl.duplicates
+    changed = ctrl.measured != measured or ctrl.setpoint != setpoint
+    good = (len(names) == len(pos) and len(set(names)) == len(names)
+            and all(n in ("rx", "ry", "rz") for n in names) and all(map(math.isfinite, pos)))
+    if not good:                               # refused whole, and counted once
+        assert not changed and after == before + 1
+    assert all(math.isfinite(v) for v in list(ctrl.measured.values()) +
+               list(ctrl.setpoint.values()))
+    lo, hi = ctrl.section.setpoint_min_deg, ctrl.section.setpoint_max_deg
+    assert all(lo <= v <= hi for v in ctrl.setpoint.values())
+    ctrl.on_tick()
+    assert all(math.isfinite(x) for x in ctrl.published[-1])
+
+
+@given(data=st.lists(any_float, max_size=5), vec=st.tuples(any_float, any_float, any_float))
+def test_plant_callbacks_take_any_command_and_disturbance(fuzz_nodes, data, vec):
+    from geometry_msgs.msg import Vector3Stamped
+    from std_msgs.msg import Float64MultiArray
+    _, plant = fuzz_nodes
+    rejected = plant.rejected
+    plant.on_command(Float64MultiArray(data=data))
+    d = Vector3Stamped()
+    d.vector.x, d.vector.y, d.vector.z = vec
+    plant.on_disturbance(d)
+    good_cmd = len(data) == len(plant.cmd_idx) and all(map(math.isfinite, data))
+    good_vec = all(math.isfinite(x) and abs(x) <= 1e4 for x in vec)   # MAX_INJECT_NM
+    assert plant.rejected == rejected + (not good_cmd) + (not good_vec)
+    plant.plant.advance(0.002)
+    assert all(math.isfinite(x) for x in plant.plant.angle + plant.plant.rate)

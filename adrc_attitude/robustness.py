@@ -1,0 +1,368 @@
+"""``python -m adrc_attitude.robustness`` (``scripts/robustness.sh``): the paper's open
+limits, measured. Monte Carlo on the batch simulator, for each comparator and each phase,
+written to ROBUSTNESS.md, ``robustness/*.png`` and ``robustness/runs.json``.
+
+Two designs per phase and controller:
+
+- **sweeps**: one factor at a time at fixed levels, every other factor nominal, ``--seeds``
+  runs per level that differ in their noise seed (and the sign of the added bias);
+- **joint**: ``--joint`` runs with every factor drawn at once, uniformly over the ranges of
+  :data:`JOINT`.
+
+A run *passes* when every segment of every axis meets the phase's acceptance (settling
+under the limit, overshoot and steady-state error within the band, hold error in the
+window), scored by the same ``score_axis`` as every other tool. Every run is listed in
+``runs.json`` with its factors and seed; ``--replay ID`` runs it alone in the scalar
+simulator and prints both scores (they are the same, see ``test/test_robustness.py``).
+"""
+import argparse
+from dataclasses import dataclass, replace
+import json
+import math
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+from .batch_sim import run_batch, scalar_phase, score_batch
+from .cli import run_main
+from .phase import PhaseFileError, load_phase
+from .simulation import run_phase, score_run, with_controller
+from sim_plant import AXES
+
+CONFIG = pathlib.Path(__file__).resolve().parent.parent / "config"
+COMPARATORS = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
+
+# factor: (label, levels of the sweep, unit)
+SWEEPS = {
+    "inertia": ("true inertia / model inertia", (0.7, 0.85, 1.0, 1.15, 1.3), "x"),
+    "authority": ("delivered / commanded torque", (0.7, 0.85, 1.0, 1.15, 1.3), "x"),
+    "noise": ("sensor noise / phase noise", (1.0, 2.0, 5.0, 10.0), "x"),
+    "quantisation": ("encoder resolution", (0.0001, 0.001, 0.002, 0.005), "deg"),
+    "delay": ("feedback delay", (0.0, 0.002, 0.004, 0.006, 0.008, 0.010), "s"),
+    "saturation": ("torque limit / (I a_c)", (1.0, 0.9, 0.8, 0.7, 0.6), "x"),
+    "disturbance": ("constant disturbance / a_c", (0.05, 0.25, 0.5, 0.75, 1.0, 1.25), "x"),
+    "coupled": ("rigid-body coupling (0: decoupled, 1: Euler)", (0.0, 1.0), ""),
+}
+# joint Monte Carlo: uniform ranges (the coupled plant is a sweep level of its own)
+JOINT = {"inertia": (0.7, 1.3), "authority": (0.7, 1.3), "noise": (1.0, 10.0),
+         "quantisation": (0.0001, 0.002), "delay": (0.0, 0.010), "saturation": (0.7, 1.0),
+         "disturbance": (0.0, 0.5)}
+NOMINAL = {"inertia": 1.0, "authority": 1.0, "noise": 1.0, "quantisation": None,
+           "delay": 0.0, "saturation": 1.0, "disturbance": None, "coupled": 0.0}
+
+
+@dataclass
+class Run:
+    id: str
+    phase: str
+    controller: str
+    design: str          # "sweep:<factor>" or "joint"
+    factors: dict
+    seed: int
+
+
+def plant_for(phase, factors: dict, seed: int):
+    """The phase's plant with the run's factors applied (unset factors stay nominal)."""
+    p = phase.plant
+    f = {**NOMINAL, **factors}
+    a_c = phase.controller.core.a_c_deg_s2
+    kw = dict(seed=seed,
+              inertia_kgm2=tuple(i * f["inertia"] for i in p.inertia_kgm2),
+              torque_gain=p.torque_gain * f["authority"],
+              sensor_noise_deg=p.sensor_noise_deg * f["noise"],
+              sensor_delay_s=float(f["delay"]),
+              torque_limit_nm=tuple(x * f["saturation"] for x in p.torque_limit_nm),
+              relay_torque_nm=tuple(x * f["saturation"] for x in p.relay_torque_nm))
+    if f["quantisation"] is not None:
+        kw["sensor_quantisation_deg"] = float(f["quantisation"])
+    if f["disturbance"] is not None:     # replaces the phase's bias; the sign follows the seed
+        kw["bias_deg_s2"] = (1.0 if seed % 2 == 0 else -1.0) * f["disturbance"] * a_c
+    cfg = replace(p, **kw)
+    if f["coupled"]:
+        cfg = _coupled(cfg)
+    return cfg
+
+
+def _coupled(p):
+    """Euler's equation on all three axes; an axis the phase does not simulate gets the
+    mean inertia, no command and no disturbance."""
+    axes = tuple(AXES)
+    mean_i = sum(p.inertia_kgm2) / len(p.inertia_kgm2)
+    mean_l = sum(p.torque_limit_nm) / len(p.torque_limit_nm)
+
+    def per_axis(values, fill):
+        d = dict(zip(p.axes, values))
+        return tuple(d.get(a, fill) for a in axes)
+    return replace(p, axes=axes, dynamics="coupled",
+                   inertia_kgm2=per_axis(p.inertia_kgm2, mean_i),
+                   torque_limit_nm=per_axis(p.torque_limit_nm, mean_l),
+                   relay_torque_nm=per_axis(p.relay_torque_nm, mean_l),
+                   initial_deg=per_axis(p.initial_deg, 0.0))
+
+
+def design_runs(phase, controller, seeds: int, joint: int, base_seed: int):
+    """Every run of one phase and controller (deterministic for ``base_seed``)."""
+    runs = []
+    k = 0
+    for factor, (_, levels, _) in SWEEPS.items():
+        for lv in levels:
+            for s in range(seeds):
+                runs.append(Run(f"{phase.name}/{controller}/{k}", phase.name, controller,
+                                f"sweep:{factor}", {factor: lv}, base_seed + s))
+                k += 1
+    rng = np.random.default_rng(base_seed)
+    for j in range(joint):
+        fac = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in JOINT.items()}
+        runs.append(Run(f"{phase.name}/{controller}/{k}", phase.name, controller, "joint",
+                        fac, base_seed + 1000 + j))
+        k += 1
+    return runs
+
+
+def summarise(scores):
+    """One run's figures: pass, worst settling, overshoot and steady-state error."""
+    steps = [s for s in scores if s.kind == "step"]
+    settle = max((s.settling_time_s if math.isfinite(s.settling_time_s) else math.inf)
+                 for s in steps) if steps else 0.0
+    over = max((s.overshoot_deg for s in steps), default=0.0)
+    ss = max(((s.steady_state_error_deg if math.isfinite(s.steady_state_error_deg) else math.inf)
+              for s in scores), default=0.0)
+    hold = [s.hold_error_deg for s in scores if math.isfinite(s.hold_error_deg)]
+    if hold:
+        ss = max(ss, max(hold))
+    return {"passed": all(s.passed for s in scores), "settle_s": settle, "overshoot_deg": over,
+            "ss_error_deg": ss}
+
+
+def run_group(phase, runs, batch, progress):
+    """Simulate ``runs`` (one phase and controller) in batches; fills in the figures."""
+    out = []
+    kind = runs[0].controller
+    ph = with_controller(phase, kind)
+    groups = {}
+    for r in runs:                      # a batch shares its dynamics: coupled runs apart
+        groups.setdefault(bool({**NOMINAL, **r.factors}["coupled"]), []).append(r)
+    for part in groups.values():
+        for i in range(0, len(part), batch):
+            chunk = part[i:i + batch]
+            cfgs = [plant_for(ph, r.factors, r.seed) for r in chunk]
+            lg = run_batch(ph, cfgs, [ph.controller.core], dtype=np.float32)
+            for r, sc in zip(chunk, score_batch(ph, lg)):
+                out.append((r, summarise(sc)))
+            progress(len(chunk))
+    return out
+
+
+def _fmt(x, nd=3):
+    return "never" if not math.isfinite(x) else f"{x:.{nd}f}"
+
+
+def _quant(xs, q):
+    xs = np.asarray(xs, dtype=float)
+    # nearest rank: a never-settled run (inf) counts without poisoning the interpolation
+    return float(np.quantile(xs, q, method="inverted_cdf")) if len(xs) else math.nan
+
+
+def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine: str):
+    """ROBUSTNESS.md and the figures, from the results of this run."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    phases = sorted({r.phase for r, _ in results})
+    kinds = [k for k in COMPARATORS if any(r.controller == k for r, _ in results)]
+    md = ["# Robustness", "",
+          "Written by `scripts/robustness.sh` (`python -m adrc_attitude.robustness "
+          + " ".join(args.argv) + "`); every figure below comes from that run "
+          f"({len(results)} simulated runs in {elapsed_s:.0f} s on {machine}). A run passes "
+          "when every segment of every axis meets the phase's acceptance (SCENARIOS.md: "
+          "settling under 3 s, overshoot and steady-state error within +-0.01 deg, hold error "
+          "in the window). Every run is in `robustness/runs.json` with its factors and seed; "
+          "`python -m adrc_attitude.robustness --replay ID` re-runs one alone in the scalar "
+          "simulator.", "",
+          "Factors (each sweep varies one, the rest stay at the phase file's values):", "",
+          "| factor | meaning | sweep levels | joint range |", "|---|---|---|---|"]
+    for f, (label, levels, unit) in SWEEPS.items():
+        jr = JOINT.get(f)
+        md.append(f"| {f} | {label} | {', '.join(f'{v:g}' for v in levels)} {unit} | "
+                  + (f"{jr[0]:g} to {jr[1]:g}" if jr else "-") + " |")
+    md += ["", f"Sweeps: {args.seeds} seeds per level. Joint: {args.joint} runs per phase and "
+           "controller, every factor drawn uniformly at once. Noise multiplies the phase's "
+           "sensor noise RMS; disturbance replaces the phase's bias with +-level x a_c "
+           "(sign alternating with the seed); saturation scales the torque limit (1 = I a_c, "
+           "the authority the controller assumes); coupled runs Euler's equation on all three "
+           "axes, the axes the phase does not control left free.", ""]
+    for ph in phases:
+        md += [f"## {ph}", "", "### Joint Monte Carlo", "",
+               "| controller | pass [%] | settle p50 / p95 [s] | overshoot p50 / p95 [deg] | "
+               "ss error p50 / p95 [deg] |", "|---|---|---|---|---|"]
+        for k in kinds:
+            js = [s for r, s in results if r.phase == ph and r.controller == k and
+                  r.design == "joint"]
+            if not js:
+                continue
+            st = [s["settle_s"] for s in js]
+            ov = [s["overshoot_deg"] for s in js]
+            ss = [s["ss_error_deg"] for s in js]
+            md.append(f"| {k} | {100 * np.mean([s['passed'] for s in js]):.0f} | "
+                      f"{_fmt(_quant(st, .5))} / {_fmt(_quant(st, .95))} | "
+                      f"{_quant(ov, .5):.4f} / {_quant(ov, .95):.4f} | "
+                      f"{_fmt(_quant(ss, .5), 4)} / {_fmt(_quant(ss, .95), 4)} |")
+        md += ["", "### Sweeps: share of runs passing [%]", ""]
+        fig, axs = plt.subplots(2, 4, figsize=(16, 7))
+        for ax, (f, (label, levels, unit)) in zip(axs.flat, SWEEPS.items()):
+            md += [f"**{f}** ({label})", "",
+                   "| controller | " + " | ".join(f"{v:g}" for v in levels) + " |",
+                   "|---|" + "---|" * len(levels)]
+            for k in kinds:
+                shares = []
+                for lv in levels:
+                    sel = [s for r, s in results if r.phase == ph and r.controller == k and
+                           r.design == f"sweep:{f}" and r.factors[f] == lv]
+                    shares.append(100 * np.mean([s["passed"] for s in sel]) if sel else math.nan)
+                md.append(f"| {k} | " + " | ".join(f"{x:.0f}" for x in shares) + " |")
+                ax.plot(levels, shares, marker="o", label=k)
+            md.append("")
+            ax.set_title(f)
+            ax.set_xlabel(f"{label} [{unit}]" if unit else label)
+            ax.set_ylabel("pass [%]")
+            ax.set_ylim(-5, 105)
+            ax.grid(True, alpha=0.3)
+        axs.flat[0].legend(fontsize=8)
+        fig.suptitle(f"{ph}: share of runs meeting the acceptance")
+        fig.tight_layout()
+        png = out_dir / f"{ph}_sweeps.png"
+        fig.savefig(png, dpi=80)
+        plt.close(fig)
+        fig, axs = plt.subplots(1, 3, figsize=(15, 4))
+        for ax, key, title in zip(axs, ("settle_s", "overshoot_deg", "ss_error_deg"),
+                                  ("settling [s]", "overshoot [deg]", "steady-state error [deg]")):
+            data = []
+            for k in kinds:
+                v = np.array([s[key] for r, s in results if r.phase == ph and r.controller == k
+                              and r.design == "joint"], dtype=float)
+                data.append(np.where(np.isfinite(v), v, np.nan))
+            ax.boxplot([d[np.isfinite(d)] if np.isfinite(d).any() else [np.nan] for d in data],
+                       tick_labels=kinds)
+            ax.set_title(title + " (joint; never-settled runs left out)")
+            ax.set_yscale("log" if key != "settle_s" else "linear")
+            ax.tick_params(axis="x", rotation=30)
+        fig.suptitle(f"{ph}: joint Monte Carlo distributions")
+        fig.tight_layout()
+        png2 = out_dir / f"{ph}_joint.png"
+        fig.savefig(png2, dpi=80)
+        plt.close(fig)
+        md += [f"![sweeps]({png.relative_to(out_dir.parent)})",
+               f"![joint]({png2.relative_to(out_dir.parent)})", ""]
+    md += _limits(results, phases)
+    return md
+
+
+def _limits(results, phases):
+    """Where the enhanced controller stops: per phase and factor, the levels at which all
+    its runs pass, and the first level at which one fails."""
+    md = ["## Where the enhanced controller stops", "",
+          "Per phase and factor: the range of sweep levels at which every enhanced run "
+          "passed, and the first level (moving away from nominal) at which one failed.", "",
+          "| phase | " + " | ".join(SWEEPS) + " |", "|---|" + "---|" * len(SWEEPS)]
+    for ph in phases:
+        cells = []
+        for f, (_, levels, _) in SWEEPS.items():
+            ok = {}
+            for lv in levels:
+                sel = [s["passed"] for r, s in results if r.phase == ph and
+                       r.controller == "enhanced" and r.design == f"sweep:{f}" and
+                       r.factors[f] == lv]
+                if sel:
+                    ok[lv] = all(sel)
+            good = [lv for lv in levels if ok.get(lv)]
+            bad = [lv for lv in levels if lv in ok and not ok[lv]]
+            cells.append((f"all pass at {', '.join(f'{v:g}' for v in good)}" if good
+                          else "none pass") + (f"; fails at {', '.join(f'{v:g}' for v in bad)}"
+                                               if bad else ""))
+        md.append(f"| {ph} | " + " | ".join(cells) + " |")
+    return md + [""]
+
+
+def replay(run_id: str, runs_json: pathlib.Path):
+    try:
+        data = json.loads(runs_json.read_text())
+        rec = next((r for r in data["runs"] if r["id"] == run_id), None)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise PhaseFileError(f"{runs_json}: not a campaign's runs.json ({exc})") from None
+    if rec is None:
+        raise PhaseFileError(f"{runs_json}: no run {run_id!r} (ids read PHASE/CONTROLLER/N)")
+    phase = with_controller(load_phase(data["phase_files"][rec["phase"]]), rec["controller"])
+    plant = plant_for(phase, rec["factors"], rec["seed"])
+    scores = score_run(phase, run_phase(scalar_phase(phase, plant, phase.controller.core)))
+    got = summarise(scores)
+    print(f"run {run_id}: {rec['design']} factors {rec['factors']} seed {rec['seed']}")
+    for k in ("passed", "settle_s", "overshoot_deg", "ss_error_deg"):
+        print(f"  {k:<14} batch {rec['result'][k]!s:<22} scalar {got[k]!s}")
+    return got
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    p = argparse.ArgumentParser(prog="robustness", description=__doc__.split("\n\n")[0])
+    p.add_argument("--phase", action="append", help="phase file (default: the three)")
+    p.add_argument("--controller", action="append", choices=COMPARATORS,
+                   help="comparator (default: all)")
+    p.add_argument("--seeds", type=int, default=10, help="runs per sweep level")
+    p.add_argument("--joint", type=int, default=200, help="joint Monte Carlo runs")
+    p.add_argument("--batch", type=int, default=500, help="runs per batch")
+    p.add_argument("--base-seed", type=int, default=100)
+    p.add_argument("--out", default="ROBUSTNESS.md")
+    p.add_argument("--dir", default="robustness", help="figures and runs.json")
+    p.add_argument("--replay", metavar="ID", help="re-run one run of runs.json in the scalar "
+                   "simulator and print both scores")
+    args = p.parse_args(argv)
+    args.argv = argv
+    out_dir = pathlib.Path(args.dir)
+    if args.replay:
+        replay(args.replay, out_dir / "runs.json")
+        return 0
+    for name in ("seeds", "joint", "batch"):
+        if getattr(args, name) < (1 if name == "batch" else 0):
+            p.error(f"--{name} must be >= {1 if name == 'batch' else 0}")
+    files = [pathlib.Path(f) for f in (args.phase or sorted(CONFIG.glob("phase*.yaml")))]
+    phases = [load_phase(f) for f in files]
+    kinds = args.controller or list(COMPARATORS)
+    plan = [(ph, design_runs(ph, k, args.seeds, args.joint, args.base_seed))
+            for ph in phases for k in kinds]
+    total = sum(len(r) for _, r in plan)
+    done = [0]
+    t0 = time.perf_counter()
+
+    def progress(n):
+        done[0] += n
+        el = time.perf_counter() - t0
+        eta = el / done[0] * (total - done[0])
+        print(f"\r{done[0]}/{total} runs, {el:.0f} s, about {eta:.0f} s left   ", end="",
+              file=sys.stderr, flush=True)
+    results = []
+    for ph, runs in plan:
+        results += run_group(ph, runs, args.batch, progress)
+    print(file=sys.stderr)
+    elapsed = time.perf_counter() - t0
+    out_dir.mkdir(parents=True, exist_ok=True)
+    from .benchmarks import machine
+    m = machine()
+    md = write_report(results, args, out_dir, elapsed, f"{m['cpu']}, {m['cores']} cores, "
+                      f"Python {m['python']}, {m['date']}")
+    (out_dir / "runs.json").write_text(json.dumps({
+        "command": "python -m adrc_attitude.robustness " + " ".join(argv),
+        "phase_files": {ph.name: str(f) for ph, f in zip(phases, files)},
+        "runs": [dict(id=r.id, phase=r.phase, controller=r.controller, design=r.design,
+                      factors=r.factors, seed=r.seed,
+                      result={k: (v if not isinstance(v, float) or math.isfinite(v) else None)
+                              for k, v in s.items()}) for r, s in results]}, indent=0))
+    pathlib.Path(args.out).write_text("\n".join(md))
+    print(f"wrote {args.out}, {out_dir}/runs.json and {len(phases) * 2} figures "
+          f"({total} runs, {elapsed:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(run_main(main))

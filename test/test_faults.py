@@ -1,0 +1,441 @@
+"""Faults on the live graph: plant, controller and recorder as processes over DDS, and a
+fault injector in this process between the plant's feedback and the controller.
+
+Two timelines run once each (module fixtures), then every fault has a test that reads its
+window. The plant publishes on ``fault/joint_states_in`` (remapped); the injector passes
+it on to ``turntable/joint_states`` untouched or with the fault of the moment. Setpoints
+(docking phase: rx 0.3 deg, rz -0.2 deg) are republished at 2 Hz, as the sequencer does.
+
+Figures asserted and where they come from:
+- feedback_timeout_s = 0.05 s (phase 3 file): commands must drop to zero within it plus
+  two control periods and the transport (0.1 s allowed);
+- back inside +-0.01 deg within 3 s of the fault's end: the paper's settling limit;
+- counts equal to what the injector sent (within best-effort loss on this host).
+"""
+import collections
+import io
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from adrc_attitude.bench import command_for, ros_env, stop
+from conftest import PHASE_FILES, ROOT, next_domain_id
+
+PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
+TARGET = {"rx": 0.3, "rz": -0.2}
+TOL = 0.01
+TIMEOUT = 0.05
+
+
+def start(name, domain, *extra, stderr=subprocess.DEVNULL):
+    env = ros_env(domain)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
+    return subprocess.Popen(command_for(name) + ["--ros-args", "--params-file", str(PHASE3),
+                                                 *extra],
+                            env=env, cwd=str(ROOT), stdout=subprocess.DEVNULL, stderr=stderr)
+
+
+class Graph:
+    """The processes, the injector and the probes of one timeline."""
+
+    def __init__(self, tmp, domain):
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+        from rclpy.qos import QoSProfile, qos_profile_sensor_data
+        from diagnostic_msgs.msg import DiagnosticArray
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import Float64MultiArray
+        self.domain, self.bag = domain, tmp / "bag"
+        self.ctx = Context()
+        rclpy.init(context=self.ctx, domain_id=domain)
+        self.node = Node("fault_injector", context=self.ctx)
+        self.ex = SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.JointState = JointState
+        self.mode = "pass"
+        self.delay_s = 0.0
+        self.queue = collections.deque()
+        self.held = None
+        self.sent = collections.Counter()          # what the injector published, by mode
+        self.torque = []                           # (t, [torques])
+        self.truth = []                            # (t, {axis: deg})
+        self.diag = []                             # (t, level, {key: value})
+        self.pub_fb = self.node.create_publisher(JointState, "turntable/joint_states",
+                                                 qos_profile_sensor_data)
+        self.pub_sp = self.node.create_publisher(JointState, "attitude/setpoint",
+                                                 QoSProfile(depth=10))
+        self.node.create_subscription(JointState, "fault/joint_states_in", self.on_feedback,
+                                      qos_profile_sensor_data)
+        self.node.create_subscription(Float64MultiArray, "turntable/effort_command",
+                                      lambda m: self.torque.append((time.monotonic(),
+                                                                    list(m.data))),
+                                      qos_profile_sensor_data)
+        self.node.create_subscription(JointState, "plant/truth", self.on_truth,
+                                      QoSProfile(depth=100))
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self.on_diag,
+                                      QoSProfile(depth=20))
+        self.node.create_timer(0.0005, self.release)
+        self.node.create_timer(0.5, self.publish_setpoint)
+        self.procs = {"recorder": start("recorder", domain, "-p", f"output_dir:={self.bag}")}
+        time.sleep(1.0)                            # the recorder discovers what follows
+        self.procs["plant"] = start("plant", domain, "-r",
+                                    "turntable/joint_states:=fault/joint_states_in")
+        self.procs["controller"] = start("controller", domain)
+        self.t0 = time.monotonic()
+
+    # --- the injector ------------------------------------------------------------------
+    def on_feedback(self, m):
+        mode = self.mode
+        if mode == "drop":
+            self.sent["dropped"] += 1
+            return
+        if mode == "delay":
+            self.queue.append((time.monotonic() + self.delay_s, m))
+            return
+        if mode == "nan":
+            m.position = [math.nan] * len(m.position)
+        elif mode == "unknown":
+            m.name = ["rq"] + list(m.name[1:])
+        elif mode == "reorder":                    # swap each pair: the older arrives last
+            if self.held is None:
+                self.held = m
+                return
+            self.publish(m, mode)
+            m, self.held = self.held, None
+        self.publish(m, mode)
+        if mode == "duplicate":
+            self.publish(m, mode)
+
+    def publish(self, m, mode):
+        self.pub_fb.publish(m)
+        self.sent[mode] += 1
+
+    def release(self):
+        now = time.monotonic()
+        while self.queue and self.queue[0][0] <= now:
+            self.publish(self.queue.popleft()[1], "delay")
+
+    def set_mode(self, mode, delay_s=0.0):
+        self.release()
+        if self.mode == "delay":
+            while self.queue:
+                self.publish(self.queue.popleft()[1], "delay")
+        if self.held is not None:
+            self.publish(self.held, self.mode)
+            self.held = None
+        self.mode, self.delay_s = mode, delay_s
+        return time.monotonic()
+
+    # --- probes ------------------------------------------------------------------------
+    def publish_setpoint(self):
+        m = self.JointState(name=list(TARGET), position=[math.radians(v) for v in TARGET.values()])
+        m.header.stamp = self.node.get_clock().now().to_msg()
+        self.pub_sp.publish(m)
+
+    def on_truth(self, m):
+        self.truth.append((time.monotonic(), {n: math.degrees(p)
+                                              for n, p in zip(m.name, m.position)}))
+
+    def on_diag(self, m):
+        for st in m.status:
+            if st.name == "adrc_attitude: controller":
+                lv = st.level if isinstance(st.level, int) else int.from_bytes(st.level, "little")
+                self.diag.append((time.monotonic(), lv, {kv.key: kv.value for kv in st.values}))
+
+    def spin(self, seconds):
+        t_end = time.monotonic() + seconds
+        while time.monotonic() < t_end:
+            self.ex.spin_once(timeout_sec=0.0005)
+            for name, p in self.procs.items():
+                if p.poll() is not None and not getattr(p, "expected_exit", False):
+                    raise AssertionError(f"{name} exited with {p.returncode}")
+
+    def wait_controlling(self, timeout=30.0):
+        t_end = time.monotonic() + timeout
+        while time.monotonic() < t_end:
+            self.spin(0.05)
+            if any(any(x != 0.0 for x in t) for _, t in self.torque[-5:]):
+                return time.monotonic()
+        raise AssertionError("no torque from the controller")
+
+    def close(self):
+        for name in sorted(self.procs, key=lambda n: n == "recorder"):
+            stop(self.procs[name])
+        self.ex.shutdown()
+        self.node.destroy_node()
+        import rclpy
+        rclpy.try_shutdown(context=self.ctx)
+
+    # --- reading the timeline ----------------------------------------------------------
+    def error(self, t0, t1):
+        """Largest |target - angle| over both axes, truth samples in [t0, t1)."""
+        e = [max(abs(TARGET[a] - d[a]) for a in TARGET) for t, d in self.truth if t0 <= t < t1]
+        return max(e) if e else math.nan
+
+    def back_in_band(self, t_from, t_until):
+        """Time from ``t_from`` to the last entry into the band before ``t_until``."""
+        tr = [(t, max(abs(TARGET[a] - d[a]) for a in TARGET)) for t, d in self.truth
+              if t_from <= t < t_until]
+        out = [t for t, e in tr if e > TOL]
+        return 0.0 if not out else out[-1] - t_from
+
+    def zero_after(self, t):
+        """Delay from ``t`` to the first all-zero command."""
+        z = [tt for tt, v in self.torque if tt >= t and all(x == 0.0 for x in v)]
+        return z[0] - t if z else math.inf
+
+    def torque_after(self, t):
+        """Delay from ``t`` to the first command with a non-zero torque."""
+        z = [tt for tt, v in self.torque if tt >= t and any(x != 0.0 for x in v)]
+        return z[0] - t if z else math.inf
+
+    def levels(self, t0, t1):
+        return {lv for t, lv, _ in self.diag if t0 <= t < t1}
+
+    def last_counts(self):
+        return self.diag[-1][2]
+
+
+def bag_messages(bag_dir):
+    """Every message that can be read from the bag, a truncated one included:
+    ``{topic: [(log_time_s, decoded)]}``."""
+    from mcap.stream_reader import StreamReader
+    from mcap_ros2.decoder import DecoderFactory
+    data = next(bag_dir.glob("*.mcap")).read_bytes()
+    schemas, channels, out = {}, {}, collections.defaultdict(list)
+    try:
+        for rec in StreamReader(io.BytesIO(data)).records:
+            kind = type(rec).__name__
+            if kind == "Schema":
+                schemas[rec.id] = DecoderFactory().decoder_for("cdr", rec)
+            elif kind == "Channel":
+                channels[rec.id] = (rec.topic, rec.schema_id)
+            elif kind == "Message":
+                topic, sid = channels[rec.channel_id]
+                out[topic].append((rec.log_time * 1e-9, schemas[sid](rec.data)))
+    except Exception:        # the tail a killed recorder left: no footer, a partial record
+        pass
+    return out
+
+
+# --- timeline A: what can go wrong with the feedback signal ---------------------------
+FAULTS_A = [("drop", 0.5), ("delay", 3.0), ("duplicate", 2.0), ("reorder", 2.0),
+            ("nan", 0.2), ("nan_short", 0.02), ("unknown", 0.5), ("flood", 2.0)]
+RECOVER = 3.5
+
+
+@pytest.fixture(scope="module")
+def timeline_a(tmp_path_factory):
+    g = Graph(tmp_path_factory.mktemp("faults_a"), next_domain_id())
+    windows = {}
+    try:
+        g.wait_controlling()
+        g.spin(4.0)                                 # settle on the targets
+        windows["before"] = (g.t0, time.monotonic())
+        for fault, dur in FAULTS_A:
+            g.spin(0.5)
+            if fault == "flood":
+                flood = subprocess.Popen(
+                    [sys.executable, str(ROOT / "test" / "flood_setpoints.py"), "--rate", "10000",
+                     "--seconds", str(dur), "--rx", str(TARGET["rx"]), "--rz", str(TARGET["rz"])],
+                    env=ros_env(g.domain), cwd=str(ROOT), stdout=subprocess.PIPE, text=True)
+                t0 = time.monotonic()
+                g.spin(dur + 0.5)
+                out, _ = flood.communicate(timeout=30)
+                t1 = time.monotonic()
+                windows["flood_sent"] = int(out.split()[0])
+            else:
+                mode = "nan" if fault.startswith("nan") else fault
+                t0 = g.set_mode(mode, delay_s=0.005)
+                g.spin(dur)
+                t1 = g.set_mode("pass")
+            g.spin(RECOVER)
+            windows[fault] = (t0, t1)
+        g.spin(1.0)
+    finally:
+        g.close()
+    windows["end"] = time.monotonic()
+    return g, windows
+
+
+def test_dropped_feedback_gives_zero_torque_then_recovers(timeline_a):
+    g, w = timeline_a
+    t0, t1 = w["drop"]
+    assert g.zero_after(t0) <= TIMEOUT + 0.05
+    assert 2 in g.levels(t0, t1 + 0.5)                        # ERROR while stale
+    assert g.torque_after(t1) <= 0.05
+    rec = g.back_in_band(t1, t1 + RECOVER)
+    print(f"drop {t1 - t0:.2f} s: zero torque after {g.zero_after(t0) * 1e3:.0f} ms, "
+          f"resumed {g.torque_after(t1) * 1e3:.0f} ms after, back in band {rec:.2f} s")
+    assert rec < 3.0
+
+
+def test_delayed_feedback_keeps_control(timeline_a):
+    g, w = timeline_a
+    t0, t1 = w["delay"]
+    assert g.zero_after(t0) > t1 - t0                     # never stale: 5 ms < timeout
+    err = g.error(t0, t1)
+    print(f"delay 5 ms for {t1 - t0:.1f} s: max error {err:.4f} deg")
+    assert err <= TOL
+    assert g.back_in_band(t1, t1 + RECOVER) < 3.0
+
+
+def test_duplicated_feedback_is_dropped_and_harmless(timeline_a):
+    g, w = timeline_a
+    t0, t1 = w["duplicate"]
+    assert g.error(t0, t1 + RECOVER) <= TOL
+    dup = int(g.last_counts()["duplicates"])
+    print(f"duplicate: {g.sent['duplicate']} published, {dup} dropped as duplicates")
+    assert 0.9 * g.sent["duplicate"] / 2 <= dup <= g.sent["duplicate"] / 2
+
+
+def test_reordered_feedback_is_refused_and_harmless(timeline_a):
+    g, w = timeline_a
+    t0, t1 = w["reorder"]
+    assert g.error(t0, t1 + RECOVER) <= TOL
+    ooo = int(g.last_counts()["out_of_order"])
+    print(f"reorder: {g.sent['reorder']} published, {ooo} refused as out of order")
+    assert 0.9 * g.sent["reorder"] / 2 <= ooo <= g.sent["reorder"] / 2 + 1
+
+
+def test_nan_bursts_never_reach_the_command(timeline_a):
+    g, w = timeline_a
+    assert all(math.isfinite(x) for _, v in g.torque for x in v)
+    t0, t1 = w["nan"]                                     # 0.2 s: longer than the timeout
+    assert g.zero_after(t0) <= TIMEOUT + 0.05
+    assert g.back_in_band(t1, t1 + RECOVER) < 3.0
+    s0, s1 = w["nan_short"]                               # 20 ms: control carries on
+    assert g.error(s0, s1 + RECOVER) <= TOL
+    n = int(g.last_counts()["not_finite"])
+    print(f"nan: {g.sent['nan']} NaN messages published, {n} refused")
+    assert 0.9 * g.sent["nan"] <= n <= g.sent["nan"]
+
+
+def test_unknown_axis_names_are_refused(timeline_a):
+    g, w = timeline_a
+    t0, t1 = w["unknown"]
+    n = int(g.last_counts()["unknown_axis"])
+    assert 0.9 * g.sent["unknown"] <= n <= g.sent["unknown"]
+    assert g.zero_after(t0) <= TIMEOUT + 0.05            # nothing usable: stale
+    assert 1 in g.levels(t1, w["end"]) or 2 in g.levels(t0, w["end"])   # WARN / ERROR
+    assert g.back_in_band(t1, t1 + RECOVER) < 3.0
+
+
+def test_setpoint_flood_at_10_khz_does_not_stop_the_loop(timeline_a):
+    g, w = timeline_a
+    t0, t1 = w["flood"]
+    ticks = [(t, int(c["ticks"])) for t, _, c in g.diag if t0 <= t <= t1]
+    rate = (ticks[-1][1] - ticks[0][1]) / (ticks[-1][0] - ticks[0][0])
+    err = g.error(t0, t1 + RECOVER)
+    print(f"flood: {w['flood_sent']} setpoints in 2 s ({w['flood_sent'] / 2:.0f}/s), "
+          f"loop {rate:.0f} Hz meanwhile, max error {err:.4f} deg")
+    assert w["flood_sent"] >= 2000
+    assert rate >= 0.8 * 500
+    assert err <= TOL
+
+
+def test_the_recording_holds_every_fault(timeline_a):
+    g, w = timeline_a
+    msgs = bag_messages(g.bag)
+    fb = msgs["/turntable/joint_states"]
+    published = sum(v for k, v in g.sent.items() if k != "dropped")
+    assert 0.98 * published <= len(fb) <= published
+    assert sum(1 for _, m in fb if any(math.isnan(p) for p in m.position)) >= \
+        0.9 * g.sent["nan"]
+    assert sum(1 for _, m in fb if "rq" in m.name) >= 0.9 * g.sent["unknown"]
+    assert len(msgs["/controller/state"]) > 0.9 * 500 * (w["end"] - w["before"][1]) * 0.9
+    assert len(msgs["/attitude/setpoint"]) >= 0.9 * w["flood_sent"]
+
+
+# --- timeline B: processes restarted or killed ----------------------------------------
+@pytest.fixture(scope="module")
+def timeline_b(tmp_path_factory):
+    g = Graph(tmp_path_factory.mktemp("faults_b"), next_domain_id())
+    w = {}
+    try:
+        g.wait_controlling()
+        g.spin(4.0)
+        w["settled"] = time.monotonic()
+        p = g.procs["controller"]
+        p.expected_exit = True
+        p.send_signal(signal.SIGKILL)
+        w["controller_killed"] = time.monotonic()
+        p.wait(10)
+        g.spin(1.0)
+        g.procs["controller"] = start("controller", g.domain)
+        w["controller_started"] = time.monotonic()
+        g.wait_controlling()
+        g.spin(4.0)
+        p = g.procs["plant"]
+        p.expected_exit = True
+        p.send_signal(signal.SIGKILL)
+        w["plant_killed"] = time.monotonic()
+        p.wait(10)
+        g.spin(1.0)
+        g.procs["plant"] = start("plant", g.domain, "-r",
+                                 "turntable/joint_states:=fault/joint_states_in")
+        w["plant_started"] = time.monotonic()
+        g.spin(6.0)
+        p = g.procs["recorder"]
+        p.expected_exit = True
+        p.send_signal(signal.SIGKILL)
+        w["recorder_killed"] = time.monotonic()
+        p.wait(10)
+        g.spin(2.0)
+        w["end"] = time.monotonic()
+        w["wall_minus_mono"] = time.time() - time.monotonic()
+    finally:
+        g.close()
+    return g, w
+
+
+def test_controller_restarted_while_the_plant_runs(timeline_b):
+    g, w = timeline_b
+    t_k, t_s = w["controller_killed"], w["controller_started"]
+    # the plant's command timeout zeroes the torque; the new controller resumes on its own
+    first = g.torque_after(t_s)
+    rec = g.back_in_band(t_s, w["plant_killed"])
+    print(f"controller restart: drift while down {g.error(t_k, t_s):.4f} deg, first torque "
+          f"{first:.2f} s after start, back in band {rec:.2f} s after start")
+    assert first < 15.0
+    assert rec < first + 3.0
+    assert g.error(t_s + first + 3.0, w["plant_killed"]) <= TOL
+
+
+def test_plant_restarted_under_a_running_controller(timeline_b):
+    g, w = timeline_b
+    t_k, t_s = w["plant_killed"], w["plant_started"]
+    assert g.zero_after(t_k) <= TIMEOUT + 0.05
+    assert 2 in g.levels(t_k, t_s + 0.5)
+    # the new plant starts at 0 deg; the controller restarts on it and steps to the target
+    rec = g.back_in_band(t_s, w["recorder_killed"])
+    first = g.torque_after(t_s)
+    print(f"plant restart: zero torque {g.zero_after(t_k) * 1e3:.0f} ms after the kill, "
+          f"torque {first:.2f} s after the new plant started, in band {rec:.2f} s after")
+    assert rec < first + 3.0 + 0.5
+
+
+def test_recorder_killed_keeps_what_it_had_and_the_loop_runs_on(timeline_b):
+    g, w = timeline_b
+    t_k = w["recorder_killed"]
+    assert g.error(t_k, w["end"]) <= TOL                  # control does not notice
+    msgs = bag_messages(g.bag)
+    offset = w["wall_minus_mono"]
+    for topic in ("/turntable/joint_states", "/controller/state", "/plant/truth",
+                  "/turntable/effort_command"):
+        last = msgs[topic][-1][0] - offset                # on the monotonic clock
+        print(f"{topic}: {len(msgs[topic])} messages, last {t_k - last:.3f} s before the kill")
+        assert t_k - last < 1.0, topic
+    # both controller incarnations are in it, the first up to its kill
+    st = [t - offset for t, _ in msgs["/controller/state"]]
+    before = [t for t in st if t < w["controller_killed"]]
+    assert w["controller_killed"] - before[-1] < 0.1
+    assert any(w["controller_started"] < t < w["plant_killed"] for t in st)
