@@ -45,10 +45,15 @@ SWEEPS = {
     "disturbance": ("constant disturbance / a_c", (0.05, 0.25, 0.5, 0.75, 1.0, 1.25), "x"),
     "coupled": ("rigid-body coupling (0: decoupled, 1: Euler)", (0.0, 1.0), ""),
 }
-# joint Monte Carlo: uniform ranges (the coupled plant is a sweep level of its own)
+# joint Monte Carlo, every factor drawn uniformly at once (the coupled plant is a sweep
+# level of its own): "wide" spans the issue's ranges, "mild" what a calibrated bench sees
 JOINT = {"inertia": (0.7, 1.3), "authority": (0.7, 1.3), "noise": (1.0, 10.0),
          "quantisation": (0.0001, 0.002), "delay": (0.0, 0.010), "saturation": (0.7, 1.0),
          "disturbance": (0.0, 0.5)}
+JOINT_MILD = {"inertia": (0.9, 1.1), "authority": (0.9, 1.1), "noise": (1.0, 2.0),
+              "quantisation": (0.0001, 0.001), "delay": (0.0, 0.004), "saturation": (0.9, 1.0),
+              "disturbance": (0.0, 0.1)}
+JOINTS = {"joint": JOINT, "joint_mild": JOINT_MILD}
 NOMINAL = {"inertia": 1.0, "authority": 1.0, "noise": 1.0, "quantisation": None,
            "delay": 0.0, "saturation": 1.0, "disturbance": None, "coupled": 0.0}
 
@@ -112,12 +117,13 @@ def design_runs(phase, controller, seeds: int, joint: int, base_seed: int):
                 runs.append(Run(f"{phase.name}/{controller}/{k}", phase.name, controller,
                                 f"sweep:{factor}", {factor: lv}, base_seed + s))
                 k += 1
-    rng = np.random.default_rng(base_seed)
-    for j in range(joint):
-        fac = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in JOINT.items()}
-        runs.append(Run(f"{phase.name}/{controller}/{k}", phase.name, controller, "joint",
-                        fac, base_seed + 1000 + j))
-        k += 1
+    for d, (design, ranges) in enumerate(JOINTS.items()):
+        rng = np.random.default_rng(base_seed + d)
+        for j in range(joint):
+            fac = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in ranges.items()}
+            runs.append(Run(f"{phase.name}/{controller}/{k}", phase.name, controller, design,
+                            fac, base_seed + 1000 * (d + 1) + j))
+            k += 1
     return runs
 
 
@@ -125,7 +131,7 @@ def summarise(scores):
     """One run's figures: pass, worst settling, overshoot and steady-state error."""
     steps = [s for s in scores if s.kind == "step"]
     settle = max((s.settling_time_s if math.isfinite(s.settling_time_s) else math.inf)
-                 for s in steps) if steps else 0.0
+                 for s in steps) if steps else math.nan        # a hold phase has no step
     over = max((s.overshoot_deg for s in steps), default=0.0)
     ss = max(((s.steady_state_error_deg if math.isfinite(s.steady_state_error_deg) else math.inf)
               for s in scores), default=0.0)
@@ -156,12 +162,15 @@ def run_group(phase, runs, batch, progress):
 
 
 def _fmt(x, nd=3):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
     return "never" if not math.isfinite(x) else f"{x:.{nd}f}"
 
 
 def _quant(xs, q):
     xs = np.asarray(xs, dtype=float)
     # nearest rank: a never-settled run (inf) counts without poisoning the interpolation
+    xs = xs[~np.isnan(xs)]
     return float(np.quantile(xs, q, method="inverted_cdf")) if len(xs) else math.nan
 
 
@@ -182,34 +191,41 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
           "`python -m adrc_attitude.robustness --replay ID` re-runs one alone in the scalar "
           "simulator.", "",
           "Factors (each sweep varies one, the rest stay at the phase file's values):", "",
-          "| factor | meaning | sweep levels | joint range |", "|---|---|---|---|"]
+          "| factor | meaning | sweep levels | joint (wide) range | joint (mild) range |",
+          "|---|---|---|---|---|"]
     for f, (label, levels, unit) in SWEEPS.items():
-        jr = JOINT.get(f)
+        jr, jm = JOINT.get(f), JOINT_MILD.get(f)
         md.append(f"| {f} | {label} | {', '.join(f'{v:g}' for v in levels)} {unit} | "
-                  + (f"{jr[0]:g} to {jr[1]:g}" if jr else "-") + " |")
-    md += ["", f"Sweeps: {args.seeds} seeds per level. Joint: {args.joint} runs per phase and "
-           "controller, every factor drawn uniformly at once. Noise multiplies the phase's "
+                  + (f"{jr[0]:g} to {jr[1]:g}" if jr else "-") + " | "
+                  + (f"{jm[0]:g} to {jm[1]:g}" if jm else "-") + " |")
+    md += ["", f"Sweeps: {args.seeds} seeds per level. Joint: {args.joint} runs per phase, "
+           "controller and range set, every factor drawn uniformly at once (wide: the ranges "
+           "the issue asks for, all at their worst together; mild: what a calibrated bench "
+           "should stay within). Noise multiplies the phase's "
            "sensor noise RMS; disturbance replaces the phase's bias with +-level x a_c "
            "(sign alternating with the seed); saturation scales the torque limit (1 = I a_c, "
            "the authority the controller assumes); coupled runs Euler's equation on all three "
            "axes, the axes the phase does not control left free.", ""]
     for ph in phases:
-        md += [f"## {ph}", "", "### Joint Monte Carlo", "",
-               "| controller | pass [%] | settle p50 / p95 [s] | overshoot p50 / p95 [deg] | "
-               "ss error p50 / p95 [deg] |", "|---|---|---|---|---|"]
-        for k in kinds:
-            js = [s for r, s in results if r.phase == ph and r.controller == k and
-                  r.design == "joint"]
-            if not js:
-                continue
-            st = [s["settle_s"] for s in js]
-            ov = [s["overshoot_deg"] for s in js]
-            ss = [s["ss_error_deg"] for s in js]
-            md.append(f"| {k} | {100 * np.mean([s['passed'] for s in js]):.0f} | "
-                      f"{_fmt(_quant(st, .5))} / {_fmt(_quant(st, .95))} | "
-                      f"{_quant(ov, .5):.4f} / {_quant(ov, .95):.4f} | "
-                      f"{_fmt(_quant(ss, .5), 4)} / {_fmt(_quant(ss, .95), 4)} |")
-        md += ["", "### Sweeps: share of runs passing [%]", ""]
+        md += [f"## {ph}", ""]
+        for design in JOINTS:
+            md += [f"### Joint Monte Carlo ({design.replace('joint_', '') if '_' in design else 'wide'})",
+                   "", "| controller | pass [%] | settle p50 / p95 [s] | overshoot p50 / p95 "
+                   "[deg] | ss error p50 / p95 [deg] |", "|---|---|---|---|---|"]
+            for k in kinds:
+                js = [s for r, s in results if r.phase == ph and r.controller == k and
+                      r.design == design]
+                if not js:
+                    continue
+                st = [s["settle_s"] for s in js]
+                ov = [s["overshoot_deg"] for s in js]
+                ss = [s["ss_error_deg"] for s in js]
+                md.append(f"| {k} | {100 * np.mean([s['passed'] for s in js]):.0f} | "
+                          f"{_fmt(_quant(st, .5))} / {_fmt(_quant(st, .95))} | "
+                          f"{_quant(ov, .5):.4f} / {_quant(ov, .95):.4f} | "
+                          f"{_fmt(_quant(ss, .5), 4)} / {_fmt(_quant(ss, .95), 4)} |")
+            md.append("")
+        md += ["### Sweeps: share of runs passing [%]", ""]
         fig, axs = plt.subplots(2, 4, figsize=(16, 7))
         for ax, (f, (label, levels, unit)) in zip(axs.flat, SWEEPS.items()):
             md += [f"**{f}** ({label})", "",
@@ -245,8 +261,9 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
                 data.append(np.where(np.isfinite(v), v, np.nan))
             ax.boxplot([d[np.isfinite(d)] if np.isfinite(d).any() else [np.nan] for d in data],
                        tick_labels=kinds)
-            ax.set_title(title + " (joint; never-settled runs left out)")
-            ax.set_yscale("log" if key != "settle_s" else "linear")
+            ax.set_title(title + " (wide joint; never-settled runs left out)", fontsize=9)
+            if key != "settle_s" and any((d[np.isfinite(d)] > 0).any() for d in data):
+                ax.set_yscale("log")
             ax.tick_params(axis="x", rotation=30)
         fig.suptitle(f"{ph}: joint Monte Carlo distributions")
         fig.tight_layout()

@@ -1,0 +1,62 @@
+"""The robustness campaign command on a small design: it writes its report, figures and
+run list, and any run of the list replays alone in the scalar simulator to the same scores
+(the reference: run_phase, the scalar simulator, an independent code path)."""
+import json
+import math
+
+import pytest
+
+from adrc_attitude import robustness
+from adrc_attitude.cli import run_main
+from conftest import PHASE_FILES
+
+PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
+
+
+@pytest.fixture(scope="module")
+def campaign(tmp_path_factory):
+    d = tmp_path_factory.mktemp("rob")
+    out = d / "R.md"
+    rc = robustness.main(["--phase", str(PHASE3), "--controller", "enhanced", "--controller",
+                          "relay", "--seeds", "1", "--joint", "2", "--out", str(out),
+                          "--dir", str(d / "fig")])
+    assert rc == 0
+    return d, out.read_text(), json.loads((d / "fig" / "runs.json").read_text())
+
+
+def test_report_tables_figures_and_run_list(campaign):
+    d, md, runs = campaign
+    n_levels = sum(len(v[1]) for v in robustness.SWEEPS.values())
+    assert len(runs["runs"]) == 2 * (n_levels + 2 * 2)         # 2 controllers
+    for factor in robustness.SWEEPS:
+        assert f"**{factor}**" in md
+    assert "Where the enhanced controller stops" in md
+    assert (d / "fig" / "phase3_docking_initial_sweeps.png").stat().st_size > 10_000
+    nominal = [r for r in runs["runs"] if r["design"] == "sweep:inertia" and
+               r["factors"]["inertia"] == 1.0]
+    # the phase file's own conditions: the enhanced controller passes, the bare relay does
+    # not (the same outcome as `compare`, README)
+    assert {r["controller"]: r["result"]["passed"] for r in nominal} == {"enhanced": True,
+                                                                        "relay": False}
+
+
+def test_any_run_replays_alone_in_the_scalar_simulator(campaign, capsys):
+    d, _, runs = campaign
+    for rec in (runs["runs"][5], [r for r in runs["runs"] if r["design"] == "joint"][0],
+                [r for r in runs["runs"] if r["factors"].get("coupled") == 1.0][0]):
+        got = robustness.replay(rec["id"], d / "fig" / "runs.json")
+        assert got["passed"] == rec["result"]["passed"]
+        for k in ("settle_s", "overshoot_deg", "ss_error_deg"):
+            want = rec["result"][k]
+            if want is None:
+                assert not math.isfinite(got[k])
+            else:   # the campaign stores angles as float32
+                assert got[k] == pytest.approx(want, abs=1e-5)
+
+
+def test_unknown_run_or_missing_list_is_refused_with_exit_2(campaign, tmp_path, capsys):
+    d, _, _ = campaign
+    assert run_main(robustness.main, ["--dir", str(d / "fig"), "--replay", "nope/0"]) == 2
+    assert "nope/0" in capsys.readouterr().err
+    assert run_main(robustness.main, ["--dir", str(tmp_path), "--replay", "x"]) == 2
+    assert "runs.json" in capsys.readouterr().err
