@@ -34,6 +34,7 @@ setup(
             "report = adrc_attitude.report:entry",
             "replay = adrc_attitude.replay:entry",
             "rerun = adrc_attitude.rerun:entry",
+            "robustness = adrc_attitude.robustness:entry",
         ],
     },
 )

@@ -32,11 +32,11 @@ from dataclasses import replace
 import numpy as np
 
 from .core import CONTROLLER_TYPES, make_axis_controller
-from .phase import load_phase
+from .phase import config_dir, load_phase
 from .batch_sim import run_batch
 from .simulation import run_phase, with_controller
 
-CONFIG = pathlib.Path(__file__).resolve().parent.parent / "config"
+CONFIG = config_dir()
 BLOCK = 100
 
 

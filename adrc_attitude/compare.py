@@ -10,11 +10,10 @@ import pathlib
 import sys
 
 from .core.config import CONTROLLER_TYPES
-from .phase import load_phase
+from .phase import config_dir, load_phase
 from .simulation import run_phase, score_run, with_controller
 
-DEFAULT_FILES = sorted(str(p) for p in (pathlib.Path(__file__).resolve().parent.parent /
-                                         "config").glob("phase*.yaml"))
+DEFAULT_FILES = sorted(str(p) for p in config_dir().glob("phase*.yaml"))
 
 
 def _worst(vals):

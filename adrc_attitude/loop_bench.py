@@ -22,8 +22,9 @@ import time
 import numpy as np
 
 from .bench import command_for, cpu_seconds, ros_env, stop
+from .phase import config_dir
 
-PHASE = pathlib.Path(__file__).resolve().parent.parent / "config" / "phase3_docking_initial.yaml"
+PHASE = config_dir() / "phase3_docking_initial.yaml"
 
 
 def peak_rss_mb(pid):

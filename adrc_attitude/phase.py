@@ -26,6 +26,19 @@ CONTROLLER_NODE_PARAMS = {
 }
 
 
+def config_dir() -> pathlib.Path:
+    """The folder of the shipped phase files: ``config/`` of the source tree when running
+    from it, else the installed ``share/adrc_attitude/config`` (through the ament index)."""
+    here = pathlib.Path(__file__).resolve().parent.parent / "config"
+    if here.is_dir():
+        return here
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        return pathlib.Path(get_package_share_directory("adrc_attitude")) / "config"
+    except (ImportError, LookupError, ValueError):
+        return here
+
+
 class PhaseFileError(ValueError):
     """A phase file could not be used; the message names the file and what is wrong."""
 

@@ -26,12 +26,13 @@ import time
 import numpy as np
 
 from .batch_sim import run_batch, scalar_phase, score_batch
+from .benchmarks import machine
 from .cli import run_main
-from .phase import PhaseFileError, load_phase
+from .phase import PhaseFileError, config_dir, load_phase
 from .simulation import run_phase, score_run, with_controller
 from sim_plant import AXES
 
-CONFIG = pathlib.Path(__file__).resolve().parent.parent / "config"
+CONFIG = config_dir()
 COMPARATORS = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
 
 # factor: (label, levels of the sweep, unit)
@@ -364,7 +365,6 @@ def main(argv=None):
     print(file=sys.stderr)
     elapsed = time.perf_counter() - t0
     out_dir.mkdir(parents=True, exist_ok=True)
-    from .benchmarks import machine
     m = machine()
     md = write_report(results, args, out_dir, elapsed, f"{m['cpu']}, {m['cores']} cores, "
                       f"Python {m['python']}, {m['date']}")
@@ -381,5 +381,9 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
+def entry():
     sys.exit(run_main(main))
+
+
+if __name__ == "__main__":
+    entry()

@@ -17,8 +17,7 @@ from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay", "rerun",
-               "simulate", "compare",
-               "phase-plane")
+               "simulate", "compare", "phase-plane", "robustness")
 
 
 @pytest.fixture(scope="module")
