@@ -134,6 +134,9 @@ class ControllerNode(Node):
         self.timer = self.create_timer(self.section.core.dt_s, self.on_tick)
         self.diag_timer = self.create_timer(0.5, self.publish_diagnostics)
         self._state_msg = self._make_state_msg()
+        self._effort_msg = Float64MultiArray()
+        self._relay_msg = Int8MultiArray()
+        self._relay_listened = True         # until the first diagnostics look
         self.get_logger().info(
             f"controlling {list(self.axes)} with '{self.section.core.controller_type}' at "
             f"{self.section.core.rate_hz:.0f} Hz")
@@ -286,8 +289,14 @@ class ControllerNode(Node):
         self._publish_state(torques, steps, age)
 
     def _publish(self, torques, relays):
-        self.pub_effort.publish(Float64MultiArray(data=torques))
-        self.pub_relay.publish(Int8MultiArray(data=relays))
+        # one message object per topic, refilled every tick (building one costs more than
+        # the step); the relay topic only while someone subscribes (a plant in relay mode,
+        # a recorder): each publish to a matched reader is tens of microseconds
+        self._effort_msg.data = torques
+        self.pub_effort.publish(self._effort_msg)
+        if self._relay_listened:
+            self._relay_msg.data = relays
+            self.pub_relay.publish(self._relay_msg)
 
     def _make_state_msg(self):
         m = Float64MultiArray()
@@ -325,6 +334,7 @@ class ControllerNode(Node):
         return out
 
     def publish_diagnostics(self):
+        self._relay_listened = self.pub_relay.get_subscription_count() > 0
         st = DiagnosticStatus(name="adrc_attitude: controller", hardware_id="turntable")
         rejected = sum(v for k, v in self.counts.items() if k != "setpoint_clamped")
         # more than SETPOINT_FLOOD_HZ setpoints a second since the last report: a flood
