@@ -222,12 +222,15 @@ def main(argv=None):
               f"{10 if quick else 500} {b_el:.2f} s, peak {peak:.0f} MB", flush=True)
     prof = None if quick else profile_batch(_shorter(phase, 1.0), B)
     # --- ROS --------------------------------------------------------------------------
-    loop_rows, rec_rows = [], []
+    loop_rows, rec_rows, ctrl_prof = [], [], None
     if not args.no_ros:
         from .loop_bench import run_loop
         domain = 20 + os.getpid() % 60
         for hz in (float(x) for x in args.loop_rates.split(",")):
             loop_rows.append(run_loop(hz, args.loop_seconds, domain, log=sys.stdout))
+        from .loop_bench import SLOW_RATE_OVERRIDES, profile_controller
+        ctrl_prof = profile_controller(max(float(x) for x in args.loop_rates.split(",")),
+                                       10.0, domain)
         from .recorder_bench import main as recorder_bench
         rec_rows = recorder_bench()
     m = machine()
@@ -286,17 +289,24 @@ def main(argv=None):
         md += ["", f"## The ROS loop (plant, controller and recorder processes over DDS, "
                f"holding phase 3's axes, {args.loop_seconds:g} s per rate)", "",
                "| rate [Hz] | achieved [Hz] | period error p50 / p99 / max [us] | late ticks | "
-               "missed cycles | latency p50 / p99 [us] | CPU controller / plant / recorder "
+               "missed cycles | latency p50 / p99 [us] | of which transport p50 / p99 [us] | "
+               "CPU controller / plant / recorder "
                "[% of a core] | peak RSS controller / plant / recorder [MB] |",
-               "|---|---|---|---|---|---|---|---|"]
+               "|---|---|---|---|---|---|---|---|---|"]
         for r in loop_rows:
             md.append(f"| {r['rate_hz_target']:.0f} | {r['rate_hz']:.1f} | "
                       f"{r['period_err_p50_us']:.0f} / {r['period_err_p99_us']:.0f} / "
                       f"{r['period_err_max_us']:.0f} | {r['late_ticks']} | {r['missed_cycles']} | "
                       f"{r['latency_p50_us']:.0f} / {r['latency_p99_us']:.0f} | "
+                      f"{r['transport_p50_us']:.0f} / {r['transport_p99_us']:.0f} | "
                       f"{r.get('cpu_controller_pct')} / {r.get('cpu_plant_pct')} / "
                       f"{r.get('cpu_recorder_pct')} | {r.get('peak_rss_controller_mb')} / "
                       f"{r.get('peak_rss_plant_mb')} / {r.get('peak_rss_recorder_mb')} |")
+        if any(r["rate_hz_target"] < 150.0 for r in loop_rows):
+            md += ["", "Below 150 Hz the phase-3 observer gains are refused (forward Euler "
+                   "unstable); those rows run with "
+                   + ", ".join(f"`{k}: {v}`" for k, v in SLOW_RATE_OVERRIDES.items())
+                   + ", the only change."]
         k1 = [r for r in loop_rows if r["rate_hz_target"] == 1000.0]
         if k1:
             r = k1[0]
@@ -304,13 +314,20 @@ def main(argv=None):
                    f"{r['period_err_p99_us']:.0f}), no missed cycles in 60 s (measured "
                    f"{r['missed_cycles']}), controller <= 20 % of a core (measured "
                    f"{r.get('cpu_controller_pct')}), latency p99 < 500 us (measured "
-                   f"{r['latency_p99_us']:.0f})."]
+                   f"{r['latency_p99_us']:.0f} from the sample's stamp to the command, of "
+                   f"which {r['transport_p99_us']:.0f} before it arrived: the rest is the "
+                   "wait for the next tick, up to one period, since the timer and the "
+                   "plant's sensor are not synchronised)."]
     if rec_rows:
         md += ["", "## Recorder (a process recording 4 reliable JointState topics, 3 s per rate)",
                "", "| asked [msg/s] | sent [msg/s] | recorded [msg/s] | written [MB/s] | lost [%] "
                "| recorder peak RSS [MB] |", "|---|---|---|---|---|---|"]
         md += [f"| {r['asked_hz']} | {r['sent_hz']:.0f} | {r['recorded_hz']:.0f} | "
                f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} | {r['peak_rss_mb']} |" for r in rec_rows]
+    if ctrl_prof:
+        lines = [ln for ln in ctrl_prof.splitlines() if ln.strip()]
+        md += ["", "## Profile of the controller process at the highest rate (pyinstrument, "
+               "10 s with a plant; wall time, idle included)", "", "```"] + lines[:60] + ["```"]
     if prof:
         md += ["", "## Profile of the batch simulator (pyinstrument, phase 1, 1 s, "
                f"{B} runs)", "", "```", prof.strip(), "```"]

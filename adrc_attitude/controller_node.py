@@ -43,9 +43,11 @@ MAX_CATCH_UP = 20          # control periods a late tick may catch up; beyond: r
 # was stepped on, steps how many times (a late tick catches up), epoch counts resets: with
 # them a recording can be fed through the core again (adrc_attitude.rerun).
 # feedback_age_s is the feedback-to-command latency of the tick: from the stamp of the
-# sample used to the command (NaN for unstamped feedback).
+# sample used to the command; feedback_transport_s the part of it before the sample arrived
+# here (the rest is the wait for the timer). NaN for unstamped feedback.
 STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg",
-                                               "steps", "epoch", "feedback_age_s")
+                                               "steps", "epoch", "feedback_age_s",
+                                               "feedback_transport_s")
 
 
 class RejectedInput(ValueError):
@@ -102,6 +104,7 @@ class ControllerNode(Node):
         self.duplicates = 0                 # feedback with the stamp already used (dropped)
         self.feedback_stamp_ns = 0          # header stamp of the last good feedback
         self.ages = []                      # feedback age at each command [s] (stamped input)
+        self.transport = math.nan           # stamp to arrival of the last good feedback [s]
         self.setpoints_received = 0         # every message on attitude/setpoint
         self._setpoints_seen = 0            # ... at the last diagnostics
         self.enabled = True
@@ -191,6 +194,7 @@ class ControllerNode(Node):
         self.feedback_at = time.monotonic()
         if stamp:
             self.feedback_stamp_ns = stamp
+            self.transport = time.time() - stamp * 1e-9
 
     def on_setpoint(self, msg):
         self.setpoints_received += 1
@@ -286,7 +290,7 @@ class ControllerNode(Node):
             if len(self.ages) > 5000:
                 del self.ages[:2500]
         self.ticks += 1
-        self._publish_state(torques, steps, age)
+        self._publish_state(torques, steps, age, self.transport)
 
     def _publish(self, torques, relays):
         # one message object per topic, refilled every tick (building one costs more than
@@ -307,14 +311,14 @@ class ControllerNode(Node):
                                             size=len(STATE_COLUMNS), stride=len(STATE_COLUMNS))]
         return m
 
-    def _publish_state(self, torques, steps, age):
+    def _publish_state(self, torques, steps, age, transport):
         stamp = self.get_clock().now().nanoseconds * 1e-9
         row = []
         for j, (a, c) in enumerate(zip(self.axes, self.controllers)):
             row.append(stamp)
             row.extend(c.state())
             row.extend((torques[j], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0),
-                        float(steps), float(self.epoch), age))
+                        float(steps), float(self.epoch), age, transport))
         self._state_msg.data = row
         self.pub_state.publish(self._state_msg)
 

@@ -6,7 +6,9 @@ controller publishes (``controller/state`` every tick, all of it received here).
 - late ticks (period > 1.5 control periods) and missed cycles (control periods a late tick
   had to catch up: ``steps - 1`` summed);
 - feedback-to-command latency (p50, p99): the ``feedback_age_s`` column, from the stamp of
-  the plant sample used to the command computed from it;
+  the plant sample used to the command computed from it, and the part of it spent before
+  the sample arrived (``feedback_transport_s``, DDS); the rest is the wait for the next
+  tick, up to one period with unsynchronised timers;
 - CPU of each node (share of one core over the measured window) and its peak resident
   memory (``VmHWM``).
 
@@ -37,6 +39,53 @@ def peak_rss_mb(pid):
     return None
 
 
+# The phase-3 observer gains are refused below ~150 Hz (forward Euler unstable); at lower
+# rates the loop runs with beta02 lowered to this, the only change (the cost is the same).
+SLOW_RATE_OVERRIDES = {"beta02": -200.0}
+
+
+def controller_args(rate_hz, phase_file=PHASE):
+    args = ["--ros-args", "--params-file", str(phase_file), "-p", f"rate_hz:={float(rate_hz)}"]
+    if rate_hz < 150.0:
+        args += [a for k, v in SLOW_RATE_OVERRIDES.items() for a in ("-p", f"{k}:={v}")]
+    return args
+
+
+def plant_args(rate_hz, phase_file=PHASE):
+    return ["--ros-args", "--params-file", str(phase_file), "-p",
+            f"sensor_rate_hz:={float(rate_hz)}", "-p", f"plant_rate_hz:={5.0 * rate_hz}"]
+
+
+def profile_controller(rate_hz, seconds, domain_id, phase_file=PHASE):
+    """pyinstrument's profile of the controller process at ``rate_hz`` with a plant, as
+    text (None if pyinstrument is not installed)."""
+    import shutil
+    import signal
+    import subprocess
+    exe = shutil.which("pyinstrument")
+    if exe is None:
+        return None
+    env = ros_env(domain_id)
+    out = tempfile.NamedTemporaryFile(suffix=".txt", delete=False).name
+    plant = subprocess.Popen(command_for("plant") + plant_args(rate_hz, phase_file), env=env,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ctrl = subprocess.Popen([exe, "-i", "0.0005", "-r", "text", "-o", out, "-m",
+                             "adrc_attitude.controller_node"] + controller_args(rate_hz, phase_file),
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        time.sleep(seconds)
+    finally:
+        ctrl.send_signal(signal.SIGINT)
+        try:
+            ctrl.wait(30)
+        except subprocess.TimeoutExpired:
+            ctrl.kill()
+        stop(plant)
+    text = pathlib.Path(out).read_text() if os.path.exists(out) else ""
+    os.unlink(out)
+    return text or None
+
+
 def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=None):
     import subprocess
     import rclpy
@@ -46,10 +95,6 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
     from rclpy.qos import QoSProfile
     from std_msgs.msg import Float64MultiArray
     env = ros_env(domain_id)
-    base = ["--ros-args", "--params-file", str(phase_file)]
-    ctrl_args = base + ["-p", f"rate_hz:={float(rate_hz)}"]
-    plant_args = base + ["-p", f"sensor_rate_hz:={float(rate_hz)}",
-                         "-p", f"plant_rate_hz:={5.0 * rate_hz}"]
     ctx = Context()
     rclpy.init(context=ctx, domain_id=domain_id)
     node = Node("loop_bench", context=ctx)
@@ -74,11 +119,13 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
             procs["recorder"] = subprocess.Popen(
                 command_for("recorder") + ["--ros-args", "-p",
                                            f"output_dir:={pathlib.Path(tmp.name) / 'bag'}"],
-                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
             time.sleep(1.0)
-        procs["plant"] = subprocess.Popen(command_for("plant") + plant_args, env=env,
+        procs["plant"] = subprocess.Popen(command_for("plant") + plant_args(rate_hz, phase_file),
+                                          env=env,
                                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        procs["controller"] = subprocess.Popen(command_for("controller") + ctrl_args, env=env,
+        procs["controller"] = subprocess.Popen(command_for("controller") +
+                                               controller_args(rate_hz, phase_file), env=env,
                                                stdout=subprocess.DEVNULL,
                                                stderr=subprocess.PIPE)
         t_end = time.monotonic() + 30.0
@@ -86,7 +133,8 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
             ex.spin_once(timeout_sec=0.05)
             for n, p in procs.items():
                 if p.poll() is not None:
-                    raise RuntimeError(f"{n} exited with {p.returncode}")
+                    err = p.stderr.read().decode(errors="replace")[-1500:] if p.stderr else ""
+                    raise RuntimeError(f"{n} exited with {p.returncode}: {err}")
         if len(rows) < 100:
             raise RuntimeError("the controller did not start publishing its state")
         ex.spin_once(timeout_sec=0.5)
@@ -109,13 +157,15 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
         tmp.cleanup()
     nf = len(fields)
     S = np.array([r[:nf] for r in rows if len(r) >= nf])
-    ix = {n: fields.index(n) for n in ("stamp_s", "steps", "feedback_age_s")}
+    ix = {n: fields.index(n) for n in ("stamp_s", "steps", "feedback_age_s",
+                                       "feedback_transport_s")}
     stamps = S[:, ix["stamp_s"]]
     per = np.diff(stamps)
     dt = 1.0 / rate_hz
     err = np.abs(per - dt)
     age = S[:, ix["feedback_age_s"]]
-    age = age[np.isfinite(age)]
+    tr = S[:, ix["feedback_transport_s"]]
+    age, tr = age[np.isfinite(age)], tr[np.isfinite(tr)]
     steps = S[:, ix["steps"]]
     out = {"rate_hz_target": rate_hz, "seconds": round(wall, 1), "ticks": len(stamps),
            "rate_hz": (len(stamps) - 1) / (stamps[-1] - stamps[0]),
@@ -126,6 +176,8 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
            "missed_cycles": int(np.sum(steps - 1)),
            "latency_p50_us": float(np.percentile(age, 50) * 1e6),
            "latency_p99_us": float(np.percentile(age, 99) * 1e6),
+           "transport_p50_us": float(np.percentile(tr, 50) * 1e6),
+           "transport_p99_us": float(np.percentile(tr, 99) * 1e6),
            "expected_ticks": int(round(wall * rate_hz))}
     out.update({f"cpu_{n}_pct": round(v, 1) for n, v in cpu.items()})
     out.update({f"peak_rss_{n}_mb": v for n, v in mem.items()})
@@ -133,6 +185,7 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
         print(f"loop {rate_hz:.0f} Hz x {wall:.0f} s: {out['rate_hz']:.1f} Hz, period error "
               f"p50 {out['period_err_p50_us']:.0f} / p99 {out['period_err_p99_us']:.0f} / max "
               f"{out['period_err_max_us']:.0f} us, missed {out['missed_cycles']}, latency p50 "
-              f"{out['latency_p50_us']:.0f} / p99 {out['latency_p99_us']:.0f} us, CPU "
+              f"{out['latency_p50_us']:.0f} / p99 {out['latency_p99_us']:.0f} us (transport p50 "
+              f"{out['transport_p50_us']:.0f} / p99 {out['transport_p99_us']:.0f}), CPU "
               + ", ".join(f"{n} {v:.0f} %" for n, v in cpu.items()), file=log, flush=True)
     return out
