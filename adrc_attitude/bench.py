@@ -40,7 +40,7 @@ def command_for(exe):
         path = os.path.join(get_package_prefix("adrc_attitude"), "lib", "adrc_attitude", exe)
         if os.access(path, os.X_OK):
             return [path]
-    except (ImportError, PackageNotFoundError, ValueError):
+    except (ImportError, LookupError, ValueError, OSError):   # no colcon install in sight
         pass
     return [sys.executable, "-m", EXECUTABLES[exe]]
 

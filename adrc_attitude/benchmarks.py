@@ -103,6 +103,10 @@ def pypi_adrc_stepper(dt, b0):
     return c.step
 
 
+def _mb(x):
+    return "?" if x is None else f"{x:.1f}"
+
+
 def _shorter(phase, seconds):
     return replace(phase, schedule=replace(phase.schedule, duration_s=seconds))
 
@@ -257,7 +261,7 @@ def main(argv=None):
            "## Offline simulator, scalar (one core, whole phases)", "",
            "| phase | axis-steps/s | real-time factor | wall [s] |", "|---|---|---|---|"]
     md += [f"| {n} | {a:,.0f} | {r:.1f} | {e:.2f} |" for n, a, r, e in sims]
-    best = max(r for _, _, r, _ in per_kind)
+    best = max(r for _, _, _, r in per_kind)
     enh_b = dict((k, (s_, b_, r_)) for k, s_, b_, r_ in per_kind)["enhanced"]
     md += ["", f"## Batch simulator against scalar, per variant (phase 1, {short.schedule.duration_s:g} s, "
            f"{B} runs per batch, same run)", "",
@@ -300,11 +304,12 @@ def main(argv=None):
                       f"{r['latency_p50_us']:.0f} / {r['latency_p99_us']:.0f} | "
                       f"{r['transport_p50_us']:.0f} / {r['transport_p99_us']:.0f} | "
                       f"{r.get('cpu_controller_pct')} / {r.get('cpu_plant_pct')} / "
-                      f"{r.get('cpu_recorder_pct')} | {r.get('peak_rss_controller_mb')} / "
-                      f"{r.get('peak_rss_plant_mb')} / {r.get('peak_rss_recorder_mb')} |")
-        if any(r["rate_hz_target"] < 150.0 for r in loop_rows):
-            md += ["", "Below 150 Hz the phase-3 observer gains are refused (forward Euler "
-                   "unstable); those rows run with "
+                      f"{r.get('cpu_recorder_pct')} | {_mb(r.get('peak_rss_controller_mb'))} / "
+                      f"{_mb(r.get('peak_rss_plant_mb'))} / {_mb(r.get('peak_rss_recorder_mb'))} |")
+        slow = [f"{r['rate_hz_target']:.0f}" for r in loop_rows if r["slow_overrides"]]
+        if slow:
+            md += ["", f"At {', '.join(slow)} Hz the phase-3 observer gains are refused "
+                   "(forward Euler unstable); those rows run with "
                    + ", ".join(f"`{k}: {v}`" for k, v in SLOW_RATE_OVERRIDES.items())
                    + ", the only change."]
         k1 = [r for r in loop_rows if r["rate_hz_target"] == 1000.0]
@@ -323,7 +328,7 @@ def main(argv=None):
                "", "| asked [msg/s] | sent [msg/s] | recorded [msg/s] | written [MB/s] | lost [%] "
                "| recorder peak RSS [MB] |", "|---|---|---|---|---|---|"]
         md += [f"| {r['asked_hz']} | {r['sent_hz']:.0f} | {r['recorded_hz']:.0f} | "
-               f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} | {r['peak_rss_mb']} |" for r in rec_rows]
+               f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} | {_mb(r['peak_rss_mb'])} |" for r in rec_rows]
     if ctrl_prof:
         lines = [ln for ln in ctrl_prof.splitlines() if ln.strip()]
         md += ["", "## Profile of the controller process at the highest rate (pyinstrument, "

@@ -39,14 +39,26 @@ def peak_rss_mb(pid):
     return None
 
 
-# The phase-3 observer gains are refused below ~150 Hz (forward Euler unstable); at lower
-# rates the loop runs with beta02 lowered to this, the only change (the cost is the same).
+# The phase-3 observer gains are refused at low rates (forward Euler unstable below about
+# 250 Hz); there the loop runs with beta02 lowered to this, the only change (same cost).
 SLOW_RATE_OVERRIDES = {"beta02": -200.0}
+
+
+def needs_slow_overrides(rate_hz, phase_file=PHASE):
+    """True when the phase's controller gains are refused at ``rate_hz``."""
+    from .core.errors import ParameterError
+    from .phase import load_phase
+    core = load_phase(phase_file).controller.core
+    try:
+        core.from_mapping({"rate_hz": float(rate_hz)}, base=core)
+        return False
+    except ParameterError:
+        return True
 
 
 def controller_args(rate_hz, phase_file=PHASE):
     args = ["--ros-args", "--params-file", str(phase_file), "-p", f"rate_hz:={float(rate_hz)}"]
-    if rate_hz < 150.0:
+    if needs_slow_overrides(rate_hz, phase_file):
         args += [a for k, v in SLOW_RATE_OVERRIDES.items() for a in ("-p", f"{k}:={v}")]
     return args
 
@@ -168,6 +180,7 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
     age, tr = age[np.isfinite(age)], tr[np.isfinite(tr)]
     steps = S[:, ix["steps"]]
     out = {"rate_hz_target": rate_hz, "seconds": round(wall, 1), "ticks": len(stamps),
+           "slow_overrides": needs_slow_overrides(rate_hz, phase_file),
            "rate_hz": (len(stamps) - 1) / (stamps[-1] - stamps[0]),
            "period_err_p50_us": float(np.percentile(err, 50) * 1e6),
            "period_err_p99_us": float(np.percentile(err, 99) * 1e6),

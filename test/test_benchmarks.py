@@ -11,3 +11,19 @@ def test_benchmark_command_writes_a_row_per_controller(tmp_path, capsys):
     for kind in CONTROLLER_TYPES:
         assert f"| {kind} |" in text
     assert "axis-steps/s" in text and "| cores |" in text
+
+
+def test_loop_benchmark_reports_every_figure(tmp_path):
+    """A short ROS loop run: every figure the BENCHMARKS.md row needs is there and finite.
+    No figure is compared with a target here (benchmarks print numbers; they assert none)."""
+    import math
+    from adrc_attitude.loop_bench import run_loop
+    from conftest import next_domain_id
+    r = run_loop(200.0, 2.0, next_domain_id())
+    for k in ("rate_hz", "period_err_p50_us", "period_err_p99_us", "period_err_max_us",
+              "latency_p50_us", "latency_p99_us", "transport_p50_us", "transport_p99_us",
+              "cpu_controller_pct", "cpu_plant_pct", "cpu_recorder_pct",
+              "peak_rss_controller_mb", "peak_rss_plant_mb", "peak_rss_recorder_mb"):
+        assert r[k] is not None and math.isfinite(r[k]), k
+    assert r["ticks"] > 0 and r["missed_cycles"] >= 0
+    assert r["transport_p50_us"] <= r["latency_p50_us"]     # transport is part of the age

@@ -168,6 +168,15 @@ class Graph:
                 return time.monotonic()
         raise AssertionError("no torque from the controller")
 
+    def kill(self, name):
+        """SIGKILL one process; returns when it was sent (monotonic)."""
+        p = self.procs[name]
+        p.expected_exit = True
+        p.send_signal(signal.SIGKILL)
+        t = time.monotonic()
+        p.wait(10)
+        return t
+
     def close(self):
         for name in sorted(self.procs, key=lambda n: n == "recorder"):
             stop(self.procs[name])
@@ -381,31 +390,19 @@ def timeline_b(tmp_path_factory):
         g.wait_controlling()
         g.spin(4.0)
         w["settled"] = time.monotonic()
-        p = g.procs["controller"]
-        p.expected_exit = True
-        p.send_signal(signal.SIGKILL)
-        w["controller_killed"] = time.monotonic()
-        p.wait(10)
+        w["controller_killed"] = g.kill("controller")
         g.spin(1.0)
         g.procs["controller"] = start("controller", g.domain)
         w["controller_started"] = time.monotonic()
         g.wait_controlling()
         g.spin(4.0)
-        p = g.procs["plant"]
-        p.expected_exit = True
-        p.send_signal(signal.SIGKILL)
-        w["plant_killed"] = time.monotonic()
-        p.wait(10)
+        w["plant_killed"] = g.kill("plant")
         g.spin(1.0)
         g.procs["plant"] = start("plant", g.domain, "-r",
                                  "turntable/joint_states:=fault/joint_states_in")
         w["plant_started"] = time.monotonic()
         g.spin(6.0)
-        p = g.procs["recorder"]
-        p.expected_exit = True
-        p.send_signal(signal.SIGKILL)
-        w["recorder_killed"] = time.monotonic()
-        p.wait(10)
+        w["recorder_killed"] = g.kill("recorder")
         g.spin(2.0)
         w["end"] = time.monotonic()
         w["wall_minus_mono"] = time.time() - time.monotonic()

@@ -22,13 +22,14 @@ def _col(cfgs, f):
     return np.array([f(c) for c in cfgs], dtype=float)[:, None]
 
 
-def _power(ae, alpha):
-    """``ae ** alpha`` per run, with the exponents the gains usually use done exactly."""
+def _power_of(alpha):
+    """``ae -> ae ** alpha`` per run; the exponents 1 and 1/2 as
+    the exact operations, chosen once."""
     if np.all(alpha == 1.0):
-        return ae
+        return lambda ae: ae
     if np.all(alpha == 0.5):
-        return np.sqrt(ae)
-    return np.power(ae, alpha)
+        return np.sqrt
+    return lambda ae: np.power(ae, alpha)
 
 
 class _Fhan:
@@ -94,8 +95,8 @@ class BatchController:
             self.b01, self.b02, self.b03 = (col(lambda c, k=k: getattr(c, k))
                                             for k in ("beta01", "beta02", "beta03"))
             self.delta = col(lambda c: c.delta_deg)
-            self.alpha = [col(lambda c, k=k: getattr(c, k))
-                          for k in ("fal_alpha1", "fal_alpha2", "fal_alpha3")]
+            self.powers = [_power_of(col(lambda c, k=k: getattr(c, k)))
+                           for k in ("fal_alpha1", "fal_alpha2", "fal_alpha3")]
             self.k_lin = [col(lambda c, k=k: c.delta_deg ** (getattr(c, k) - 1.0))
                           for k in ("fal_alpha1", "fal_alpha2", "fal_alpha3")]
             self.theta_d0 = col(lambda c: c.theta_d0_deg)
@@ -158,8 +159,8 @@ class BatchController:
         e1 = z1 - y
         ae = np.abs(e1)
         inside = ae <= d
-        f1, f2, f3 = (np.where(inside, e1 * k, np.copysign(_power(ae, a), e1))
-                      for k, a in zip(self.k_lin, self.alpha))
+        f1, f2, f3 = (np.where(inside, e1 * k, np.copysign(pw(ae), e1))
+                      for k, pw in zip(self.k_lin, self.powers))
         self.z1 = z1 + h * (z2 + self.b01 * f1)
         self.z2 = z2 + h * (z3 + self.b02 * f2 + self.a_c * self.u)
         self.z3 = z3 = z3 + h * (self.b03 * f3)
