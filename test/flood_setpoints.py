@@ -15,13 +15,15 @@ def main():
     p.add_argument("--seconds", type=float, required=True)
     p.add_argument("--rx", type=float, default=0.0)
     p.add_argument("--rz", type=float, default=0.0)
+    p.add_argument("--subscribers", type=int, default=1, help="wait until this many match")
     a = p.parse_args()
     rclpy.init()
     node = rclpy.create_node("setpoint_flood")
     pub = node.create_publisher(JointState, "attitude/setpoint", QoSProfile(depth=10))
     t_end = time.monotonic() + 10.0
-    while pub.get_subscription_count() == 0 and time.monotonic() < t_end:
+    while pub.get_subscription_count() < a.subscribers and time.monotonic() < t_end:
         time.sleep(0.01)
+    time.sleep(0.2)                      # matched both ways
     msg = JointState(name=["rx", "rz"], position=[math.radians(a.rx), math.radians(a.rz)])
     sent, t0 = 0, time.monotonic()
     period = 1.0 / a.rate
