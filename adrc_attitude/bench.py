@@ -97,6 +97,17 @@ def stop(proc, timeout=10.0):
     return proc.returncode
 
 
+def close_graph(procs, ex, node, ctx):
+    """Stop the processes (the recorder last, so it has everything the others sent), then
+    the in-process listener and its context."""
+    import rclpy
+    for name in sorted(procs, key=lambda n: n == "recorder"):
+        stop(procs[name])
+    ex.shutdown()
+    node.destroy_node()
+    rclpy.try_shutdown(context=ctx)
+
+
 def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_dir=None):
     """Run the phase over DDS; returns ``(phase, scores, loop_stats)``. With ``run_dir``,
     a recorder writes every topic to ``run_dir/bag`` and the phase file is kept beside it."""
@@ -174,12 +185,7 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
         if gc_was_enabled:
             gc.enable()
         gc.unfreeze()
-        # the recorder last, so it has everything the others sent
-        for name in sorted(procs, key=lambda n: n == "recorder"):
-            stop(procs[name])
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+        close_graph(procs, ex, node, ctx)
     scores = score_wire(phase, col.data)
     loop = dict(col.diag.get("adrc_attitude: controller", {}))
     loop.update({f"cpu_{n}_pct": v for n, v in cpu.items()})

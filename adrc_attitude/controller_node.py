@@ -145,11 +145,11 @@ class ControllerNode(Node):
             f"{self.section.core.rate_hz:.0f} Hz")
 
     # --- configuration -----------------------------------------------------------------
-    def _reset_all(self):
+    def _reset_all(self, keep_disturbance=False):
         """Reset every axis on its current measurement (bumpless); a new epoch."""
         for a, c in zip(self.axes, self.controllers):
             if a in self.measured:
-                c.reset(self.measured[a])
+                c.reset(self.measured[a], keep_disturbance)
         self.epoch += 1
 
     def _build(self, section):
@@ -256,8 +256,8 @@ class ControllerNode(Node):
             return
         if self.stale:
             self._core_t = None
-            # feedback is back: restart bumplessly on it
-            self._reset_all()
+            # feedback is back: restart bumplessly on it, keeping the disturbance estimate
+            self._reset_all(keep_disturbance=True)
             if self.ticks:
                 self.get_logger().info("feedback back: control resumed")
             self.stale = False

@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from .bench import command_for, cpu_seconds, ros_env, stop
+from .bench import close_graph, command_for, cpu_seconds, ros_env, stop
 from .phase import config_dir
 
 PHASE = config_dir() / "phase3_docking_initial.yaml"
@@ -161,11 +161,7 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
     finally:
         gc.enable()
         gc.unfreeze()
-        for n in sorted(procs, key=lambda n: n == "recorder"):
-            stop(procs[n])
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+        close_graph(procs, ex, node, ctx)
         tmp.cleanup()
     nf = len(fields)
     S = np.array([r[:nf] for r in rows if len(r) >= nf])

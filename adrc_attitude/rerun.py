@@ -4,7 +4,8 @@
 
 Every ``controller/state`` row carries the setpoint and measurement the core was stepped
 on, how many times (``steps``) and the reset ``epoch``. A fresh core built from the phase
-file (plus ``--set`` overrides) is reset where the epoch changes and stepped the same way.
+file (plus ``--set`` overrides) resumes from the recorded state where the epoch changes
+(a reset) and is stepped the same way.
 The recorder joins a running controller, so the first recorded row's full internal state
 (enhanced and literal controllers record all of it) is where the re-run resumes. With the
 recorded parameters every later command must come out identical: a determinism check.
@@ -59,8 +60,11 @@ def rerun(bag, phase, overrides=None):
                 epoch = r[ix["epoch"]]
                 continue
             if r[ix["epoch"]] != epoch:
+                # the controller was reset on this tick (how depends on why: a stale-feedback
+                # restart keeps the disturbance estimate): resume from the recorded state
                 epoch = r[ix["epoch"]]
-                c.reset(y)
+                c.restore(tuple(r[i] for i in state_cols))
+                continue
             for _ in range(int(r[ix["steps"]])):
                 u = c.step(sp, y)
             du = abs(u - r[ix["u"]])

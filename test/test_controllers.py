@@ -64,3 +64,22 @@ def test_restore_resumes_exactly_where_state_left_off(kind):
     for k in range(300, 600):
         y = 0.004 * k
         assert b.step(2.0, y) == a.step(2.0, y)
+
+
+@pytest.mark.parametrize("kind", ["enhanced", "literal", "ladrc"])
+def test_reset_can_keep_the_disturbance_estimate(kind):
+    """After a feedback loss the node restarts the core on the measurement but keeps z3:
+    the disturbance is still there. A plain reset starts from z3 = 0 (a fresh core)."""
+    from adrc_attitude.core import ControllerConfig, make_axis_controller
+    cfg = ControllerConfig().from_mapping({"controller_type": kind}, base=ControllerConfig())
+    c = make_axis_controller(cfg)
+    for _ in range(3000):                       # hold 0 against a constant push: z3 learns it
+        c.step(0.0, 0.002)
+    z3 = c.state()[4]
+    assert abs(z3) > 0.0
+    c.reset(0.5, keep_disturbance=True)
+    assert c.state()[4] == z3 and c.state()[2] == 0.5
+    c.reset(0.5)
+    fresh = make_axis_controller(cfg)
+    fresh.reset(0.5)
+    assert c.state() == fresh.state()

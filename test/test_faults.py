@@ -296,6 +296,16 @@ def timeline_a(tmp_path_factory):
     return g, windows
 
 
+def ridden_through(g, w, fault):
+    """A fault the loop rides out: within RIDE_THROUGH during it, in band within 3 s after.
+    Returns the largest error during the fault."""
+    t0, t1 = w[fault]
+    err = g.error(t0, t1)
+    assert err <= RIDE_THROUGH, (fault, err)
+    assert g.back_in_band(t1, t1 + RECOVER) < 3.0, fault
+    return err
+
+
 def test_dropped_feedback_gives_zero_torque_then_recovers(timeline_a):
     g, w = timeline_a
     t0, t1 = w["drop"]
@@ -312,17 +322,13 @@ def test_delayed_feedback_keeps_control(timeline_a):
     g, w = timeline_a
     t0, t1 = w["delay"]
     assert g.zero_after(t0) > t1 - t0                     # never stale: 5 ms < timeout
-    err = g.error(t0, t1)
+    err = ridden_through(g, w, "delay")
     print(f"delay 5 ms for {t1 - t0:.1f} s: max error {err:.4f} deg")
-    assert err <= RIDE_THROUGH
-    assert g.back_in_band(t1, t1 + RECOVER) < 3.0
 
 
 def test_duplicated_feedback_is_dropped_and_harmless(timeline_a):
     g, w = timeline_a
-    t0, t1 = w["duplicate"]
-    err = g.error(t0, t1)
-    assert err <= RIDE_THROUGH and g.back_in_band(t1, t1 + RECOVER) < 3.0
+    err = ridden_through(g, w, "duplicate")
     dup = int(g.last_counts()["duplicates"])
     print(f"duplicate: {g.sent['duplicate']} published, {dup} dropped as duplicates, max "
           f"error {err:.4f} deg")
@@ -331,9 +337,7 @@ def test_duplicated_feedback_is_dropped_and_harmless(timeline_a):
 
 def test_reordered_feedback_is_refused_and_harmless(timeline_a):
     g, w = timeline_a
-    t0, t1 = w["reorder"]
-    err = g.error(t0, t1)
-    assert err <= RIDE_THROUGH and g.back_in_band(t1, t1 + RECOVER) < 3.0
+    err = ridden_through(g, w, "reorder")
     ooo = int(g.last_counts()["out_of_order"])
     print(f"reorder: {g.sent['reorder']} published, {ooo} refused as out of order, max "
           f"error {err:.4f} deg")

@@ -63,11 +63,23 @@ class _AxisController:
         self.u = 0.0
         self.relay_state = 0
 
-    def reset(self, measured_deg: float) -> None:
+    def reset(self, measured_deg: float, keep_disturbance: bool = False) -> None:
+        """Restart on ``measured_deg``. With ``keep_disturbance`` the observer keeps its
+        disturbance estimate (after a short feedback loss: the disturbance did not go away,
+        and relearning it through the slow z3 pole takes seconds)."""
+        z3 = self._disturbance() if keep_disturbance and self.started else None
         self.started = True
         self.u = 0.0
         self.relay_state = 0
         self._reset(float(measured_deg))
+        if z3 is not None:
+            self._set_disturbance(z3)
+
+    def _disturbance(self):
+        return None                         # no disturbance estimate to keep
+
+    def _set_disturbance(self, z3):
+        pass
 
     def state(self):
         return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, float(self.relay_state), self.u)
@@ -94,6 +106,12 @@ class EnhancedADRC(_AxisController):
         self.theta_d = cfg.theta_d0_deg
         self.h = cfg.h0
         self.s = 0.0
+
+    def _disturbance(self):
+        return self.neso.z3
+
+    def _set_disturbance(self, z3):
+        self.neso.z3 = z3
 
     def _reset(self, y: float) -> None:
         self.ntd.reset(y, 0.0)
@@ -193,6 +211,13 @@ class LinearADRC(_AxisController):
         self.ntd.reset(y, 0.0)
         self.z1, self.z2, self.z3 = y, 0.0, 0.0
         self.c = (y, 0.0, 0.0)
+
+    def _disturbance(self):
+        return self.z3
+
+    def _set_disturbance(self, z3):
+        self.z3 = z3
+        self.c = (self.c[0], self.c[1], z3)
 
     def step(self, setpoint_deg: float, measured_deg: float) -> float:
         if not self.started:
