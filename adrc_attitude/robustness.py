@@ -1,6 +1,6 @@
 """``python -m adrc_attitude.robustness`` (``scripts/robustness.sh``): the paper's open
 limits, measured. Monte Carlo on the batch simulator, for each comparator and each phase,
-written to ROBUSTNESS.md, ``robustness/*.png`` and ``robustness/runs.json``.
+written to ROBUSTNESS.md, ``robustness/*.png`` and ``robustness/runs.json.gz``.
 
 Two designs per phase and controller:
 
@@ -12,10 +12,11 @@ Two designs per phase and controller:
 A run *passes* when every segment of every axis meets the phase's acceptance (settling
 under the limit, overshoot and steady-state error within the band, hold error in the
 window), scored by the same ``score_axis`` as every other tool. Every run is listed in
-``runs.json`` with its factors and seed; ``--replay ID`` runs it alone in the scalar
+``runs.json.gz`` with its factors and seed; ``--replay ID`` runs it alone in the scalar
 simulator and prints both scores (they are the same, see ``test/test_robustness.py``).
 """
 import argparse
+import gzip
 from dataclasses import dataclass, replace
 import json
 import math
@@ -188,7 +189,7 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
           f"({len(results)} simulated runs in {elapsed_s:.0f} s on {machine}). A run passes "
           "when every segment of every axis meets the phase's acceptance (SCENARIOS.md: "
           "settling under 3 s, overshoot and steady-state error within +-0.01 deg, hold error "
-          "in the window). Every run is in `robustness/runs.json` with its factors and seed; "
+          "in the window). Every run is in `robustness/runs.json.gz` with its factors and seed; "
           "`python -m adrc_attitude.robustness --replay ID` re-runs one alone in the scalar "
           "simulator.", "",
           "Factors (each sweep varies one, the rest stay at the phase file's values):", "",
@@ -305,10 +306,10 @@ def _limits(results, phases):
 
 def replay(run_id: str, runs_json: pathlib.Path):
     try:
-        data = json.loads(runs_json.read_text())
+        data = json.loads(gzip.decompress(runs_json.read_bytes()))
         rec = next((r for r in data["runs"] if r["id"] == run_id), None)
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise PhaseFileError(f"{runs_json}: not a campaign's runs.json ({exc})") from None
+    except (OSError, ValueError, KeyError, TypeError, EOFError) as exc:
+        raise PhaseFileError(f"{runs_json}: not a campaign's runs.json.gz ({exc})") from None
     if rec is None:
         raise PhaseFileError(f"{runs_json}: no run {run_id!r} (ids read PHASE/CONTROLLER/N)")
     phase = with_controller(load_phase(data["phase_files"][rec["phase"]]), rec["controller"])
@@ -332,14 +333,14 @@ def main(argv=None):
     p.add_argument("--batch", type=int, default=500, help="runs per batch")
     p.add_argument("--base-seed", type=int, default=100)
     p.add_argument("--out", default="ROBUSTNESS.md")
-    p.add_argument("--dir", default="robustness", help="figures and runs.json")
-    p.add_argument("--replay", metavar="ID", help="re-run one run of runs.json in the scalar "
+    p.add_argument("--dir", default="robustness", help="figures and runs.json.gz")
+    p.add_argument("--replay", metavar="ID", help="re-run one run of runs.json.gz in the scalar "
                    "simulator and print both scores")
     args = p.parse_args(argv)
     args.argv = argv
     out_dir = pathlib.Path(args.dir)
     if args.replay:
-        replay(args.replay, out_dir / "runs.json")
+        replay(args.replay, out_dir / "runs.json.gz")
         return 0
     for name in ("seeds", "joint", "batch"):
         if getattr(args, name) < (1 if name == "batch" else 0):
@@ -368,15 +369,16 @@ def main(argv=None):
     m = machine()
     md = write_report(results, args, out_dir, elapsed, f"{m['cpu']}, {m['cores']} cores, "
                       f"Python {m['python']}, {m['date']}")
-    (out_dir / "runs.json").write_text(json.dumps({
+    (out_dir / "runs.json.gz").write_bytes(gzip.compress(json.dumps({
         "command": "python -m adrc_attitude.robustness " + " ".join(argv),
         "phase_files": {ph.name: str(f) for ph, f in zip(phases, files)},
         "runs": [dict(id=r.id, phase=r.phase, controller=r.controller, design=r.design,
                       factors=r.factors, seed=r.seed,
                       result={k: (v if not isinstance(v, float) or math.isfinite(v) else None)
-                              for k, v in s.items()}) for r, s in results]}, indent=0))
+                              for k, v in s.items()}) for r, s in results]}, indent=0).encode(),
+        mtime=0))
     pathlib.Path(args.out).write_text("\n".join(md))
-    print(f"wrote {args.out}, {out_dir}/runs.json and {len(phases) * 2} figures "
+    print(f"wrote {args.out}, {out_dir}/runs.json.gz and {len(phases) * 2} figures "
           f"({total} runs, {elapsed:.0f} s)")
     return 0
 

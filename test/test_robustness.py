@@ -1,6 +1,7 @@
 """The robustness campaign command on a small design: it writes its report, figures and
 run list, and any run of the list replays alone in the scalar simulator to the same scores
 (the reference: run_phase, the scalar simulator, an independent code path)."""
+import gzip
 import json
 import math
 
@@ -21,7 +22,7 @@ def campaign(tmp_path_factory):
                           "relay", "--seeds", "1", "--joint", "2", "--out", str(out),
                           "--dir", str(d / "fig")])
     assert rc == 0
-    return d, out.read_text(), json.loads((d / "fig" / "runs.json").read_text())
+    return d, out.read_text(), json.loads(gzip.decompress((d / "fig" / "runs.json.gz").read_bytes()))
 
 
 def test_report_tables_figures_and_run_list(campaign):
@@ -44,7 +45,7 @@ def test_any_run_replays_alone_in_the_scalar_simulator(campaign, capsys):
     d, _, runs = campaign
     for rec in (runs["runs"][5], [r for r in runs["runs"] if r["design"] == "joint"][0],
                 [r for r in runs["runs"] if r["factors"].get("coupled") == 1.0][0]):
-        got = robustness.replay(rec["id"], d / "fig" / "runs.json")
+        got = robustness.replay(rec["id"], d / "fig" / "runs.json.gz")
         assert got["passed"] == rec["result"]["passed"]
         for k in ("settle_s", "overshoot_deg", "ss_error_deg"):
             want = rec["result"][k]
@@ -59,4 +60,4 @@ def test_unknown_run_or_missing_list_is_refused_with_exit_2(campaign, tmp_path, 
     assert run_main(robustness.main, ["--dir", str(d / "fig"), "--replay", "nope/0"]) == 2
     assert "nope/0" in capsys.readouterr().err
     assert run_main(robustness.main, ["--dir", str(tmp_path), "--replay", "x"]) == 2
-    assert "runs.json" in capsys.readouterr().err
+    assert "runs.json.gz" in capsys.readouterr().err
