@@ -176,10 +176,13 @@ class ControllerNode(Node):
     def on_feedback(self, msg):
         # Stamped feedback must move forward: an older sample arriving after a newer one
         # (reordered) is refused, a repeated one (duplicated) dropped. Unstamped feedback
-        # (stamp 0) is taken as it comes.
+        # (stamp 0) is taken as it comes. Once feedback has lapsed (stale), any stamp is
+        # taken again: a restarted source may run on another clock (sim time, a replay).
         st = msg.header.stamp
         stamp = st.sec * 1_000_000_000 + st.nanosec
-        if stamp and stamp <= self.feedback_stamp_ns:
+        lapsed = (self.feedback_at is None or
+                  time.monotonic() - self.feedback_at > self.section.feedback_timeout_s)
+        if stamp and stamp <= self.feedback_stamp_ns and not lapsed:
             if stamp == self.feedback_stamp_ns:
                 self.duplicates += 1
             else:

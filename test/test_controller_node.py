@@ -172,3 +172,23 @@ def test_reset_and_enable_services(ros_context):
     assert r.success
     assert node.controllers[0].state()[2] == pytest.approx(0.0)   # z1 on the measurement
     node.destroy_node()
+
+
+def test_reordered_feedback_is_refused_until_the_feedback_lapses(ros_context):
+    """Stamps must move forward while feedback flows; after feedback_timeout_s without
+    good feedback, a source on another (earlier) clock is followed."""
+    node = make_node(ros_context, PHASE_FILES[-1])
+
+    def fb(sec, rx):
+        m = feedback(["rx", "rz"], [math.radians(rx), 0.0])
+        m.header.stamp.sec = sec
+        return m
+    node.on_feedback(fb(1000, 0.5))
+    node.on_feedback(fb(900, 0.7))                  # older, feedback fresh: refused
+    assert node.counts["out_of_order"] == 1 and node.measured["rx"] == pytest.approx(0.5)
+    node.on_feedback(fb(1000, 0.7))                 # the same stamp again: a duplicate
+    assert node.duplicates == 1
+    time.sleep(node.section.feedback_timeout_s + 0.02)
+    node.on_feedback(fb(10, 0.9))                   # lapsed: the new clock is followed
+    assert node.measured["rx"] == pytest.approx(0.9) and node.counts["out_of_order"] == 1
+    node.destroy_node()
