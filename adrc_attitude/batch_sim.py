@@ -68,7 +68,6 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     ANG = np.empty((n_steps, B, na), dtype=dtype)
     U = np.empty((n_steps, B, na)) if record_u else None
     cmd = np.zeros((B, plant.n))
-    substeps = int(round(dt / plant.h))
     sp = sp0 = np.minimum(hi, np.maximum(lo, initial))
     nxt = 0
     every = max(1, n_steps // 20)
@@ -86,8 +85,7 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
         if record_u:
             U[k] = u
         plant.command(cmd)
-        for _ in range(substeps):
-            plant.substep()
+        plant.advance(dt)
         if progress is not None and (k + 1) % every == 0:
             progress(k + 1, n_steps)
     return BatchLog(tuple(ctrl.axes), T, ANG, U, sp0)
