@@ -23,6 +23,7 @@ from std_srvs.srv import SetBool, Trigger
 from .core import STATE_FIELDS, make_axis_controller
 from .core.config import ControllerConfig
 from .core.errors import ParameterError
+from .core.loop import StepClock, sample_step, step_axis
 from .phase import CONTROLLER_NODE_PARAMS, controller_section
 from .ros_params import declare, declare_from, param_value, values_of
 from sim_plant.config import AXES
@@ -39,15 +40,17 @@ RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
           "relay_h": (0.0, 1.0)}
 SETPOINT_FLOOD_HZ = 200    # setpoints/s above which diagnostics warn of a flood
 MAX_CATCH_UP = 20          # control periods a late tick may catch up; beyond: restart the clock
+RESUME_KEEP_RATE_S = 0.5   # feedback back within this: resume from the estimated rate
 # One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
-# was stepped on, steps how many times (a late tick catches up), epoch counts resets: with
-# them a recording can be fed through the core again (adrc_attitude.rerun).
+# was stepped on, steps how many times (a late tick catches up), sample_step which of those
+# steps took the measurement (-1: none was new, every step predicted), epoch counts
+# resets: with them a recording can be fed through the core again (adrc_attitude.rerun).
 # feedback_age_s is the feedback-to-command latency of the tick: from the stamp of the
 # sample used to the command; feedback_transport_s the part of it before the sample arrived
 # here (the rest is the wait for the timer). NaN for unstamped feedback.
 STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg",
-                                               "steps", "epoch", "feedback_age_s",
-                                               "feedback_transport_s")
+                                               "steps", "sample_step", "epoch",
+                                               "feedback_age_s", "feedback_transport_s")
 
 
 class RejectedInput(ValueError):
@@ -115,7 +118,9 @@ class ControllerNode(Node):
         self.ticks = 0
         self.overruns = 0
         self.missed = 0                     # control periods stepped late (caught up)
-        self._core_t = None                 # wall time up to which the core has stepped
+        self.clock = StepClock(self.section.core.dt_s, MAX_CATCH_UP)
+        self.sample_t = None                # steady-clock time the unused sample was taken
+        self.stale_since = None             # steady-clock time of the last feedback before a loss
         self.periods = []                   # recent timer periods [s], for diagnostics
         self._last_tick = None
         self.epoch = 0                      # incremented on every reset of the core
@@ -145,11 +150,11 @@ class ControllerNode(Node):
             f"{self.section.core.rate_hz:.0f} Hz")
 
     # --- configuration -----------------------------------------------------------------
-    def _reset_all(self, keep_disturbance=False):
+    def _reset_all(self, keep_disturbance=False, keep_rate=False):
         """Reset every axis on its current measurement (bumpless); a new epoch."""
         for a, c in zip(self.axes, self.controllers):
             if a in self.measured:
-                c.reset(self.measured[a], keep_disturbance)
+                c.reset(self.measured[a], keep_disturbance, keep_rate)
         self.epoch += 1
 
     def _build(self, section):
@@ -195,9 +200,12 @@ class ControllerNode(Node):
             return
         self.measured = {a: p * RAD2DEG for a, p in pos.items()}
         self.feedback_at = time.monotonic()
+        self.sample_t = self.feedback_at
         if stamp:
             self.feedback_stamp_ns = stamp
             self.transport = time.time() - stamp * 1e-9
+            # when it was taken, on the steady clock (the stamp is the plant's system time)
+            self.sample_t = self.feedback_at - max(0.0, self.transport)
 
     def on_setpoint(self, msg):
         self.setpoints_received += 1
@@ -253,35 +261,37 @@ class ControllerNode(Node):
         if not fresh:
             if not self.stale:
                 self.get_logger().error("feedback stale: zero torque, relay off")
+                self.stale_since = self.feedback_at
             self.stale = True
         if not fresh or not self.enabled:
             self._publish([0.0] * n, [0] * n)
             return
         if self.stale:
-            self._core_t = None
-            # feedback is back: restart bumplessly on it, keeping the disturbance estimate
-            self._reset_all(keep_disturbance=True)
+            self.clock.restart()
+            # feedback is back: restart bumplessly on it, keeping the disturbance estimate,
+            # and after a short loss the rate too (the axis did not stop meanwhile)
+            short = (self.stale_since is not None
+                     and self.feedback_at - self.stale_since <= RESUME_KEEP_RATE_S)
+            self._reset_all(keep_disturbance=True, keep_rate=short)
             if self.ticks:
                 self.get_logger().info("feedback back: control resumed")
             self.stale = False
         # The core is fixed-step: step it once per control period that has elapsed in wall
-        # time (a late tick catches up, at most MAX_CATCH_UP steps), so its NTD and observer
-        # time stay locked to the plant's even when the executor is late.
-        dt = self.section.core.dt_s
-        if self._core_t is None or now - self._core_t > MAX_CATCH_UP * dt:
-            self._core_t = now - dt
-        steps = max(1, int((now - self._core_t) / dt))
-        self._core_t += steps * dt
+        # time (a late tick catches up), so its NTD and observer time stay locked to the
+        # plant's; the new sample, if any, corrects the observer on the step nearest the
+        # time it was taken, the other steps predict (core/loop.py).
+        steps, t_prev = self.clock.advance(now)
+        j = sample_step(steps, t_prev, self.clock.dt_s, self.sample_t)
+        self.sample_t = None
         self.missed += steps - 1
         torques, relays = [], []
-        for j, (a, c) in enumerate(zip(self.axes, self.controllers)):
+        for k, (a, c) in enumerate(zip(self.axes, self.controllers)):
             y = self.measured[a]
             sp = self.setpoint.get(a)
             if sp is None:
                 sp = self.setpoint[a] = y          # no setpoint yet: hold where we are
-            for _ in range(steps):
-                u = c.step(sp, y)
-            torques.append(u * self.per_u[j])
+            u = step_axis(c, sp, y, steps, j)
+            torques.append(u * self.per_u[k])
             relays.append(c.relay_state)
         self._publish(torques, relays)
         age = math.nan
@@ -293,7 +303,7 @@ class ControllerNode(Node):
             if len(self.ages) > 5000:
                 del self.ages[:2500]
         self.ticks += 1
-        self._publish_state(torques, steps, age, self.transport)
+        self._publish_state(torques, steps, j, age, self.transport)
 
     def _publish(self, torques, relays):
         # one message object per topic, refilled every tick (building one costs more than
@@ -314,14 +324,14 @@ class ControllerNode(Node):
                                             size=len(STATE_COLUMNS), stride=len(STATE_COLUMNS))]
         return m
 
-    def _publish_state(self, torques, steps, age, transport):
+    def _publish_state(self, torques, steps, j, age, transport):
         stamp = self.get_clock().now().nanoseconds * 1e-9
         row = []
         for j, (a, c) in enumerate(zip(self.axes, self.controllers)):
             row.append(stamp)
             row.extend(c.state())
             row.extend((torques[j], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0),
-                        float(steps), float(self.epoch), age, transport))
+                        float(steps), float(j), float(self.epoch), age, transport))
         self._state_msg.data = row
         self.pub_state.publish(self._state_msg)
 

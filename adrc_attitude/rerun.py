@@ -3,7 +3,8 @@
     rerun BAG [--phase FILE] [--set NAME=VALUE ...] [--json]
 
 Every ``controller/state`` row carries the setpoint and measurement the core was stepped
-on, how many times (``steps``) and the reset ``epoch``. A fresh core built from the phase
+on, how many times (``steps``), which step took the measurement (``sample_step``; the
+others predicted) and the reset ``epoch``. A fresh core built from the phase
 file (plus ``--set`` overrides) resumes from the recorded state where the epoch changes
 (a reset) and is stepped the same way.
 The recorder joins a running controller, so the first recorded row's full internal state
@@ -18,6 +19,7 @@ import sys
 
 from .cli import parse_overrides, run_main
 from .core import STATE_FIELDS, make_axis_controller
+from .core.loop import step_axis
 from .recording.bag import BagError
 from .report import phase_for, read_bag
 from .simulation import with_controller
@@ -30,7 +32,7 @@ def recorded_state(bag):
     if data.state_layout is None:
         raise BagError(f"{bag}: no /controller/state messages")
     axes, fields = data.state_layout
-    for need in ("steps", "epoch", "setpoint_deg", "measured_deg", "u"):
+    for need in ("steps", "sample_step", "epoch", "setpoint_deg", "measured_deg", "u"):
         if need not in fields:
             raise BagError(f"{bag}: controller/state has no '{need}' column (an older recording)")
     return axes, fields, data.state
@@ -41,7 +43,8 @@ def rerun(bag, phase, overrides=None):
     axes, fields, rows = recorded_state(bag)
     phase = with_controller(phase, **(overrides or {}))
     nf = len(fields)
-    ix = {n: fields.index(n) for n in ("steps", "epoch", "setpoint_deg", "measured_deg", "u")}
+    ix = {n: fields.index(n) for n in ("steps", "sample_step", "epoch", "setpoint_deg",
+                                       "measured_deg", "u")}
     out = {}
     state_cols = [fields.index(n) for n in STATE_FIELDS]
     for j, a in enumerate(axes):
@@ -65,8 +68,7 @@ def rerun(bag, phase, overrides=None):
                 epoch = r[ix["epoch"]]
                 c.restore(tuple(r[i] for i in state_cols))
                 continue
-            for _ in range(int(r[ix["steps"]])):
-                u = c.step(sp, y)
+            u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]))
             du = abs(u - r[ix["u"]])
             same += du == 0.0
             worst = max(worst, du)

@@ -22,11 +22,14 @@ from adrc_attitude.ros_params import declare, declare_from, values_of
 from .config import PlantConfig
 from .plant import Plant
 
-# After a stall of this process, integrate at most this much at once; beyond it the
-# simulated world pauses. Catching up further would apply the one command held through
-# the stall for all of it, while the controller was sending others: a full relay command
-# over 50 ms kicks the angle by ~0.01 deg at a_c = 10 deg/s^2, a kick no actuator gives.
-MAX_CATCH_UP_S = 0.005
+# After a stall of this process the plant integrates the time it missed, as the real
+# mock-up would have moved on meanwhile: with the command it holds, and with zero torque
+# from where that command timed out. Only a stall longer than this [s] pauses the
+# simulated world (counted in /diagnostics as sim_paused_s): catching up further would
+# cost the next control periods too. Pausing for every stall desynchronises the plant's
+# time from the controller's, whose reference profile moves on (live phase 1 overshot
+# by 0.2 deg after one 30 ms stall of the whole machine that way).
+MAX_CATCH_UP_S = 1.0
 # An injected disturbance beyond this [N m] is refused as not physical (and so that no
 # injection can overflow the integration): 1e4 N m is 50x the largest torque limit here.
 MAX_INJECT_NM = 1e4
@@ -54,6 +57,7 @@ class PlantNode(Node):
         self.cmd_timeout = extra["command_timeout_s"]
         self.plant = Plant(self.cfg)
         self.rejected = 0
+        self.paused_s = 0.0                 # simulated time dropped after long stalls
         self.cmd_at = None
         self.timed_out = True
         self.pub_js = self.create_publisher(JointState, "turntable/joint_states",
@@ -86,6 +90,7 @@ class PlantNode(Node):
             values[i] = v
         self.plant.command(values)
         self.cmd_at = time.monotonic()
+        self.timed_out = False
 
     def on_disturbance(self, msg):
         v = {"rx": msg.vector.x, "ry": msg.vector.y, "rz": msg.vector.z}
@@ -98,22 +103,26 @@ class PlantNode(Node):
 
     def on_tick(self):
         now = time.monotonic()
-        if self.cmd_at is None or now - self.cmd_at > self.cmd_timeout:
-            if not self.timed_out:
-                self.get_logger().warn("commands stopped: zero torque")
-            self.timed_out = True
-            self.plant.command([0.0] * self.plant.n)
-        else:
-            self.timed_out = False
         p = self.plant
         if self.cmd_at is None:
             # no loop closed yet: the mock-up is held still and its clock does not run, so a
             # phase starts from its initial conditions whenever the controller comes up
             self.t0 = now
         due = int((now - self.t0) / p.h) - p.k
-        if due * p.h > MAX_CATCH_UP_S:            # a stall: do not spiral, drop the backlog
-            self.t0 += (due * p.h - MAX_CATCH_UP_S)
+        if due * p.h > MAX_CATCH_UP_S:            # a long stall: pause, do not spiral
+            self.paused_s += due * p.h - MAX_CATCH_UP_S
+            self.t0 += due * p.h - MAX_CATCH_UP_S
             due = int(MAX_CATCH_UP_S / p.h)
+        if not self.timed_out:
+            # the held command runs until it times out, then the torque is zero
+            held = max(0, int((self.cmd_at + self.cmd_timeout - self.t0) / p.h) - p.k)
+            if held < due:
+                for _ in range(held):
+                    p.substep()
+                due -= held
+                self.get_logger().warn("commands stopped: zero torque")
+                self.timed_out = True
+                p.command([0.0] * p.n)
         for _ in range(max(0, due)):
             p.substep()
         stamp = self.get_clock().now().to_msg()
@@ -135,7 +144,8 @@ class PlantNode(Node):
         st.level = DiagnosticStatus.WARN if self.timed_out else DiagnosticStatus.OK
         st.message = "no command: zero torque" if self.timed_out else "simulating"
         st.values = [KeyValue(key="sim_time_s", value=f"{self.plant.t:.3f}"),
-                     KeyValue(key="rejected_commands", value=str(self.rejected))]
+                     KeyValue(key="rejected_commands", value=str(self.rejected)),
+                     KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}")]
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(msg)

@@ -47,6 +47,10 @@ class _RateFilter:
         self.prev = y
         self.rate = 0.0
 
+    def predict(self) -> float:
+        """The signal one step on at the filtered rate (a step with no new sample)."""
+        return self.prev + self.rate * self.dt_s
+
     def step(self, y: float) -> float:
         raw = (y - self.prev) / self.dt_s
         self.prev = y
@@ -63,22 +67,34 @@ class _AxisController:
         self.u = 0.0
         self.relay_state = 0
 
-    def reset(self, measured_deg: float, keep_disturbance: bool = False) -> None:
+    def reset(self, measured_deg: float, keep_disturbance: bool = False,
+              keep_rate: bool = False) -> None:
         """Restart on ``measured_deg``. With ``keep_disturbance`` the observer keeps its
         disturbance estimate (after a short feedback loss: the disturbance did not go away,
-        and relearning it through the slow z3 pole takes seconds)."""
+        and relearning it through the slow z3 pole takes seconds). With ``keep_rate`` the
+        rate estimate is kept too and the reference profile restarts from it, not from
+        rest: after a short loss mid-manoeuvre the axis is still moving."""
         z3 = self._disturbance() if keep_disturbance and self.started else None
+        rate = self._rate() if keep_rate and self.started else None
         self.started = True
         self.u = 0.0
         self.relay_state = 0
         self._reset(float(measured_deg))
         if z3 is not None:
             self._set_disturbance(z3)
+        if rate is not None:
+            self._set_rate(rate)
 
     def _disturbance(self):
         return None                         # no disturbance estimate to keep
 
     def _set_disturbance(self, z3):
+        pass
+
+    def _rate(self):
+        return None                         # no rate estimate to keep
+
+    def _set_rate(self, rate):
         pass
 
     def state(self):
@@ -113,6 +129,13 @@ class EnhancedADRC(_AxisController):
     def _set_disturbance(self, z3):
         self.neso.z3 = z3
 
+    def _rate(self):
+        return self.neso.z2
+
+    def _set_rate(self, rate):
+        self.neso.z2 = rate
+        self.ntd.x2 = rate
+
     def _reset(self, y: float) -> None:
         self.ntd.reset(y, 0.0)
         self.neso.reset(y)
@@ -121,11 +144,13 @@ class EnhancedADRC(_AxisController):
         self.h = self.cfg.h0
         self.s = 0.0
 
-    def step(self, setpoint_deg: float, measured_deg: float) -> float:
+    def step(self, setpoint_deg: float, measured_deg) -> float:
         if not self.started:
             self.reset(measured_deg)
         x1, x2 = self.ntd.step(setpoint_deg)
-        z1, z2, z3 = self.neso.step(measured_deg, self.u)
+        # no new sample: the observer predicts (innovation zero)
+        y = self.neso.z1 if measured_deg is None else measured_deg
+        z1, z2, z3 = self.neso.step(y, self.u)
         e = x1 - z1
         th, h = self.shape.step(z3, e)
         s = e + self.tau * (x2 - z2)
@@ -174,9 +199,17 @@ class BaselineRelay(_AxisController):
         self.rate.reset(y)
         self.s = 0.0
 
-    def step(self, setpoint_deg: float, measured_deg: float) -> float:
+    def _rate(self):
+        return self.rate.rate
+
+    def _set_rate(self, rate):
+        self.rate.rate = rate
+
+    def step(self, setpoint_deg: float, measured_deg) -> float:
         if not self.started:
             self.reset(measured_deg)
+        if measured_deg is None:                  # no new sample: extrapolate
+            measured_deg = self.rate.predict()
         yd = self.rate.step(measured_deg)
         s = (setpoint_deg - measured_deg) - self.tau * yd
         rel = self.relay.step(s, self.theta_d, self.h)
@@ -219,12 +252,21 @@ class LinearADRC(_AxisController):
         self.z3 = z3
         self.c = (self.c[0], self.c[1], z3)
 
-    def step(self, setpoint_deg: float, measured_deg: float) -> float:
+    def _rate(self):
+        return self.z2
+
+    def _set_rate(self, rate):
+        self.z2 = rate
+        self.c = (self.c[0], rate, self.c[2])
+        self.ntd.x2 = rate
+
+    def step(self, setpoint_deg: float, measured_deg) -> float:
         if not self.started:
             self.reset(measured_deg)
         x1, x2 = self.ntd.step(setpoint_deg)
         l1, l2, l3 = self.lc
-        r = measured_deg - self.z1
+        # no new sample: the prediction stands (innovation zero)
+        r = 0.0 if measured_deg is None else measured_deg - self.z1
         c1, c2, c3 = self.z1 + l1 * r, self.z2 + l2 * r, self.z3 + l3 * r
         u = (self.kp * (x1 - c1) + self.kd * (x2 - c2) - c3) / self.b0
         u = _clip(u, self.u_max)
@@ -285,10 +327,19 @@ class PIDController(_AxisController):
         self.rate.reset(y)
         self.integral = 0.0
 
-    def step(self, setpoint_deg: float, measured_deg: float) -> float:
+    def _rate(self):
+        return self.rate.rate
+
+    def _set_rate(self, rate):
+        self.rate.rate = rate
+        self.ntd.x2 = rate
+
+    def step(self, setpoint_deg: float, measured_deg) -> float:
         if not self.started:
             self.reset(measured_deg)
         x1, x2 = self.ntd.step(setpoint_deg)
+        if measured_deg is None:                  # no new sample: extrapolate
+            measured_deg = self.rate.predict()
         yd = self.rate.step(measured_deg)
         e = x1 - measured_deg
         raw = (self.kp * e + self.ki * (self.integral + e * self.dt) + self.kd * (x2 - yd))
