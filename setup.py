@@ -35,6 +35,7 @@ setup(
             "replay = adrc_attitude.replay:entry",
             "rerun = adrc_attitude.rerun:entry",
             "robustness = adrc_attitude.robustness:entry",
+            "timing = adrc_attitude.timing:entry",
         ],
     },
 )

@@ -23,7 +23,7 @@ from std_srvs.srv import SetBool, Trigger
 from .core import STATE_FIELDS, make_axis_controller
 from .core.config import ControllerConfig
 from .core.errors import ParameterError
-from .core.loop import StepClock, sample_step, step_axis
+from .core.loop import ControlLoop
 from .phase import CONTROLLER_NODE_PARAMS, controller_section
 from .ros_params import declare, declare_from, param_value, values_of
 from sim_plant.config import AXES
@@ -39,8 +39,6 @@ NODE_DOCS = {
 RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
           "relay_h": (0.0, 1.0)}
 SETPOINT_FLOOD_HZ = 200    # setpoints/s above which diagnostics warn of a flood
-MAX_CATCH_UP = 20          # control periods a late tick may catch up; beyond: restart the clock
-RESUME_KEEP_RATE_S = 0.5   # feedback back within this: resume from the estimated rate
 # One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
 # was stepped on, steps how many times (a late tick catches up), sample_step which of those
 # steps took the measurement (-1: none was new, every step predicted), epoch counts
@@ -112,18 +110,12 @@ class ControllerNode(Node):
         self._setpoints_seen = 0            # ... at the last diagnostics
         self.enabled = True
         self.measured = {}                  # axis -> deg, the last good feedback
-        self.feedback_at = None             # steady-clock time of the last good feedback
         self.stale = True
         self.setpoint = {}                  # axis -> deg
         self.ticks = 0
         self.overruns = 0
-        self.missed = 0                     # control periods stepped late (caught up)
-        self.clock = StepClock(self.section.core.dt_s, MAX_CATCH_UP)
-        self.sample_t = None                # steady-clock time the unused sample was taken
-        self.stale_since = None             # steady-clock time of the last feedback before a loss
         self.periods = []                   # recent timer periods [s], for diagnostics
         self._last_tick = None
-        self.epoch = 0                      # incremented on every reset of the core
 
         self.pub_effort = self.create_publisher(Float64MultiArray, "turntable/effort_command",
                                                 qos_profile_sensor_data)
@@ -149,16 +141,30 @@ class ControllerNode(Node):
             f"controlling {list(self.axes)} with '{self.section.core.controller_type}' at "
             f"{self.section.core.rate_hz:.0f} Hz")
 
+    @property
+    def feedback_at(self):
+        """Steady-clock time of the last good feedback (None: none yet)."""
+        return self.loop.feedback_at
+
+    @feedback_at.setter
+    def feedback_at(self, t):
+        self.loop.feedback_at = t
+
     # --- configuration -----------------------------------------------------------------
-    def _reset_all(self, keep_disturbance=False, keep_rate=False):
+    def _reset_all(self):
         """Reset every axis on its current measurement (bumpless); a new epoch."""
-        for a, c in zip(self.axes, self.controllers):
-            if a in self.measured:
-                c.reset(self.measured[a], keep_disturbance, keep_rate)
-        self.epoch += 1
+        self.loop.reset()
 
     def _build(self, section):
+        """Controllers of ``section`` in a new loop; the last sample carries over, and a
+        loop that already ran restarts its controllers bumplessly on it."""
+        old = getattr(self, "loop", None)
         self.controllers = [make_axis_controller(section.core) for _ in section.axes]
+        self.loop = ControlLoop(self.controllers, section.core.dt_s, section.feedback_timeout_s)
+        if old is not None:
+            self.loop.measured, self.loop.feedback_at = old.measured, old.feedback_at
+            self.loop.stale, self.loop.epoch = old.stale, old.epoch
+            self.loop.missed = old.missed
         self.per_u = section.torque_per_u_nm()
 
     def on_set_parameters(self, params):
@@ -199,13 +205,14 @@ class ControllerNode(Node):
             self.counts[exc.kind] += 1
             return
         self.measured = {a: p * RAD2DEG for a, p in pos.items()}
-        self.feedback_at = time.monotonic()
-        self.sample_t = self.feedback_at
+        arrival = time.monotonic()
+        sample_t = arrival
         if stamp:
             self.feedback_stamp_ns = stamp
             self.transport = time.time() - stamp * 1e-9
             # when it was taken, on the steady clock (the stamp is the plant's system time)
-            self.sample_t = self.feedback_at - max(0.0, self.transport)
+            sample_t = arrival - max(0.0, self.transport)
+        self.loop.feedback([self.measured[a] for a in self.axes], arrival, sample_t)
 
     def on_setpoint(self, msg):
         self.setpoints_received += 1
@@ -255,44 +262,27 @@ class ControllerNode(Node):
             if len(self.periods) > 5000:
                 del self.periods[:2500]
         self._last_tick = now
-        fresh = (self.feedback_at is not None
-                 and now - self.feedback_at <= self.section.feedback_timeout_s)
         n = len(self.axes)
-        if not fresh:
-            if not self.stale:
-                self.get_logger().error("feedback stale: zero torque, relay off")
-                self.stale_since = self.feedback_at
-            self.stale = True
-        if not fresh or not self.enabled:
+        for a in self.axes:
+            if a not in self.setpoint and a in self.measured:
+                self.setpoint[a] = self.measured[a]     # no setpoint yet: hold where we are
+        if not self.enabled:
+            self.stale = not self.loop.fresh(now)
             self._publish([0.0] * n, [0] * n)
             return
-        if self.stale:
-            self.clock.restart()
-            # feedback is back: restart bumplessly on it, keeping the disturbance estimate,
-            # and after a short loss the rate too (the axis did not stop meanwhile)
-            short = (self.stale_since is not None
-                     and self.feedback_at - self.stale_since <= RESUME_KEEP_RATE_S)
-            self._reset_all(keep_disturbance=True, keep_rate=short)
-            if self.ticks:
-                self.get_logger().info("feedback back: control resumed")
-            self.stale = False
-        # The core is fixed-step: step it once per control period that has elapsed in wall
-        # time (a late tick catches up), so its NTD and observer time stay locked to the
-        # plant's; the new sample, if any, corrects the observer on the step nearest the
-        # time it was taken, the other steps predict (core/loop.py).
-        steps, t_prev = self.clock.advance(now)
-        j = sample_step(steps, t_prev, self.clock.dt_s, self.sample_t)
-        self.sample_t = None
-        self.missed += steps - 1
-        torques, relays = [], []
-        for k, (a, c) in enumerate(zip(self.axes, self.controllers)):
-            y = self.measured[a]
-            sp = self.setpoint.get(a)
-            if sp is None:
-                sp = self.setpoint[a] = y          # no setpoint yet: hold where we are
-            u = step_axis(c, sp, y, steps, j)
-            torques.append(u * self.per_u[k])
-            relays.append(c.relay_state)
+        # staleness, resume, catch-up of late ticks, one correction per sample: core/loop.py
+        us = self.loop.tick(now, [self.setpoint.get(a, 0.0) for a in self.axes])
+        if us is None:
+            if not self.stale:
+                self.get_logger().error("feedback stale: zero torque, relay off")
+            self.stale = True
+            self._publish([0.0] * n, [0] * n)
+            return
+        self.stale = False
+        if self.loop.resumed and self.ticks:
+            self.get_logger().info("feedback back: control resumed")
+        torques = [u * k for u, k in zip(us, self.per_u)]
+        relays = [c.relay_state for c in self.controllers]
         self._publish(torques, relays)
         age = math.nan
         if self.feedback_stamp_ns:
@@ -303,7 +293,8 @@ class ControllerNode(Node):
             if len(self.ages) > 5000:
                 del self.ages[:2500]
         self.ticks += 1
-        self._publish_state(torques, steps, j, age, self.transport)
+        self._publish_state(torques, self.loop.steps, self.loop.sample_step, age,
+                            self.transport)
 
     def _publish(self, torques, relays):
         # one message object per topic, refilled every tick (building one costs more than
@@ -331,7 +322,7 @@ class ControllerNode(Node):
             row.append(stamp)
             row.extend(c.state())
             row.extend((torques[j], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0),
-                        float(steps), float(j), float(self.epoch), age, transport))
+                        float(steps), float(j), float(self.loop.epoch), age, transport))
         self._state_msg.data = row
         self.pub_state.publish(self._state_msg)
 
@@ -371,7 +362,7 @@ class ControllerNode(Node):
             st.level, st.message = DiagnosticStatus.OK, "controlling"
         vals = dict(self.counts)
         vals.update(duplicates=self.duplicates, setpoints_received=self.setpoints_received,
-                    ticks=self.ticks, overruns=self.overruns, missed_cycles=self.missed,
+                    ticks=self.ticks, overruns=self.overruns, missed_cycles=self.loop.missed,
                     enabled=self.enabled,
                     controller_type=self.section.core.controller_type)
         vals.update({k: round(v, 3) for k, v in self.loop_stats().items()})

@@ -24,6 +24,8 @@ from .wire import WireData, score_wire, series
 
 KNOWN = {"/plant/truth": "add_truth", "/controller/state": "add_state",
          "/attitude/setpoint": "add_setpoint"}
+# topics kept with their receive time (the timing model reads them: adrc_attitude.timing)
+TIMED = {"/turntable/joint_states": "add_feedback", "/turntable/effort_command": "add_command"}
 
 
 def mcap_file(bag_dir):
@@ -54,6 +56,8 @@ def read_bag(bag_dir):
                 fn = KNOWN.get(channel.topic)
                 if fn:
                     getattr(data, fn)(decoded)
+                elif channel.topic in TIMED:
+                    getattr(data, TIMED[channel.topic])(decoded, message.log_time * 1e-9)
     except (McapError, EOFError, ValueError, struct.error) as exc:
         if not counts:
             raise BagError(f"{path}: not a readable MCAP file: {exc}") from None

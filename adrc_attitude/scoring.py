@@ -23,15 +23,15 @@ class SegmentScore:
     step_deg: float
     settling_time_s: float            # NaN: not settled by the end of the segment
     overshoot_deg: float
-    steady_state_error_deg: float     # max |target - angle| from settling to the end
-    steady_state_rms_deg: float
+    steady_state_error_deg: float     # max |target - angle| from t_start + settle_limit to
+    steady_state_rms_deg: float       # the end (NaN: the segment is shorter than that)
     hold_error_deg: float             # max |error| over the hold window (NaN: no window)
     recovery_time_s: float            # after the last disturbance event in the segment
     relay_switches: int
     switches_per_s_settled: float
     effort_u_s: float                 # integral of |u| dt
     effort_torque_nms: float          # integral of |torque| dt
-    estimation_error_rms_deg_s2: float  # RMS(z3 - true a_d) after settling (NaN: no z3)
+    estimation_error_rms_deg_s2: float  # RMS(z3 - true a_d) in the steady-state window
     passed: bool
 
     def as_dict(self):
@@ -79,12 +79,14 @@ def score_axis(axis, t, angle_deg, target_times_s, targets_deg, initial_target_d
             over = float(max(0.0, np.max(np.sign(step) * (ang - target))))
         else:
             over = 0.0
-        if math.isfinite(settle):
-            sm = ts >= t0 + settle
+        # steady state: from settle_limit after the step to the next step (SCENARIOS.md).
+        # Measured from the last entry into the band instead, it could never exceed the
+        # band and would prove nothing.
+        sm = ts >= t0 + scoring.settle_limit_s
+        if sm.any():
             ss = float(np.max(np.abs(err[sm])))
             ss_rms = float(np.sqrt(np.mean(err[sm] ** 2)))
         else:
-            sm = np.zeros_like(ts, dtype=bool)
             ss = ss_rms = math.nan
         hold = math.nan
         if len(scoring.hold_window_s) == 2:
@@ -113,7 +115,7 @@ def score_axis(axis, t, angle_deg, target_times_s, targets_deg, initial_target_d
             d = np.asarray(z3)[m][sm] - np.asarray(dist_true)[m][sm]
             est = float(np.sqrt(np.mean(d ** 2)))
         ok = (math.isfinite(settle) and settle < scoring.settle_limit_s
-              and over <= scoring.overshoot_limit_deg and ss <= tol)
+              and over <= scoring.overshoot_limit_deg and not ss > tol)
         if math.isfinite(hold):
             ok = ok and hold <= tol
         out.append(SegmentScore(axis, kind, float(t0), float(t1), target, float(step), settle,

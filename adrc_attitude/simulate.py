@@ -4,6 +4,8 @@ as SCENARIOS.md defines and print a table with pass/fail against the paper's acc
     simulate config/phase1_attitude_setting.yaml
     simulate PHASE --controller ladrc --json
     simulate PHASE --plot runs/figs --set delta_deg=0.01 --seed 7
+    simulate PHASE --timing runs/<run>/bag            (a recorded run's timing replayed)
+    simulate PHASE --timing timing.json --timing-seed 3   (drawn from a timing model)
 """
 import argparse
 import json
@@ -26,7 +28,34 @@ def build_parser():
     p.add_argument("--seed", type=int, help="plant seed instead of the file's")
     p.add_argument("--json", action="store_true", help="print the scores as JSON")
     p.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR")
+    p.add_argument("--timing", metavar="BAG|JSON",
+                   help="live timing instead of ideal periods: a bag directory replays that "
+                        "run's timer ticks and transport times; a .json timing model "
+                        "(the `timing` tool writes one) is drawn from")
+    p.add_argument("--timing-seed", type=int, default=0, metavar="N",
+                   help="seed of the draw from a timing model (default 0)")
+    p.add_argument("--plant-catch-up", type=float, metavar="S",
+                   help="[s] the plant pauses after a stall longer than this (default: the "
+                        "plant node's)")
     return p
+
+
+def load_timeline(path, phase, seed=0):
+    """A :class:`Timeline` for ``phase`` from a bag directory (replayed) or a timing-model
+    JSON file (drawn with ``seed``); a path that is neither is a ParameterError."""
+    import pathlib
+    from .timing import TimingModel, draw_timeline, timeline_from_wire
+    p = pathlib.Path(path)
+    if p.suffix == ".json" and p.is_file():
+        model = TimingModel.from_json(p)
+        return draw_timeline(model, phase.schedule.duration_s, phase.controller.core.dt_s,
+                             1.0 / phase.plant.sensor_rate_hz, seed)
+    if p.is_dir() or p.suffix == ".mcap":
+        from .report import read_bag
+        wire, _, _ = read_bag(p)
+        return timeline_from_wire(phase, wire)
+    from .core.errors import ParameterError
+    raise ParameterError("--timing", f"{path}: neither a bag directory nor a timing .json")
 
 
 def main(argv=None):
@@ -36,7 +65,11 @@ def main(argv=None):
     plant_cfg = None
     if args.seed is not None:
         plant_cfg = phase.plant.from_mapping({"seed": args.seed}, base=phase.plant)
-    logs = run_phase(phase, plant_cfg)
+    timeline = load_timeline(args.timing, phase, args.timing_seed) if args.timing else None
+    if args.plant_catch_up is not None and not args.plant_catch_up >= 0:
+        from .core.errors import ParameterError
+        raise ParameterError("--plant-catch-up", "must be >= 0", args.plant_catch_up)
+    logs = run_phase(phase, plant_cfg, timeline, args.plant_catch_up)
     scores = score_run(phase, logs)
     ok = all(s.passed for s in scores)
     ctype = phase.controller.core.controller_type
@@ -44,7 +77,9 @@ def main(argv=None):
         print(json.dumps({"phase": phase.name, "controller": ctype, "passed": ok,
                           "steps": [s.as_dict() for s in scores]}, indent=1))
     else:
-        print(format_table(scores, f"phase {phase.name}, controller {ctype}, offline simulator"))
+        how = f"timing of {args.timing}" if args.timing else "ideal timing"
+        print(format_table(scores, f"phase {phase.name}, controller {ctype}, offline simulator, "
+                                   f"{how}"))
         print(f"acceptance (settle < {phase.scoring.settle_limit_s} s, overshoot <= "
               f"{phase.scoring.overshoot_limit_deg} deg, |ss error| <= "
               f"{phase.scoring.tolerance_deg} deg): {'PASS' if ok else 'FAIL'}")

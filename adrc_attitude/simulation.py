@@ -5,6 +5,7 @@ substeps. Per control step: read the latest sensor sample, step each axis contro
 the torque (or relay state), advance the plant by one control period.
 """
 from dataclasses import dataclass, replace
+import heapq
 import math
 
 import numpy as np
@@ -41,8 +42,12 @@ def with_controller(phase: Phase, controller_type=None, **core_overrides) -> Pha
     return replace(phase, controller=replace(phase.controller, core=core))
 
 
-def run_phase(phase: Phase, plant_cfg=None):
-    """Simulate ``phase``; returns ``{axis: AxisLog}`` for the controlled axes."""
+def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None):
+    """Simulate ``phase``; returns ``{axis: AxisLog}`` for the controlled axes. With a
+    :class:`adrc_attitude.timing.Timeline`, the run has the live graph's timing instead of
+    ideal periods (:func:`run_phase_timed`)."""
+    if timeline is not None:
+        return run_phase_timed(phase, timeline, plant_cfg, plant_catch_up_s)
     from sim_plant import Plant
     ctrl = phase.controller
     cfg = ctrl.core
@@ -92,3 +97,87 @@ def score_run(phase: Phase, logs):
                           z3=lg.col("z3_deg_s2") if has_z3 else None,
                           dist_true=lg.dist_deg_s2, t_end_s=sched.duration_s)
     return out
+
+
+def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=None):
+    """``phase`` under a live timeline: the plant node's and the controller node's timers
+    fire when the timeline says, messages take its transport times, and both sides run
+    the nodes' own logic (the controller's :class:`adrc_attitude.core.loop.ControlLoop`;
+    the plant integrating up to each of its ticks with the command it holds, pausing only
+    after a stall longer than ``plant_catch_up_s``, default the plant node's). Logged at
+    the plant's ticks (the truth the live graph publishes) on the wall-clock time base."""
+    from sim_plant import Plant
+    from sim_plant.plant import MAX_CATCH_UP_S
+    from .core.loop import ControlLoop
+    cap = MAX_CATCH_UP_S if plant_catch_up_s is None else float(plant_catch_up_s)
+    ctrl = phase.controller
+    cfg = ctrl.core
+    plant = Plant(plant_cfg or phase.plant)
+    h = plant.h
+    idx = [plant.axes.index(a) for a in ctrl.axes]
+    controllers = [make_axis_controller(cfg) for _ in ctrl.axes]
+    loop = ControlLoop(controllers, cfg.dt_s, ctrl.feedback_timeout_s)
+    per_u = ctrl.torque_per_u_nm()
+    relay_mode = plant.cfg.actuator_mode == "relay"
+    initial = [plant.angle[i] * RAD2DEG for i in idx]
+    sched = phase.schedule
+    dur = sched.duration_s
+    lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
+    # events in time order: plant ticks (0), commands arriving at the plant (1), samples
+    # arriving at the controller (2), controller ticks (3)
+    ev = [(float(t), 0, k) for k, t in enumerate(timeline.plant_s) if 0.0 <= t <= dur]
+    ev += [(float(t), 3, k) for k, t in enumerate(timeline.tick_s) if 0.0 <= t <= dur]
+    heapq.heapify(ev)
+    na = len(ctrl.axes)
+    rows_t, SP, ANG, MEAS, TQ, DIST, ST = [], [], [], [], [], [], []
+    cmd = [0.0] * plant.n
+    t0 = 0.0                       # the plant's steady time of sim time 0
+    last_sp = [min(hi, max(lo, x)) for x in initial]
+    torques = [0.0] * na
+    samples = {}                   # sample id -> (stamp, measured degrees)
+    commands = {}
+    while ev:
+        t, kind, k = heapq.heappop(ev)
+        if kind == 0:              # plant tick: integrate to t, publish a sample
+            due = int((t - t0) / h + 1e-9) - plant.k
+            if due * h > cap:      # a stall longer than the plant catches up: pause
+                t0 += due * h - cap
+                due = int(cap / h + 1e-9)
+            for _ in range(max(0, due)):
+                plant.substep()
+            meas = [plant.measured[i][0] * RAD2DEG for i in idx]
+            samples[k] = (t, meas)
+            heapq.heappush(ev, (t + float(timeline.feedback_transport_s[k]), 2, k))
+            rows_t.append(t)
+            SP.append(list(last_sp))
+            ANG.append([plant.angle[i] * RAD2DEG for i in idx])
+            MEAS.append(meas)
+            TQ.append(list(torques))
+            DIST.append([plant.dist_acc[i] * RAD2DEG for i in idx])
+            ST.append([c.state() for c in controllers])
+        elif kind == 1:            # a command arrives: the plant holds it from now on
+            plant.command(commands.pop(k))
+        elif kind == 2:            # a sample arrives at the controller
+            stamp, meas = samples.pop(k)
+            loop.feedback(meas, t, stamp)
+        else:                      # controller tick
+            sp = [min(hi, max(lo, sched.target_at(a, t, initial[j])))
+                  for j, a in enumerate(ctrl.axes)]
+            last_sp = sp
+            us = loop.tick(t, sp)
+            if us is None:         # stale feedback: zero torque, relay off
+                us = [0.0] * na
+                rel = [0] * na
+            else:
+                rel = [c.relay_state for c in controllers]
+            for j, i in enumerate(idx):
+                cmd[i] = float(rel[j]) if relay_mode else us[j] * per_u[j]
+            torques = [u * q for u, q in zip(us, per_u)]
+            commands[k] = list(cmd)
+            heapq.heappush(ev, (t + float(timeline.command_transport_s[k]), 1, k))
+    T = np.asarray(rows_t)
+    SP, ANG, MEAS, TQ, DIST = (np.asarray(x, dtype=float).reshape(len(T), na)
+                               for x in (SP, ANG, MEAS, TQ, DIST))
+    ST = np.asarray(ST, dtype=float).reshape(len(T), na, len(STATE_FIELDS))
+    return {a: AxisLog(T, SP[:, j], ANG[:, j], MEAS[:, j], TQ[:, j], DIST[:, j], ST[:, j])
+            for j, a in enumerate(ctrl.axes)}

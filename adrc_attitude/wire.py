@@ -25,6 +25,8 @@ class WireData:
     state: list = field(default_factory=list)       # rows of controller/state data
     state_layout: tuple = None                      # (axes, fields)
     setpoints: list = field(default_factory=list)   # (t_s, names, positions)
+    feedback: list = field(default_factory=list)    # (stamp_s, receive_s): joint_states
+    commands: list = field(default_factory=list)    # receive_s of effort_command
 
     def add_truth(self, m):
         self.truth.append((stamp_s(m.header.stamp), list(m.name), list(m.position),
@@ -35,6 +37,12 @@ class WireData:
             self.state_layout = (m.layout.dim[0].label.split(":", 1)[1].split(","),
                                  m.layout.dim[1].label.split(":", 1)[1].split(","))
         self.state.append(list(m.data))
+
+    def add_feedback(self, m, receive_s):
+        self.feedback.append((stamp_s(m.header.stamp), receive_s))
+
+    def add_command(self, m, receive_s):
+        self.commands.append(receive_s)
 
     def add_setpoint(self, m):
         self.setpoints.append((stamp_s(m.header.stamp), list(m.name), list(m.position)))

@@ -13,6 +13,16 @@ from .config import AXES, PlantConfig
 from .disturbance import DEG, DisturbanceProfile
 from .sensor import Sensor
 
+# After a stall of its process the live plant (plant_node) integrates the time it missed,
+# as the real mock-up would have moved on meanwhile: with the command it holds, and with
+# zero torque from where that command timed out. Only a stall longer than this [s] pauses
+# the simulated world (counted in /diagnostics as sim_paused_s): catching up further would
+# cost the next control periods too. Pausing for every stall desynchronises the plant's
+# time from the controller's, whose reference profile moves on (live phase 1 overshot by
+# 0.2 deg after one 30 ms stall of the whole machine that way; offline:
+# ``simulate --timing BAG --plant-catch-up 0.005``).
+MAX_CATCH_UP_S = 1.0
+
 
 def stream_keys(seed: int, i: int):
     """Noise stream keys of axis ``i``: disturbance, sensor angle, sensor rate."""

@@ -20,16 +20,8 @@ from std_msgs.msg import Float64MultiArray, Int8MultiArray
 from adrc_attitude.core.errors import require
 from adrc_attitude.ros_params import declare, declare_from, values_of
 from .config import PlantConfig
-from .plant import Plant
+from .plant import MAX_CATCH_UP_S, Plant
 
-# After a stall of this process the plant integrates the time it missed, as the real
-# mock-up would have moved on meanwhile: with the command it holds, and with zero torque
-# from where that command timed out. Only a stall longer than this [s] pauses the
-# simulated world (counted in /diagnostics as sim_paused_s): catching up further would
-# cost the next control periods too. Pausing for every stall desynchronises the plant's
-# time from the controller's, whose reference profile moves on (live phase 1 overshot
-# by 0.2 deg after one 30 ms stall of the whole machine that way).
-MAX_CATCH_UP_S = 1.0
 # An injected disturbance beyond this [N m] is refused as not physical (and so that no
 # injection can overflow the integration): 1e4 N m is 50x the largest torque limit here.
 MAX_INJECT_NM = 1e4

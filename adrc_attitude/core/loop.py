@@ -9,7 +9,7 @@ A measurement corrects the observer once, on the step nearest the time it was ta
 (two free-running clocks), only predict. Feeding one sample to several steps would read
 the motion since it was taken as observer error and kick the disturbance estimate.
 
-The node and the offline simulator's timing model both run these two functions, so the
+The node and the offline simulator's timing model both run :class:`ControlLoop`, so the
 simulator's late ticks are the node's late ticks.
 """
 import math
@@ -63,3 +63,70 @@ def step_axis(controller, setpoint_deg: float, measured_deg: float, n: int, j: i
     for i in range(n):
         u = controller.step(setpoint_deg, measured_deg if i == j else None)
     return u
+
+
+MAX_CATCH_UP = 20          # control periods a late tick may catch up; beyond: restart the clock
+RESUME_KEEP_RATE_S = 0.5   # feedback back within this: resume from the estimated rate
+
+
+class ControlLoop:
+    """The controller node's tick without ROS, so that the node and the simulator's timing
+    model run the same code: stale feedback gives zero output, its return restarts the
+    controllers bumplessly (keeping the disturbance estimate, and after a short loss the
+    rate), late ticks catch up, and each new sample corrects the observers once.
+
+    Times are on one steady clock [s]. ``feedback(measured, arrival_t, sample_t)`` takes a
+    good sample (per-axis degrees, in the order of ``controllers``); ``tick(now,
+    setpoints)`` returns the per-axis commands, or None while feedback is stale."""
+
+    def __init__(self, controllers, dt_s, feedback_timeout_s):
+        self.controllers = list(controllers)
+        self.clock = StepClock(dt_s, MAX_CATCH_UP)
+        self.timeout = float(feedback_timeout_s)
+        self.measured = None        # the last good sample, degrees per axis
+        self.feedback_at = None     # when it arrived
+        self.sample_t = None        # when the sample not yet used was taken
+        self.stale = True
+        self.stale_since = None     # arrival of the last sample before a loss
+        self.epoch = 0              # incremented on every reset
+        self.missed = 0             # control periods stepped late (caught up)
+        self.steps = 0              # of the last tick
+        self.sample_step = -1       # of the last tick
+        self.resumed = False        # the last tick restarted after stale feedback
+
+    def feedback(self, measured, arrival_t, sample_t=None):
+        self.measured = list(measured)
+        self.feedback_at = arrival_t
+        self.sample_t = arrival_t if sample_t is None else sample_t
+
+    def reset(self, keep_disturbance=False, keep_rate=False):
+        """Every axis restarts on the last sample (bumpless); a new epoch."""
+        if self.measured is not None:
+            for c, y in zip(self.controllers, self.measured):
+                c.reset(y, keep_disturbance, keep_rate)
+        self.epoch += 1
+
+    def fresh(self, now):
+        return self.feedback_at is not None and now - self.feedback_at <= self.timeout
+
+    def tick(self, now, setpoints):
+        self.resumed = False
+        if not self.fresh(now):
+            if not self.stale:
+                self.stale_since = self.feedback_at
+            self.stale = True
+            return None
+        if self.stale:
+            self.clock.restart()
+            short = (self.stale_since is not None
+                     and self.feedback_at - self.stale_since <= RESUME_KEEP_RATE_S)
+            self.reset(keep_disturbance=True, keep_rate=short)
+            self.stale = False
+            self.resumed = True
+        n, t_prev = self.clock.advance(now)
+        j = sample_step(n, t_prev, self.clock.dt_s, self.sample_t)
+        self.sample_t = None
+        self.missed += n - 1
+        self.steps, self.sample_step = n, j
+        return [step_axis(c, sp, y, n, j)
+                for c, sp, y in zip(self.controllers, setpoints, self.measured)]

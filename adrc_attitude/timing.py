@@ -1,0 +1,317 @@
+"""The live graph's timing, as the offline simulator can replay it (pure numpy, no ROS).
+
+Offline, every control period is exactly ``1/rate_hz`` and the controller reads a sample
+taken that instant. Live, two free-running timers (the plant's and the controller's) fire
+late now and then, the machine stalls both at once, samples and commands take time to
+cross DDS. A :class:`Timeline` holds one run's worth of that:
+
+- ``tick_s``: when the controller's timer fired;
+- ``plant_s``: when the plant's timer fired (it integrates up to then and publishes);
+- ``feedback_transport_s``: per plant sample, publish to arrival at the controller;
+- ``command_transport_s``: per tick, publish to arrival at the plant.
+
+A timeline comes from a recording (:func:`timeline_from_wire`: the run replayed as it
+happened) or is drawn from a :class:`TimingModel`: parametric (a share of late ticks and
+their length, whole-graph stalls, transport ranges) or empirical (the lateness and
+transport samples measured from recordings, :func:`model_from_wires`, resampled). Timers
+are modelled as rclpy's are: a tick is on a grid of the period, late by some amount, and a
+tick later than a whole period skips the slots it overran.
+"""
+from dataclasses import asdict, dataclass
+import json
+import math
+import pathlib
+
+import numpy as np
+
+from .core.errors import ParameterError, require
+
+
+@dataclass(frozen=True)
+class Timeline:
+    tick_s: np.ndarray
+    plant_s: np.ndarray
+    feedback_transport_s: np.ndarray
+    command_transport_s: np.ndarray
+
+
+@dataclass(frozen=True)
+class TimingModel:
+    """How late the timers fire and how long messages take. Empirical samples, where
+    given, replace the parametric draw of the same quantity."""
+    late_share: float = 0.0             # share of ticks (each timer) that come late
+    late_max_periods: float = 3.0       # a late tick is late by U(0, this) periods
+    jitter_s: float = 5e-5              # an on-time tick is late by U(0, this)
+    stalls_per_s: float = 0.0           # whole-machine stalls (both timers at once)
+    stall_s: float = 0.025              # their length
+    feedback_transport_s: tuple = (1e-4, 5e-4)   # U(lo, hi)
+    command_transport_s: tuple = (1e-4, 5e-4)
+    controller_lateness_s: tuple = ()   # empirical samples (from recordings)
+    plant_lateness_s: tuple = ()
+    feedback_transport_samples_s: tuple = ()
+    command_transport_samples_s: tuple = ()
+    source: str = "parametric"
+
+    def __post_init__(self):
+        require(0.0 <= self.late_share <= 1.0, "late_share", "must be in [0, 1]",
+                self.late_share)
+        for name in ("late_max_periods", "jitter_s", "stalls_per_s", "stall_s"):
+            v = getattr(self, name)
+            require(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0, name,
+                    "must be a finite number >= 0", v)
+        for name in ("feedback_transport_s", "command_transport_s"):
+            v = tuple(getattr(self, name))
+            require(len(v) == 2 and all(math.isfinite(x) and x >= 0 for x in v)
+                    and v[0] <= v[1], name, "must be [lo, hi] with 0 <= lo <= hi", v)
+        for name in ("controller_lateness_s", "plant_lateness_s",
+                     "feedback_transport_samples_s", "command_transport_samples_s"):
+            v = getattr(self, name)
+            require(all(math.isfinite(x) and x >= 0 for x in v), name,
+                    "samples must be finite and >= 0", "...")
+
+    def to_json(self, path):
+        d = asdict(self)
+        pathlib.Path(path).write_text(json.dumps(d, indent=1) + "\n")
+
+    @classmethod
+    def from_json(cls, path):
+        try:
+            d = json.loads(pathlib.Path(path).read_text())
+        except (OSError, ValueError) as exc:
+            raise ParameterError("timing", f"cannot read timing file {path}: {exc}") from None
+        if not isinstance(d, dict):
+            raise ParameterError("timing", f"{path}: not a timing model (a JSON object)")
+        known = {f for f in cls.__dataclass_fields__}
+        unknown = sorted(set(d) - known)
+        if unknown:
+            raise ParameterError("timing", f"{path}: unknown fields {unknown}")
+        try:
+            return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()})
+        except TypeError as exc:
+            raise ParameterError("timing", f"{path}: {exc}") from None
+
+    def summary(self):
+        def q(a, f):
+            return float(np.quantile(a, f)) if len(a) else math.nan
+        out = {"source": self.source}
+        for name in ("controller_lateness_s", "plant_lateness_s",
+                     "feedback_transport_samples_s", "command_transport_samples_s"):
+            a = np.asarray(getattr(self, name))
+            if len(a):
+                out[name] = {"n": len(a), "p50": q(a, 0.5), "p99": q(a, 0.99),
+                             "max": float(a.max())}
+        return out
+
+
+def _grid_ticks(period, duration, late, rng_stalls=()):
+    """Tick times of a timer on a ``period`` grid, each slot late by ``late[k]``; a tick
+    late past the next slot skips the slots it overran (rcl's timer). A stall ``(a, b)``
+    holds every tick due in it to ``b``."""
+    out = []
+    k = 0
+    n = int(duration / period) + 1
+    stalls = sorted(rng_stalls)
+    si = 0
+    while k < n:
+        t = k * period + late[k]
+        while si < len(stalls) and stalls[si][1] <= t:
+            si += 1
+        if si < len(stalls) and stalls[si][0] <= t < stalls[si][1]:
+            t = stalls[si][1]
+        out.append(t)
+        k = max(k + 1, int(t / period) + 1)
+    return np.asarray(out)
+
+
+def draw_timeline(model: TimingModel, duration_s, dt_s, sensor_dt_s, seed=0):
+    """A timeline of ``duration_s`` drawn from ``model`` (deterministic for ``seed``)."""
+    rng = np.random.default_rng(seed)
+
+    def lateness(samples, n):
+        if len(samples):
+            return rng.choice(np.asarray(samples), n)
+        late = rng.uniform(0.0, model.jitter_s, n)
+        m = rng.random(n) < model.late_share
+        late[m] = rng.uniform(0.0, model.late_max_periods * dt_s, int(m.sum()))
+        return late
+
+    stalls = []
+    if model.stalls_per_s > 0:
+        t = rng.exponential(1.0 / model.stalls_per_s)
+        while t < duration_s:
+            stalls.append((t, t + model.stall_s))
+            t += model.stall_s + rng.exponential(1.0 / model.stalls_per_s)
+    nc = int(duration_s / dt_s) + 2
+    npl = int(duration_s / sensor_dt_s) + 2
+    ticks = _grid_ticks(dt_s, duration_s, lateness(model.controller_lateness_s, nc), stalls)
+    phase = rng.uniform(0.0, sensor_dt_s)           # the plant's timer on its own grid
+    plant = phase + _grid_ticks(sensor_dt_s, duration_s,
+                                lateness(model.plant_lateness_s or
+                                         model.controller_lateness_s, npl),
+                                [(a - phase, b - phase) for a, b in stalls])
+
+    def transport(samples, rng_lohi, n):
+        if len(samples):
+            return rng.choice(np.asarray(samples), n)
+        return rng.uniform(rng_lohi[0], rng_lohi[1], n)
+
+    return Timeline(ticks, plant,
+                    transport(model.feedback_transport_samples_s, model.feedback_transport_s,
+                              len(plant)),
+                    transport(model.command_transport_samples_s, model.command_transport_s,
+                              len(ticks)))
+
+
+def _lateness(times, period):
+    """Lateness of each tick of a timer on a ``period`` grid (rcl: late ticks skip slots).
+    The grid's phase is where most ticks sit (the circular mean of their phases); a tick is
+    given the slot at or before it, up to a quarter period early counting as on time, and a
+    tick that skipped slots was late for the first slot it skipped."""
+    t = np.sort(np.asarray(times, dtype=float))
+    if len(t) < 3:
+        return np.zeros(0)
+    ph = 2 * np.pi * ((t - t[0]) % period) / period
+    centre = math.atan2(float(np.mean(np.sin(ph))), float(np.mean(np.cos(ph))))
+    x = (t - t[0]) / period - centre / (2 * np.pi)
+    slot = np.floor(x + 0.25)
+    prev = np.concatenate(([slot[0] - 1], slot[:-1]))
+    late = x - slot + np.maximum(0.0, slot - prev - 1)
+    return np.clip(late, 0.0, None) * period
+
+
+def _series(phase, wire):
+    """Controller tick times, plant publish times, per-sample feedback transport, per-tick
+    command transport, on the schedule's time base, from a recording."""
+    sched = phase.schedule
+    if not wire.setpoints or not wire.state or wire.state_layout is None:
+        raise ParameterError("timing", "the recording has no setpoints or controller/state: "
+                             "no schedule to align the timing to")
+    if len(wire.feedback) < 10:
+        raise ParameterError("timing", "the recording has no turntable/joint_states "
+                             "(recorded before feedback was kept?)")
+    t0 = min(s[0] for s in wire.setpoints) - sched.times_s[0]
+    axes, fields = wire.state_layout
+    i_stamp = fields.index("stamp_s")
+    ticks = np.sort(np.array([r[i_stamp] for r in wire.state
+                              if len(r) == len(axes) * len(fields)])) - t0
+    fb = np.array(wire.feedback)
+    fb = fb[np.argsort(fb[:, 0])]
+    plant = fb[:, 0] - t0
+    fb_tr = np.clip(fb[:, 1] - fb[:, 0], 0.0, None)
+    cmd = np.sort(np.array(wire.commands)) - t0
+    # each command leaves right before its state row: its transport is the arrival at the
+    # recorder (same host) less the tick's time, matched to the tick just before it
+    if len(cmd):
+        k = np.clip(np.searchsorted(ticks, cmd, side="right") - 1, 0, len(ticks) - 1)
+        tr = np.clip(cmd - ticks[k], 0.0, 0.05)
+        cmd_tr = np.full(len(ticks), float(np.median(tr)))
+        cmd_tr[k] = tr
+    else:
+        cmd_tr = np.full(len(ticks), 3e-4)
+    return ticks, plant, fb_tr, cmd_tr
+
+
+def timeline_from_wire(phase, wire):
+    """The recorded run's own timing (the run replayed as it happened)."""
+    ticks, plant, fb_tr, cmd_tr = _series(phase, wire)
+    keep_t = (ticks >= 0.0) & (ticks <= phase.schedule.duration_s + 0.1)
+    keep_p = (plant >= 0.0) & (plant <= phase.schedule.duration_s + 0.1)
+    if keep_t.sum() < 10 or keep_p.sum() < 10:
+        raise ParameterError("timing", "the recording does not cover the schedule")
+    return Timeline(ticks[keep_t], plant[keep_p], fb_tr[keep_p], cmd_tr[keep_t])
+
+
+MODEL_QUANTILES = 2000    # an empirical distribution is kept as this many quantiles
+
+
+def _quantiles(a):
+    """``MODEL_QUANTILES`` mid-point quantiles of ``a`` (all of it, if shorter): drawing
+    uniformly from them draws from ``a``'s distribution, tails included to 1/2000."""
+    a = np.sort(np.asarray(a, dtype=float))
+    if len(a) > MODEL_QUANTILES:
+        a = np.quantile(a, (np.arange(MODEL_QUANTILES) + 0.5) / MODEL_QUANTILES)
+    return tuple(round(float(x), 7) for x in a)
+
+
+def model_from_wires(phase_wires, source="recordings"):
+    """An empirical :class:`TimingModel` from ``[(phase, wire), ...]``: the lateness of both
+    timers and the transport times over the schedules (start-up left out), pooled."""
+    cl, pl, fb, cm = [], [], [], []
+    for phase, wire in phase_wires:
+        tl = timeline_from_wire(phase, wire)
+        cl.append(_lateness(tl.tick_s, phase.controller.core.dt_s))
+        pl.append(_lateness(tl.plant_s, 1.0 / phase.plant.sensor_rate_hz))
+        fb.append(tl.feedback_transport_s)
+        cm.append(tl.command_transport_s)
+    r = lambda a: _quantiles(np.concatenate(a))
+    return TimingModel(controller_lateness_s=r(cl), plant_lateness_s=r(pl),
+                       feedback_transport_samples_s=r(fb), command_transport_samples_s=r(cm),
+                       source=source)
+
+
+def lateness_stats(late, period):
+    """Share of late ticks (> half a period), periods skipped, the largest lateness."""
+    late = np.asarray(late)
+    if not len(late):
+        return {}
+    return {"ticks": int(len(late)), "late_share": float(np.mean(late > 0.5 * period)),
+            "late_p99_ms": float(np.quantile(late, 0.99) * 1e3),
+            "late_max_ms": float(late.max() * 1e3),
+            "skipped_slots": int(np.sum(np.floor(late / period)))}
+
+
+def main(argv=None):
+    """``timing BAG [BAG ...] [--out FILE] [--json]``: the live timing of recorded runs (the
+    lateness of the controller's and the plant's timers, transport times), and with
+    ``--out`` an empirical timing model that ``simulate --timing FILE`` draws from."""
+    import argparse
+    import sys
+    from .report import phase_for, read_bag
+    p = argparse.ArgumentParser(prog="timing", description=main.__doc__.split("\n\n")[0])
+    p.add_argument("bags", nargs="+", metavar="BAG", help="bag directories (bench runs)")
+    p.add_argument("--phase", help="phase file (default: phase.yaml beside each bag)")
+    p.add_argument("--out", metavar="FILE", help="write the pooled timing model (.json)")
+    p.add_argument("--json", action="store_true", help="print the statistics as JSON")
+    args = p.parse_args(argv)
+    if args.out and not args.out.endswith(".json"):
+        raise ParameterError("--out", "the timing model is a .json file", args.out)
+    pairs, per_run = [], []
+    for b in args.bags:
+        phase = phase_for(b, args.phase)
+        wire, _, _ = read_bag(b)
+        pairs.append((phase, wire))
+        tl = timeline_from_wire(phase, wire)
+        dt, sdt = phase.controller.core.dt_s, 1.0 / phase.plant.sensor_rate_hz
+        per_run.append({"bag": b, "controller": lateness_stats(_lateness(tl.tick_s, dt), dt),
+                        "plant": lateness_stats(_lateness(tl.plant_s, sdt), sdt),
+                        "feedback_transport_p99_ms":
+                            float(np.quantile(tl.feedback_transport_s, 0.99) * 1e3),
+                        "command_transport_p99_ms":
+                            float(np.quantile(tl.command_transport_s, 0.99) * 1e3)})
+    model = model_from_wires(pairs, source=f"{len(pairs)} recorded runs")
+    if args.out:
+        model.to_json(args.out)
+    if args.json:
+        print(json.dumps({"runs": per_run, "model": model.summary()}, indent=1))
+    else:
+        for r in per_run:
+            c, q = r["controller"], r["plant"]
+            print(f"{r['bag']}: controller late {100 * c['late_share']:.2f} % of "
+                  f"{c['ticks']} ticks (p99 {c['late_p99_ms']:.2f} ms, max "
+                  f"{c['late_max_ms']:.1f} ms, {c['skipped_slots']} slots skipped); plant "
+                  f"late {100 * q['late_share']:.2f} % (max {q['late_max_ms']:.1f} ms); "
+                  f"transport p99 feedback {r['feedback_transport_p99_ms']:.2f} ms, command "
+                  f"{r['command_transport_p99_ms']:.2f} ms")
+        if args.out:
+            print(f"wrote {args.out} ({model.source})", file=sys.stderr)
+    return 0
+
+
+def entry():
+    import sys
+    from .cli import run_main
+    sys.exit(run_main(main))
+
+
+if __name__ == "__main__":
+    entry()
