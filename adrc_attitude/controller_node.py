@@ -315,14 +315,15 @@ class ControllerNode(Node):
                                             size=len(STATE_COLUMNS), stride=len(STATE_COLUMNS))]
         return m
 
-    def _publish_state(self, torques, steps, j, age, transport):
+    def _publish_state(self, torques, steps, sample_step, age, transport):
         stamp = self.get_clock().now().nanoseconds * 1e-9
         row = []
-        for j, (a, c) in enumerate(zip(self.axes, self.controllers)):
+        for k, (a, c) in enumerate(zip(self.axes, self.controllers)):
             row.append(stamp)
             row.extend(c.state())
-            row.extend((torques[j], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0),
-                        float(steps), float(j), float(self.loop.epoch), age, transport))
+            row.extend((torques[k], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0),
+                        float(steps), float(sample_step), float(self.loop.epoch), age,
+                        transport))
         self._state_msg.data = row
         self.pub_state.publish(self._state_msg)
 

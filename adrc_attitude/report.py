@@ -23,7 +23,7 @@ from .recording.gaps import gap_report
 from .wire import WireData, score_wire, series
 
 KNOWN = {"/plant/truth": "add_truth", "/controller/state": "add_state",
-         "/attitude/setpoint": "add_setpoint"}
+         "/attitude/setpoint": "add_setpoint", "/diagnostics": "add_diagnostics"}
 # topics kept with their receive time (the timing model reads them: adrc_attitude.timing)
 TIMED = {"/turntable/joint_states": "add_feedback", "/turntable/effort_command": "add_command"}
 

@@ -27,6 +27,7 @@ class WireData:
     setpoints: list = field(default_factory=list)   # (t_s, names, positions)
     feedback: list = field(default_factory=list)    # (stamp_s, receive_s): joint_states
     commands: list = field(default_factory=list)    # receive_s of effort_command
+    diagnostics: dict = field(default_factory=dict)  # status name -> its last values
 
     def add_truth(self, m):
         self.truth.append((stamp_s(m.header.stamp), list(m.name), list(m.position),
@@ -43,6 +44,10 @@ class WireData:
 
     def add_command(self, m, receive_s):
         self.commands.append(receive_s)
+
+    def add_diagnostics(self, m):
+        for st in m.status:
+            self.diagnostics[st.name] = {kv.key: kv.value for kv in st.values}
 
     def add_setpoint(self, m):
         self.setpoints.append((stamp_s(m.header.stamp), list(m.name), list(m.position)))

@@ -17,7 +17,7 @@ from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay", "rerun",
-               "simulate", "compare", "phase-plane", "robustness")
+               "simulate", "compare", "phase-plane", "robustness", "timing")
 
 
 @pytest.fixture(scope="module")
@@ -105,10 +105,6 @@ def test_installed_controller_started_like_ros2_run_publishes_torque(install, mo
     assert proc.returncode == 0, out
 
 
-STALL_LIMIT_US = 10_000   # 5 control periods at 500 Hz
-ATTEMPTS = 4
-
-
 def run_live(phase_file, runs_dir):
     # as a user runs it: its own process (not this one, which carries every earlier test)
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.bench", str(phase_file), "--json",
@@ -119,39 +115,31 @@ def run_live(phase_file, runs_dir):
 
 
 def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp_path):
-    """The acceptance is a property of the loop running at its rate. On this shared 2-core
-    VM the scheduler often stalls a Python process for ~20 ms (10 control periods) while the
-    relay holds full authority. A run that passes counts, stall or not; a run without a
-    stall over STALL_LIMIT_US (the controller reports its worst period error) that fails,
-    fails the test; only a run that stalled and failed is inconclusive and repeated, at
-    most ATTEMPTS runs in all.
+    """One recorded live run, as ``scripts/run.sh`` makes it, must pass: no retry. The loop
+    statistics (the controller's worst period, the CPU of every process) are printed with
+    the scores, so a failure says what the machine was doing.
 
-    Tolerance on settling time: 0.1 s. The live plant integrates in wall time beside the
-    controller, so feedback is up to one sensor period plus DDS latency older than offline,
-    and the timer jitters (p99 of a few ms); settling is set by the NTD profile (2.8 s for
-    1 deg at r = 0.5), which both runs share, so they differ by a few control periods."""
-    inconclusive = []
-    for _ in range(ATTEMPTS):
-        rc, live = run_live(PHASE3, tmp_path)
-        worst = float(live["loop"]["period_err_max_us"])
-        if live["passed"] or worst <= STALL_LIMIT_US:
-            break
-        inconclusive.append(worst)
-    else:
-        pytest.fail(f"every one of {ATTEMPTS} runs stalled over {STALL_LIMIT_US} us and "
-                    f"failed: {inconclusive}")
-    stalled = inconclusive
+    Tolerance on settling time: 0.1 s against the offline run with ideal timing (the NTD
+    profile sets settling, 2.8 s for 1 deg at r = 0.5, and both runs share it), and against
+    the offline replay of this run's own timing (``simulate --timing BAG``)."""
+    from adrc_attitude.report import read_bag
+    from adrc_attitude.timing import timeline_from_wire
+    rc, live = run_live(PHASE3, tmp_path)
     summary = [(s["axis"], s["settling_time_s"], s["overshoot_deg"], s["steady_state_error_deg"])
                for s in live["steps"]]
-    assert rc == 0 and live["passed"], (summary, live["loop"], stalled)
+    print("live:", summary, live["loop"])
+    assert rc == 0 and live["passed"], (summary, live["loop"])
     phase = load_phase(PHASE3)
-    offline = {(s.axis, round(s.t_start_s, 1)): s for s in score_run(phase, run_phase(phase))}
-    assert len(live["steps"]) == len(offline)
-    for s in live["steps"]:
-        off = offline[(s["axis"], round(s["t_start_s"], 1))]
-        assert s["passed"] and off.passed
-        assert abs(s["settling_time_s"] - off.settling_time_s) <= 0.1, (s, off)
-        assert s["overshoot_deg"] <= 0.01 and s["steady_state_error_deg"] <= 0.01
+    wire, _, _ = read_bag(os.path.join(live["run_dir"], "bag"))
+    replay = score_run(phase, run_phase(phase, timeline=timeline_from_wire(phase, wire)))
+    for offline in (score_run(phase, run_phase(phase)), replay):
+        offline = {(s.axis, round(s.t_start_s, 1)): s for s in offline}
+        assert len(live["steps"]) == len(offline)
+        for s in live["steps"]:
+            off = offline[(s["axis"], round(s["t_start_s"], 1))]
+            assert s["passed"] and off.passed, (s, off)
+            assert abs(s["settling_time_s"] - off.settling_time_s) <= 0.1, (s, off)
+            assert s["overshoot_deg"] <= 0.01 and s["steady_state_error_deg"] <= 0.01
 
     # the recording: the report computed from the bag alone equals the live scores
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.report",
