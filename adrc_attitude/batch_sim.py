@@ -37,10 +37,13 @@ def scalar_phase(phase: Phase, plant_cfg, controller_cfg) -> Phase:
 
 
 def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=False,
-              progress=None, dtype=np.float64) -> BatchLog:
+              progress=None, dtype=np.float64, tick_steps=None) -> BatchLog:
     """Simulate every run; the lists default to the phase's own configs (one run) and a
     list of length 1 is used for every run. ``dtype`` is the storage type of the logged
-    angle (float32 halves a campaign's memory; the simulation itself is float64)."""
+    angle (float32 halves a campaign's memory; the simulation itself is float64).
+    ``tick_steps`` (shape ``(steps, runs)``, :func:`adrc_attitude.timing.tick_steps` per
+    run) gives the runs late ticks: a period without a tick holds the last command, a
+    late tick catches up, the sample on its last step (``run_phase`` takes the same)."""
     plant_cfgs = list(plant_cfgs or [phase.plant])
     controller_cfgs = list(controller_cfgs or [phase.controller.core])
     B = max(len(plant_cfgs), len(controller_cfgs))
@@ -79,8 +82,17 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
         y = plant.measured[:, idx] * RAD2DEG
         if k == 0:
             bc.reset(y)
-        u = bc.step(sp, y)
-        cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
+        if tick_steps is None:
+            u = bc.step(sp, y)
+            cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
+        else:
+            n = tick_steps[k][:, None]
+            for i in range(int(n.max())):
+                bc.step_masked(sp, y, i < n, i == n - 1)
+            u = bc.u
+            ticking = np.flatnonzero(n[:, 0] > 0)
+            new = bc.relay_state if relay_mode else u * per_u
+            cmd[np.ix_(ticking, idx)] = new[ticking]
         ANG[k] = plant.angle[:, idx] * RAD2DEG
         if record_u:
             U[k] = u

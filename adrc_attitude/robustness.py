@@ -46,18 +46,20 @@ SWEEPS = {
     "saturation": ("torque limit / (I a_c)", (1.0, 0.9, 0.8, 0.7, 0.6), "x"),
     "disturbance": ("constant disturbance / a_c", (0.05, 0.25, 0.5, 0.75, 1.0, 1.25), "x"),
     "coupled": ("rigid-body coupling (0: decoupled, 1: Euler)", (0.0, 1.0), ""),
+    "late": ("share of late controller ticks, each 1-3 periods late", (0.0, 0.02, 0.05, 0.10,
+                                                                       0.15), ""),
 }
 # joint Monte Carlo, every factor drawn uniformly at once (the coupled plant is a sweep
 # level of its own): "wide" spans the issue's ranges, "mild" what a calibrated bench sees
 JOINT = {"inertia": (0.7, 1.3), "authority": (0.7, 1.3), "noise": (1.0, 10.0),
          "quantisation": (0.0001, 0.002), "delay": (0.0, 0.010), "saturation": (0.7, 1.0),
-         "disturbance": (0.0, 0.5)}
+         "disturbance": (0.0, 0.5), "late": (0.0, 0.15)}
 JOINT_MILD = {"inertia": (0.9, 1.1), "authority": (0.9, 1.1), "noise": (1.0, 2.0),
               "quantisation": (0.0001, 0.001), "delay": (0.0, 0.004), "saturation": (0.9, 1.0),
-              "disturbance": (0.0, 0.1)}
+              "disturbance": (0.0, 0.1), "late": (0.0, 0.02)}
 JOINTS = {"joint": JOINT, "joint_mild": JOINT_MILD}
 NOMINAL = {"inertia": 1.0, "authority": 1.0, "noise": 1.0, "quantisation": None,
-           "delay": 0.0, "saturation": 1.0, "disturbance": None, "coupled": 0.0}
+           "delay": 0.0, "saturation": 1.0, "disturbance": None, "coupled": 0.0, "late": 0.0}
 
 
 @dataclass
@@ -90,6 +92,18 @@ def plant_for(phase, factors: dict, seed: int):
     if f["coupled"]:
         cfg = _coupled(cfg)
     return cfg
+
+
+def ticks_for(phase, factors: dict, seed: int):
+    """The run's late ticks (:func:`adrc_attitude.timing.tick_steps`, drawn with its
+    seed), or None for ideal timing."""
+    from .timing import TimingModel, tick_steps
+    late = {**NOMINAL, **factors}["late"]
+    if not late:
+        return None
+    dt = phase.controller.core.dt_s
+    return tick_steps(TimingModel(late_share=float(late), late_max_periods=3.5),
+                      int(round(phase.schedule.duration_s / dt)), dt, seed)
 
 
 def _coupled(p):
@@ -156,7 +170,14 @@ def run_group(phase, runs, batch, progress):
         for i in range(0, len(part), batch):
             chunk = part[i:i + batch]
             cfgs = [plant_for(ph, r.factors, r.seed) for r in chunk]
-            lg = run_batch(ph, cfgs, [ph.controller.core], dtype=np.float32)
+            ts = [ticks_for(ph, r.factors, r.seed) for r in chunk]
+            if all(t is None for t in ts):
+                ts = None
+            else:
+                n = int(round(ph.schedule.duration_s / ph.controller.core.dt_s))
+                ts = np.stack([np.ones(n, dtype=np.int64) if t is None else t for t in ts],
+                              axis=1)
+            lg = run_batch(ph, cfgs, [ph.controller.core], dtype=np.float32, tick_steps=ts)
             for r, sc in zip(chunk, score_batch(ph, lg)):
                 out.append((r, summarise(sc)))
             progress(len(chunk))
@@ -228,7 +249,7 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
                           f"{_fmt(_quant(ss, .5), 4)} / {_fmt(_quant(ss, .95), 4)} |")
             md.append("")
         md += ["### Sweeps: share of runs passing [%]", ""]
-        fig, axs = plt.subplots(2, 4, figsize=(16, 7))
+        fig, axs = plt.subplots(3, 3, figsize=(16, 10))
         for ax, (f, (label, levels, unit)) in zip(axs.flat, SWEEPS.items()):
             md += [f"**{f}** ({label})", "",
                    "| controller | " + " | ".join(f"{v:g}" for v in levels) + " |",
@@ -314,7 +335,8 @@ def replay(run_id: str, runs_json: pathlib.Path):
         raise PhaseFileError(f"{runs_json}: no run {run_id!r} (ids read PHASE/CONTROLLER/N)")
     phase = with_controller(load_phase(data["phase_files"][rec["phase"]]), rec["controller"])
     plant = plant_for(phase, rec["factors"], rec["seed"])
-    scores = score_run(phase, run_phase(scalar_phase(phase, plant, phase.controller.core)))
+    scores = score_run(phase, run_phase(scalar_phase(phase, plant, phase.controller.core),
+                                        tick_steps=ticks_for(phase, rec["factors"], rec["seed"])))
     got = summarise(scores)
     print(f"run {run_id}: {rec['design']} factors {rec['factors']} seed {rec['seed']}")
     for k in ("passed", "settle_s", "overshoot_deg", "ss_error_deg"):

@@ -34,6 +34,9 @@ def build_parser():
                         "(the `timing` tool writes one) is drawn from")
     p.add_argument("--timing-seed", type=int, default=0, metavar="N",
                    help="seed of the draw from a timing model (default 0)")
+    p.add_argument("--repeat", type=int, default=1, metavar="N",
+                   help="with a timing model: N draws (seeds timing-seed ..), one line each "
+                        "and the pass count; exit 1 unless all pass")
     p.add_argument("--plant-catch-up", type=float, metavar="S",
                    help="[s] the plant pauses after a stall longer than this (default: the "
                         "plant node's)")
@@ -58,6 +61,31 @@ def load_timeline(path, phase, seed=0):
     raise ParameterError("--timing", f"{path}: neither a bag directory nor a timing .json")
 
 
+def repeat(phase, plant_cfg, args):
+    """``--repeat N``: the phase under N draws of a timing model, a line per draw."""
+    passed = 0
+    out = []
+    for seed in range(args.timing_seed, args.timing_seed + args.repeat):
+        tl = load_timeline(args.timing, phase, seed)
+        scores = score_run(phase, run_phase(phase, plant_cfg, tl, args.plant_catch_up))
+        ok = all(s.passed for s in scores)
+        passed += ok
+        worst = max(s.overshoot_deg for s in scores)
+        ss = max((s.steady_state_error_deg for s in scores), default=float("nan"))
+        settle = max(s.settling_time_s for s in scores)
+        out.append({"timing_seed": seed, "passed": ok, "settle_max_s": settle,
+                    "overshoot_max_deg": worst, "ss_error_max_deg": ss})
+        if not args.json:
+            print(f"timing seed {seed}: {'PASS' if ok else 'FAIL'} (settling <= {settle:.3f} s, "
+                  f"overshoot <= {worst:.4f} deg, steady-state error <= {ss:.4f} deg)")
+    if args.json:
+        print(json.dumps({"phase": phase.name, "timing": args.timing, "runs": out,
+                          "passed": passed}, indent=1))
+    else:
+        print(f"{phase.name} under {args.timing}: {passed} of {args.repeat} draws pass")
+    return 0 if passed == args.repeat else 1
+
+
 def main(argv=None):
     args = build_parser().parse_args(argv)
     phase = load_phase(args.phase_file)
@@ -65,10 +93,15 @@ def main(argv=None):
     plant_cfg = None
     if args.seed is not None:
         plant_cfg = phase.plant.from_mapping({"seed": args.seed}, base=phase.plant)
-    timeline = load_timeline(args.timing, phase, args.timing_seed) if args.timing else None
+    from .core.errors import ParameterError
     if args.plant_catch_up is not None and not args.plant_catch_up >= 0:
-        from .core.errors import ParameterError
         raise ParameterError("--plant-catch-up", "must be >= 0", args.plant_catch_up)
+    if args.repeat != 1:
+        if args.repeat < 1 or not (args.timing and args.timing.endswith(".json")):
+            raise ParameterError("--repeat", "needs N >= 1 and a timing model (--timing "
+                                 "FILE.json)", args.repeat)
+        return repeat(phase, plant_cfg, args)
+    timeline = load_timeline(args.timing, phase, args.timing_seed) if args.timing else None
     logs = run_phase(phase, plant_cfg, timeline, args.plant_catch_up)
     scores = score_run(phase, logs)
     ok = all(s.passed for s in scores)

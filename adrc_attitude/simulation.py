@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from .core import make_axis_controller, STATE_FIELDS
+from .core.loop import step_axis
 from .phase import Phase
 from .scoring import score_axis
 
@@ -42,10 +43,14 @@ def with_controller(phase: Phase, controller_type=None, **core_overrides) -> Pha
     return replace(phase, controller=replace(phase.controller, core=core))
 
 
-def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None):
+def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None,
+              tick_steps=None):
     """Simulate ``phase``; returns ``{axis: AxisLog}`` for the controlled axes. With a
     :class:`adrc_attitude.timing.Timeline`, the run has the live graph's timing instead of
-    ideal periods (:func:`run_phase_timed`)."""
+    ideal periods (:func:`run_phase_timed`). ``tick_steps`` (per control period,
+    :func:`adrc_attitude.timing.tick_steps`) gives it late ticks on whole periods, as the
+    batch simulator has them: a period without a tick holds the last command, a late tick
+    catches up with the sample on its last step."""
     if timeline is not None:
         return run_phase_timed(phase, timeline, plant_cfg, plant_catch_up_s)
     from sim_plant import Plant
@@ -66,15 +71,18 @@ def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None
     sched = phase.schedule
     lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
     cmd = [0.0] * plant.n
+    u_last = [0.0] * na
     for k in range(n_steps):
         t = k * dt
         T[k] = t
+        n = 1 if tick_steps is None else int(tick_steps[k])
         for j, (a, i, c) in enumerate(zip(ctrl.axes, idx, controllers)):
             sp = min(hi, max(lo, sched.target_at(a, t, initial[j])))
             y = plant.measured[i][0] * RAD2DEG
-            u = c.step(sp, y)
-            relay_state = c.relay_state
-            cmd[i] = float(relay_state) if relay_mode else u * per_u[j]
+            if n:                  # no tick in this period (late): the command is held
+                u_last[j] = step_axis(c, sp, y, n, n - 1)
+                cmd[i] = float(c.relay_state) if relay_mode else u_last[j] * per_u[j]
+            u = u_last[j]
             SP[k, j], MEAS[k, j], TQ[k, j] = sp, y, u * per_u[j]
             ANG[k, j] = plant.angle[i] * RAD2DEG
             DIST[k, j] = plant.dist_acc[i] * RAD2DEG

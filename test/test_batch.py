@@ -112,3 +112,23 @@ def test_runs_that_cannot_share_a_batch_are_refused_by_name():
     with pytest.raises(ValueError, match="number of events"):
         BatchPlant([p, replace(p, event_times_s=(1.0,), event_durations_s=(0.1,),
                                event_magnitudes_deg_s2=(1.0,))])
+
+
+@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
+def test_late_ticks_match_the_scalar_simulator(kind):
+    """Late ticks (10 % of them, up to 3 periods; the plant holds the command, the next tick
+    catches up and predicts on the steps without a sample) in both simulators."""
+    from adrc_attitude.timing import TimingModel, tick_steps
+    phase = short(with_controller(load_phase(CONFIG / "phase1_attitude_setting.yaml"), kind), 2.5)
+    dt = phase.controller.core.dt_s
+    n = int(round(phase.schedule.duration_s / dt))
+    model = TimingModel(late_share=0.1, late_max_periods=3.5)
+    ts = np.stack([tick_steps(model, n, dt, seed=s) for s in range(3)], axis=1)
+    assert (ts == 0).sum() > 50 and (ts > 1).sum() > 20          # late ticks do occur
+    lg = run_batch(phase, [phase.plant] * 3, [phase.controller.core], record_u=True,
+                   tick_steps=ts)
+    for b in range(3):
+        ref = run_phase(phase, tick_steps=ts[:, b])
+        for j, a in enumerate(lg.axes):
+            assert np.max(np.abs(ref[a].angle_deg - lg.angle_deg[:, b, j])) <= TOL, (b, a)
+            assert np.max(np.abs(ref[a].col("u") - lg.u[:, b, j])) <= TOL, (b, a)

@@ -44,7 +44,8 @@ def test_report_tables_figures_and_run_list(campaign):
 def test_any_run_replays_alone_in_the_scalar_simulator(campaign, capsys):
     d, _, runs = campaign
     for rec in (runs["runs"][5], [r for r in runs["runs"] if r["design"] == "joint"][0],
-                [r for r in runs["runs"] if r["factors"].get("coupled") == 1.0][0]):
+                [r for r in runs["runs"] if r["factors"].get("coupled") == 1.0][0],
+                [r for r in runs["runs"] if r["factors"].get("late") == 0.1][0]):
         got = robustness.replay(rec["id"], d / "fig" / "runs.json.gz")
         assert got["passed"] == rec["result"]["passed"]
         for k in ("settle_s", "overshoot_deg", "ss_error_deg"):

@@ -140,6 +140,34 @@ class BatchController:
         elif self.kind == "ladrc":
             self.z1, self.z2 = y.copy(), z.copy()
 
+    # the state of each kind, for a step that only some runs take (step_masked)
+    STATE = {"adrc": ("z1", "z2", "z3", "u", "relay_state"),
+             "relay": ("prev", "rate", "u", "relay_state"),
+             "ladrc": ("z1", "z2", "z3", "u"),
+             "pid": ("prev", "rate", "integral", "u")}
+
+    def _family(self):
+        return ("adrc" if self.kind in ("enhanced", "literal")
+                else "relay" if self.kind.startswith("relay") else self.kind)
+
+    def step_masked(self, sp, y, active, fresh):
+        """One step of the runs where ``active`` (shape ``(runs, 1)``); where ``fresh`` is
+        false the step takes no measurement and only predicts (the scalar controllers'
+        ``step(sp, None)``). The other runs keep their state."""
+        fam = self._family()
+        if fam in ("adrc", "ladrc"):
+            y = np.where(fresh, y, self.z1)
+        else:
+            y = np.where(fresh, y, self.prev + self.rate * self.dt)
+        keep = [(n, getattr(self, n)) for n in self.STATE[fam]]
+        if hasattr(self, "ntd"):
+            keep += [("ntd.x1", self.ntd.x1), ("ntd.x2", self.ntd.x2)]
+        self.step(sp, y)
+        for n, old in keep:
+            obj, attr = (self.ntd, n[4:]) if n.startswith("ntd.") else (self, n)
+            setattr(obj, attr, np.where(active, getattr(obj, attr), old))
+        return self.u
+
     def _rate(self, y):
         raw = (y - self.prev) / self.dt
         self.prev = y
@@ -148,9 +176,7 @@ class BatchController:
 
     def step(self, sp, y):
         """One control step of every run; returns ``u`` (shape ``(runs, axes)``)."""
-        return getattr(self, "_step_" + ("adrc" if self.kind in ("enhanced", "literal")
-                                          else "relay" if self.kind.startswith("relay")
-                                          else self.kind))(sp, y)
+        return getattr(self, "_step_" + self._family())(sp, y)
 
     def _step_adrc(self, sp, y):
         x1, x2 = self.ntd.step(sp)

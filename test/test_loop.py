@@ -1,0 +1,144 @@
+"""The live loop's timing rules (core/loop.py) and the timing model (timing.py).
+
+References: the rules as the module states them, checked on hand-made cases; the lateness
+estimator against timelines whose lateness is known because the test drew it."""
+import math
+
+import numpy as np
+import pytest
+
+from adrc_attitude.core import ControllerConfig, make_axis_controller
+from adrc_attitude.core.errors import ParameterError
+from adrc_attitude.core.loop import ControlLoop, StepClock, sample_step, step_axis
+from adrc_attitude.timing import (TimingModel, _grid_ticks, _lateness, draw_timeline,
+                                  tick_steps)
+
+DT = 0.002
+
+
+def test_step_clock_counts_elapsed_periods_and_restarts_after_a_long_stall():
+    c = StepClock(DT, 20)
+    assert c.advance(1.0) == (1, pytest.approx(1.0 - DT))
+    assert c.advance(1.0 + DT)[0] == 1
+    n, t_prev = c.advance(1.0 + 4.5 * DT)           # late: 3.5 periods since
+    assert n == 3 and t_prev == pytest.approx(1.0 + DT)
+    n, _ = c.advance(1.0 + 100 * DT)                # beyond 20 periods: a fresh start
+    assert n == 1
+
+
+@pytest.mark.parametrize("sample_t, expected", [
+    (None, -1),                   # no new sample: every step predicts
+    (0.0 - 0.010, 0),             # older than the catch-up: the first step
+    (0.0 + 0.5 * DT, 0),          # within the first step's period
+    (0.0 + 1.0 * DT, 0),          # exactly at the first step's time
+    (0.0 + 2.2 * DT, 2),          # inside the third
+    (0.0 + 9.0 * DT, 3),          # newer than the last step: the last
+])
+def test_a_sample_goes_to_the_first_step_at_or_after_it(sample_t, expected):
+    assert sample_step(4, 0.0, DT, sample_t) == expected
+
+
+def test_a_prediction_step_leaves_the_observer_uncorrected():
+    """Feeding one stale sample to every step of a catch-up drags the observer; predicting
+    on the steps without a sample does not: with the plant at rest and no command, the
+    enhanced controller's disturbance estimate stays put."""
+    cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
+    c = make_axis_controller(cfg)
+    c.reset(0.0)
+    c.neso.z2 = 1.0                    # the estimate says the axis moves at 1 deg/s
+    z3 = c.neso.z3
+    c.step(0.0, None)
+    assert c.neso.z3 == z3             # no innovation: z3 unchanged
+    assert c.neso.z1 == pytest.approx(DT * 1.0)
+
+
+def test_step_axis_predicts_on_all_but_the_sample_step():
+    seen = []
+
+    class Spy:
+        started = True
+
+        def step(self, sp, y):
+            seen.append(y)
+            return 0.0
+    step_axis(Spy(), 1.0, 0.5, 4, 2)
+    assert seen == [None, None, 0.5, None]
+
+
+def test_control_loop_goes_stale_and_resumes_keeping_the_rate_after_a_short_loss():
+    cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
+    c = make_axis_controller(cfg)
+    loop = ControlLoop([c], DT, 0.05)
+    assert loop.tick(0.0, [0.0]) is None                  # no feedback yet
+    t = 0.0
+    for k in range(200):                                   # moving at 2 deg/s
+        t = k * DT
+        loop.feedback([2.0 * t], t, t)
+        assert loop.tick(t, [10.0]) is not None
+    rate = c.neso.z2
+    assert rate == pytest.approx(2.0, abs=0.3)
+    assert loop.tick(t + 0.1, [10.0]) is None and loop.stale
+    loop.feedback([2.0 * (t + 0.2)], t + 0.2, t + 0.2)    # back after 0.2 s
+    epoch = loop.epoch
+    assert loop.tick(t + 0.2, [10.0]) is not None and loop.resumed
+    assert loop.epoch == epoch + 1
+    assert c.ntd.x2 == pytest.approx(rate, abs=0.05)       # the profile starts moving
+
+
+def test_grid_ticks_skip_the_slots_a_late_tick_overran():
+    late = np.zeros(20)
+    late[3] = 2.5 * DT
+    t = _grid_ticks(DT, 19 * DT, late)
+    assert t[3] == pytest.approx(5.5 * DT)
+    assert t[4] == pytest.approx(6 * DT)                   # slots 4 and 5 skipped
+    assert len(t) == 20 - 2
+
+
+def test_lateness_is_recovered_from_tick_times():
+    """Draw lateness, build the ticks, estimate it back: the skipped slots and the large
+    lateness come back to within the estimator's grid phase (a few microseconds)."""
+    rng = np.random.default_rng(1)
+    late = rng.uniform(0, 5e-5, 3000)
+    late[rng.choice(3000, 60, replace=False)] = rng.uniform(0.6, 3.0, 60) * DT
+    t = 0.37 + _grid_ticks(DT, 2999 * DT, late)
+    est = _lateness(t, DT)
+    assert len(est) == len(t)
+    assert np.sum(est > 0.5 * DT) == pytest.approx(np.sum(late > 0.5 * DT), abs=3)
+    assert est.max() == pytest.approx(late.max(), abs=1e-4)
+
+
+def test_tick_steps_add_up_to_the_periods_and_late_ticks_occur():
+    m = TimingModel(late_share=0.2, late_max_periods=4.0)
+    s = tick_steps(m, 5000, DT, seed=3)
+    assert s.sum() == pytest.approx(5000, abs=5)           # every period stepped once
+    assert (s == 0).sum() > 100 and s.max() >= 3
+    assert (tick_steps(TimingModel(), 5000, DT) == 1).all()   # ideal timing: one a period
+
+
+def test_a_drawn_timeline_has_the_model_s_share_of_late_ticks():
+    m = TimingModel(late_share=0.1, late_max_periods=3.0)
+    tl = draw_timeline(m, 20.0, DT, DT, seed=2)
+    est = _lateness(tl.tick_s, DT)
+    assert np.mean(est > 0.5 * DT) == pytest.approx(0.1 * (2.5 / 3.0), abs=0.02)
+    assert len(tl.feedback_transport_s) == len(tl.plant_s)
+    assert len(tl.command_transport_s) == len(tl.tick_s)
+
+
+@pytest.mark.parametrize("field, value", [("late_share", 1.5), ("stall_s", -1.0),
+                                          ("feedback_transport_s", (2e-3, 1e-3)),
+                                          ("jitter_s", math.nan)])
+def test_a_bad_timing_model_names_its_field(field, value):
+    with pytest.raises(ParameterError, match=field):
+        TimingModel(**{field: value})
+
+
+def test_a_timing_file_round_trips_and_a_bad_one_is_refused(tmp_path):
+    m = TimingModel(late_share=0.05, controller_lateness_s=(0.0, 1e-3))
+    m.to_json(tmp_path / "t.json")
+    assert TimingModel.from_json(tmp_path / "t.json") == m
+    (tmp_path / "bad.json").write_text('{"late_shar": 0.1}')
+    with pytest.raises(ParameterError, match="late_shar"):
+        TimingModel.from_json(tmp_path / "bad.json")
+    (tmp_path / "junk.json").write_text("[1, 2")
+    with pytest.raises(ParameterError, match="junk.json"):
+        TimingModel.from_json(tmp_path / "junk.json")
