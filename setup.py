@@ -36,6 +36,7 @@ setup(
             "rerun = adrc_attitude.rerun:entry",
             "robustness = adrc_attitude.robustness:entry",
             "timing = adrc_attitude.timing:entry",
+            "live-acceptance = adrc_attitude.live_acceptance:entry",
         ],
     },
 )

@@ -230,7 +230,10 @@ def main(argv=None):
     if args.json:
         print(json.dumps({"phase": phase.name, "controller": phase.controller.core.controller_type,
                           "passed": ok, "loop": stats, "run_dir": str(run_dir) if run_dir else None,
-                          "topics": counts, "steps": [s.as_dict() for s in scores]}, indent=1))
+                          "topics": counts,
+                          "sequence": {t: g["sequence"] for t, g in gaps.items()
+                                       if "sequence" in g},
+                          "steps": [s.as_dict() for s in scores]}, indent=1))
     else:
         print(format_table(scores, f"phase {phase.name}, controller "
                                    f"{phase.controller.core.controller_type}, live graph over "
@@ -243,6 +246,9 @@ def main(argv=None):
               f"late ticks {stats['overruns']} of {stats['ticks']}, control periods caught up "
               f"{stats['missed_cycles']}")
         print(f"CPU of one core over the schedule: {cpus}; all {stats['cpu_total_pct']} %")
+        lost = ", ".join(f"{t} {g['sequence']['lost']} of {g['sequence']['published']}"
+                         for t, g in sorted(gaps.items()) if "sequence" in g)
+        print(f"lost in the recording (sequence numbers): {lost}")
         print(f"acceptance: {'PASS' if ok else 'FAIL'}")
         if run_dir is not None:
             print(f"recorded: {run_dir} ({loop['recorded_messages']} messages; report {md})")

@@ -5,6 +5,7 @@ stepped on a fixed-rate timer (degrees inside, the paper's units), torque and re
 commands out, its internal state and health published. The README's "ROS 2 interface"
 section is the contract (topics, types, units, QoS, behaviour at the edges).
 """
+import collections
 import gc
 import math
 import sys
@@ -25,6 +26,7 @@ from .core.config import ControllerConfig
 from .core.errors import ParameterError
 from .core.loop import ControlLoop
 from .phase import CONTROLLER_NODE_PARAMS, controller_section
+from .recording.seq import seq_label
 from .ros_params import declare, declare_from, param_value, values_of
 from sim_plant.config import AXES
 
@@ -39,6 +41,9 @@ NODE_DOCS = {
 RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
           "relay_h": (0.0, 1.0)}
 SETPOINT_FLOOD_HZ = 200    # setpoints/s above which diagnostics warn of a flood
+DIAG_WINDOW_S = 2.0        # levels come from rates over this recent window
+RECORDERS = ("recorder", "rosbag2_recorder")   # node names that only record
+STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stalled reader
 # One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
 # was stepped on, steps how many times (a late tick catches up), sample_step which of those
 # steps took the measurement (-1: none was new, every step predicted), epoch counts
@@ -107,7 +112,8 @@ class ControllerNode(Node):
         self.ages = []                      # feedback age at each command [s] (stamped input)
         self.transport = math.nan           # stamp to arrival of the last good feedback [s]
         self.setpoints_received = 0         # every message on attitude/setpoint
-        self._setpoints_seen = 0            # ... at the last diagnostics
+        self._diag_window = collections.deque()   # (time, rejected, clamped, setpoints)
+        self._t_start = time.monotonic()
         self.enabled = True
         self.measured = {}                  # axis -> deg, the last good feedback
         self.stale = True
@@ -121,8 +127,11 @@ class ControllerNode(Node):
                                                 qos_profile_sensor_data)
         self.pub_relay = self.create_publisher(Int8MultiArray, "turntable/relay_command",
                                                qos_profile_sensor_data)
-        self.pub_state = self.create_publisher(Float64MultiArray, "controller/state",
-                                               QoSProfile(depth=50))
+        # reliable, history for STATE_HISTORY_S of ticks: a subscriber (the recorder) that
+        # stalls that long loses nothing
+        self.pub_state = self.create_publisher(
+            Float64MultiArray, "controller/state",
+            QoSProfile(depth=int(STATE_HISTORY_S * self.section.core.rate_hz)))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         self.create_subscription(JointState, "turntable/joint_states", self.on_feedback,
                                  qos_profile_sensor_data)
@@ -133,9 +142,11 @@ class ControllerNode(Node):
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.timer = self.create_timer(self.section.core.dt_s, self.on_tick)
         self.diag_timer = self.create_timer(0.5, self.publish_diagnostics)
+        # every stream is numbered (recording/seq.py): the last layout dimension's label
         self._state_msg = self._make_state_msg()
-        self._effort_msg = Float64MultiArray()
-        self._relay_msg = Int8MultiArray()
+        self._effort_msg = self._make_command_msg(Float64MultiArray)
+        self._relay_msg = self._make_command_msg(Int8MultiArray)
+        self.sent = {"effort": 0, "relay": 0, "state": 0}
         self._relay_listened = True         # until the first diagnostics look
         self.get_logger().info(
             f"controlling {list(self.axes)} with '{self.section.core.controller_type}' at "
@@ -301,10 +312,22 @@ class ControllerNode(Node):
         # the step); the relay topic only while someone subscribes (a plant in relay mode,
         # a recorder): each publish to a matched reader is tens of microseconds
         self._effort_msg.data = torques
+        self._effort_msg.layout.dim[-1].label = seq_label(self.sent["effort"])
+        self.sent["effort"] += 1
         self.pub_effort.publish(self._effort_msg)
         if self._relay_listened:
             self._relay_msg.data = relays
+            self._relay_msg.layout.dim[-1].label = seq_label(self.sent["relay"])
+            self.sent["relay"] += 1
             self.pub_relay.publish(self._relay_msg)
+
+    def _make_command_msg(self, cls):
+        m = cls()
+        n = len(self.axes)
+        m.layout.dim = [MultiArrayDimension(label="axis:" + ",".join(self.axes), size=n,
+                                            stride=n),
+                        MultiArrayDimension(label=seq_label(0), size=1, stride=1)]
+        return m
 
     def _make_state_msg(self):
         m = Float64MultiArray()
@@ -312,7 +335,8 @@ class ControllerNode(Node):
                                             size=len(self.axes),
                                             stride=len(self.axes) * len(STATE_COLUMNS)),
                         MultiArrayDimension(label="field:" + ",".join(STATE_COLUMNS),
-                                            size=len(STATE_COLUMNS), stride=len(STATE_COLUMNS))]
+                                            size=len(STATE_COLUMNS), stride=len(STATE_COLUMNS)),
+                        MultiArrayDimension(label=seq_label(0), size=1, stride=1)]
         return m
 
     def _publish_state(self, torques, steps, sample_step, age, transport):
@@ -325,6 +349,8 @@ class ControllerNode(Node):
                         float(steps), float(sample_step), float(self.loop.epoch), age,
                         transport))
         self._state_msg.data = row
+        self._state_msg.layout.dim[-1].label = seq_label(self.sent["state"])
+        self.sent["state"] += 1
         self.pub_state.publish(self._state_msg)
 
     # --- health ------------------------------------------------------------------------
@@ -343,25 +369,46 @@ class ControllerNode(Node):
         return out
 
     def publish_diagnostics(self):
-        self._relay_listened = self.pub_relay.get_subscription_count() > 0
+        # relay commands go out while a node other than a recorder subscribes (a plant in
+        # relay mode, an operator's echo): for a recording they would repeat the relay
+        # column of controller/state, at the cost of 500 messages a second to record
+        self._relay_listened = any(i.node_name not in RECORDERS for i in
+                                   self.get_subscriptions_info_by_topic(self.pub_relay.topic_name))
         st = DiagnosticStatus(name="adrc_attitude: controller", hardware_id="turntable")
-        rejected = sum(v for k, v in self.counts.items() if k != "setpoint_clamped")
-        # more than SETPOINT_FLOOD_HZ setpoints a second since the last report: a flood
-        new_sp = self.setpoints_received - self._setpoints_seen
-        self._setpoints_seen = self.setpoints_received
-        flood = new_sp > SETPOINT_FLOOD_HZ * 0.5
+        # levels come from rates over the last DIAG_WINDOW_S, so a burst raises WARN and its
+        # end clears it; the lifetime counters stay in the values
+        now = time.monotonic()
+        rejected_total = sum(v for k, v in self.counts.items() if k != "setpoint_clamped")
+        snap = (now, rejected_total, self.counts["setpoint_clamped"], self.setpoints_received)
+        self._diag_window.append(snap)
+        while len(self._diag_window) > 2 and now - self._diag_window[1][0] >= DIAG_WINDOW_S:
+            self._diag_window.popleft()
+        t_a, rej_a, clamp_a, _ = self._diag_window[0]
+        span = max(now - t_a, 1e-3)
+        rejected = (rejected_total - rej_a) / span if len(self._diag_window) > 1 \
+            else float(rejected_total)
+        clamped = (self.counts["setpoint_clamped"] - clamp_a) / span \
+            if len(self._diag_window) > 1 else float(self.counts["setpoint_clamped"])
+        # setpoints over the last report interval: a flood
+        prev = self._diag_window[-2] if len(self._diag_window) > 1 else (self._t_start, 0, 0, 0)
+        sp_rate = (self.setpoints_received - prev[3]) / max(now - prev[0], 1e-3)
+        flood = sp_rate > SETPOINT_FLOOD_HZ
         if self.stale:
             st.level, st.message = DiagnosticStatus.ERROR, "feedback stale: zero torque"
         elif not self.enabled:
             st.level, st.message = DiagnosticStatus.WARN, "disabled: zero output"
         elif flood:
             st.level, st.message = DiagnosticStatus.WARN, (
-                f"setpoint flood: {2 * new_sp} setpoints/s (the loop shares the CPU with them)")
-        elif rejected or self.counts["setpoint_clamped"]:
-            st.level, st.message = DiagnosticStatus.WARN, "inputs rejected or clamped"
+                f"setpoint flood: {sp_rate:.0f} setpoints/s (the loop shares the CPU with them)")
+        elif rejected or clamped:
+            st.level, st.message = DiagnosticStatus.WARN, (
+                f"inputs rejected ({rejected:.1f}/s) or clamped ({clamped:.1f}/s) in the last "
+                f"{DIAG_WINDOW_S:g} s")
         else:
             st.level, st.message = DiagnosticStatus.OK, "controlling"
         vals = dict(self.counts)
+        vals.update(rejected_per_s=round(rejected, 2), clamped_per_s=round(clamped, 2),
+                    setpoints_per_s=round(sp_rate, 1))
         vals.update(duplicates=self.duplicates, setpoints_received=self.setpoints_received,
                     ticks=self.ticks, overruns=self.overruns, missed_cycles=self.loop.missed,
                     enabled=self.enabled,

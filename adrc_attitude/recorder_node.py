@@ -75,7 +75,8 @@ class RecorderNode(Node):
             reliable = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
             latched = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
                           for i in infos)
-            qos = QoSProfile(depth=1000,
+            # 4000: 2 s of every topic at a bench run's highest rate (500 Hz) and more
+            qos = QoSProfile(depth=4000,
                              reliability=ReliabilityPolicy.RELIABLE if reliable
                              else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
@@ -88,9 +89,12 @@ class RecorderNode(Node):
     def destroy_node(self):
         self.bag.close()
         for t, g in self.bag.gaps().items():
-            log = self.get_logger().warn if g["gaps"] else self.get_logger().info
+            q = g.get("sequence")
+            lost = f"; numbered: {q['published']} published, {q['lost']} lost" if q else ""
+            log = self.get_logger().warn if g["gaps"] or (q and q["lost"]) else \
+                self.get_logger().info
             log(f"{t}: {g['count']} messages, median period {g['median_period_ms']} ms, "
-                f"{g['gaps']} gaps (longest interval {g['longest_gap_ms']} ms)")
+                f"{g['gaps']} gaps (longest interval {g['longest_gap_ms']} ms){lost}")
         return super().destroy_node()
 
 

@@ -20,6 +20,7 @@ from .phase import PhaseFileError, load_phase
 from .scoring import format_table
 from .recording.bag import BagError
 from .recording.gaps import gap_report
+from .recording.seq import SeqCounter, seq_of
 from .wire import WireData, score_wire, series
 
 KNOWN = {"/plant/truth": "add_truth", "/controller/state": "add_state",
@@ -40,19 +41,23 @@ def mcap_file(bag_dir):
 
 def read_bag(bag_dir):
     """``(WireData, {topic: count}, {topic: gap report})`` from a bag; a truncated file (no
-    summary, after a kill) is read as far as it goes."""
+    summary, after a kill) is read as far as it goes. The gap report of a numbered topic
+    holds its sequence count (``sequence``: published, recorded, lost, duplicates, gaps),
+    read from the messages themselves."""
     from mcap.exceptions import McapError
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
     path = mcap_file(bag_dir)
-    data, counts, times = WireData(), {}, {}
+    data, counts, times, seqs = WireData(), {}, {}, {}
     try:
         with open(path, "rb") as f:
             reader = make_reader(f, decoder_factories=[DecoderFactory()])
-            for _, channel, message, decoded in reader.iter_decoded_messages(
+            for schema, channel, message, decoded in reader.iter_decoded_messages(
                     topics=None, log_time_order=False):
                 counts[channel.topic] = counts.get(channel.topic, 0) + 1
                 times.setdefault(channel.topic, []).append(message.log_time)
+                seqs.setdefault(channel.topic, SeqCounter()).add(
+                    seq_of(schema.name if schema else "", message.data))
                 fn = KNOWN.get(channel.topic)
                 if fn:
                     getattr(data, fn)(decoded)
@@ -61,7 +66,11 @@ def read_bag(bag_dir):
     except (McapError, EOFError, ValueError, struct.error) as exc:
         if not counts:
             raise BagError(f"{path}: not a readable MCAP file: {exc}") from None
-    return data, counts, {t: gap_report(v) for t, v in times.items()}
+    gaps = {t: gap_report(v) for t, v in times.items()}
+    for t, c in seqs.items():
+        if c.recorded:
+            gaps[t]["sequence"] = c.report()
+    return data, counts, gaps
 
 
 def phase_for(bag_dir, phase_file=None):
@@ -97,12 +106,17 @@ def write_report(out_dir, phase, scores, ser, counts, gaps):
           f"{phase.scoring.settle_limit_s} s, overshoot <= {phase.scoring.overshoot_limit_deg} "
           f"deg, steady-state error within ±{phase.scoring.tolerance_deg} deg.", "", "```",
           format_table(scores), "```", "",
-          "| topic | messages | median period [ms] | gaps (> 3x median) | longest interval [ms] |",
-          "|---|---|---|---|---|"]
+          "Numbered topics carry their publisher's sequence number (README, \"Counted "
+          "streams\"): published is the span of numbers seen, lost the numbers missing.", "",
+          "| topic | messages | published | lost | duplicates | median period [ms] | "
+          "gaps in time (> 3x median) | longest interval [ms] |",
+          "|---|---|---|---|---|---|---|---|"]
     for t, n in sorted(counts.items()):
         g = gaps.get(t, {})
-        md.append(f"| `{t}` | {n} | {g.get('median_period_ms')} | {g.get('gaps')} | "
-                  f"{g.get('longest_gap_ms')} |")
+        q = g.get("sequence")
+        pub, lost, dup = (q["published"], q["lost"], q["duplicates"]) if q else ("-",) * 3
+        md.append(f"| `{t}` | {n} | {pub} | {lost} | {dup} | {g.get('median_period_ms')} | "
+                  f"{g.get('gaps')} | {g.get('longest_gap_ms')} |")
     md += [""] + [f"![{f.name}]({f.name})" for f in figs]
     (out / "report.md").write_text("\n".join(md) + "\n")
     return out / "report.md"
@@ -126,7 +140,7 @@ def report(bag_dir, phase_file=None, out_dir=None):
         raise BagError(f"{bag_dir}: {exc}") from None
     md = write_report(out_dir or pathlib.Path(bag_dir).resolve().parent, phase, scores, ser,
                       counts, gaps)
-    return phase, scores, counts, md
+    return phase, scores, counts, md, gaps
 
 
 def main(argv=None):
@@ -136,10 +150,12 @@ def main(argv=None):
     p.add_argument("--out", help="folder for report.md and figures (default: beside the bag)")
     p.add_argument("--json", action="store_true", help="print the scores as JSON")
     args = p.parse_args(argv)
-    phase, scores, counts, md = report(args.bag, args.phase, args.out)
+    phase, scores, counts, md, gaps = report(args.bag, args.phase, args.out)
     ok = all(s.passed for s in scores)
     if args.json:
         print(json.dumps({"phase": phase.name, "passed": ok, "topics": counts,
+                          "sequence": {t: g["sequence"] for t, g in gaps.items()
+                                       if "sequence" in g},
                           "steps": [s.as_dict() for s in scores]}, indent=1))
     else:
         print(format_table(scores, f"phase {phase.name}, from {args.bag}"))

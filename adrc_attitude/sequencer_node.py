@@ -42,9 +42,12 @@ class SequencerNode(Node):
             "targets_deg": {a: list(v[f"targets_deg.{a}"]) for a in axes}})
         self.wait_s = v["wait_for_controller_s"]
         self.wait_for = set(values_of(self, ["wait_for_nodes"])["wait_for_nodes"])
-        qos = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        # transient local: a late joiner gets the latest; depth 10 (5 s at 2 Hz) so that a
+        # subscriber stalled for a second still gets every one
+        qos = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.pub = self.create_publisher(JointState, "attitude/setpoint", qos)
         self.start = None
+        self.sent = 0
         self.next_k = 0
         self.current = None
         self.done = False
@@ -58,6 +61,8 @@ class SequencerNode(Node):
         msg = JointState(name=list(self.schedule.axes),
                          position=[math.radians(x) for x in self.current])
         msg.header.stamp = self.current_stamp
+        msg.header.frame_id = f"seq:{self.sent}"        # the stream's number (README)
+        self.sent += 1
         self.pub.publish(msg)
 
     def on_tick(self):

@@ -112,8 +112,10 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     fire when the timeline says, messages take its transport times, and both sides run
     the nodes' own logic (the controller's :class:`adrc_attitude.core.loop.ControlLoop`;
     the plant integrating up to each of its ticks with the command it holds, pausing only
-    after a stall longer than ``plant_catch_up_s``, default the plant node's). Logged at
-    the plant's ticks (the truth the live graph publishes) on the wall-clock time base."""
+    after a stall longer than ``plant_catch_up_s``, default the plant node's). The loop
+    starts ``timeline.lead_s`` before the schedule, holding the initial attitude, as the
+    live graph does. Logged at the plant's ticks (the truth the live graph publishes),
+    on the schedule's time base, from its start."""
     from sim_plant import Plant
     from sim_plant.plant import MAX_CATCH_UP_S
     from .core.loop import ControlLoop
@@ -133,13 +135,16 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
     # events in time order: plant ticks (0), commands arriving at the plant (1), samples
     # arriving at the controller (2), controller ticks (3)
-    ev = [(float(t), 0, k) for k, t in enumerate(timeline.plant_s) if 0.0 <= t <= dur]
-    ev += [(float(t), 3, k) for k, t in enumerate(timeline.tick_s) if 0.0 <= t <= dur]
+    lead = float(timeline.lead_s)
+    ev = [(float(t) - lead, 0, k) for k, t in enumerate(timeline.plant_s)
+          if 0.0 <= t <= dur + lead]
+    ev += [(float(t) - lead, 3, k) for k, t in enumerate(timeline.tick_s)
+           if 0.0 <= t <= dur + lead]
     heapq.heapify(ev)
     na = len(ctrl.axes)
     rows_t, SP, ANG, MEAS, TQ, DIST, ST = [], [], [], [], [], [], []
     cmd = [0.0] * plant.n
-    t0 = 0.0                       # the plant's steady time of sim time 0
+    t0 = -lead                     # the plant's steady time of sim time 0
     last_sp = [min(hi, max(lo, x)) for x in initial]
     torques = [0.0] * na
     samples = {}                   # sample id -> (stamp, measured degrees)
@@ -156,6 +161,8 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             meas = [plant.measured[i][0] * RAD2DEG for i in idx]
             samples[k] = (t, meas)
             heapq.heappush(ev, (t + float(timeline.feedback_transport_s[k]), 2, k))
+            if t < 0.0:            # before the schedule: not scored
+                continue
             rows_t.append(t)
             SP.append(list(last_sp))
             ANG.append([plant.angle[i] * RAD2DEG for i in idx])

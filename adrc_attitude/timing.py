@@ -8,7 +8,10 @@ cross DDS. A :class:`Timeline` holds one run's worth of that:
 - ``tick_s``: when the controller's timer fired;
 - ``plant_s``: when the plant's timer fired (it integrates up to then and publishes);
 - ``feedback_transport_s``: per plant sample, publish to arrival at the controller;
-- ``command_transport_s``: per tick, publish to arrival at the plant.
+- ``command_transport_s``: per tick, publish to arrival at the plant;
+- ``lead_s``: how long the closed loop ran before the schedule started (live, the plant's
+  clock starts at the first command and the schedule once every node has subscribed: the
+  observer has converged and the disturbance profile has moved on by then).
 
 A timeline comes from a recording (:func:`timeline_from_wire`: the run replayed as it
 happened) or is drawn from a :class:`TimingModel`: parametric (a share of late ticks and
@@ -33,6 +36,9 @@ class Timeline:
     plant_s: np.ndarray
     feedback_transport_s: np.ndarray
     command_transport_s: np.ndarray
+    lead_s: float = 0.0      # the loop ran this long before schedule time 0 (live: the
+    #                          plant's clock starts at the first command, the schedule once
+    #                          every node subscribes), holding the initial attitude
 
 
 @dataclass(frozen=True)
@@ -46,10 +52,13 @@ class TimingModel:
     stall_s: float = 0.025              # their length
     feedback_transport_s: tuple = (1e-4, 5e-4)   # U(lo, hi)
     command_transport_s: tuple = (1e-4, 5e-4)
+    lead_s: tuple = (0.0, 0.0)          # U(lo, hi): the loop runs this long before the
+    #                                     schedule (live: 0.4-1.5 s of DDS discovery)
     controller_lateness_s: tuple = ()   # empirical samples (from recordings)
     plant_lateness_s: tuple = ()
     feedback_transport_samples_s: tuple = ()
     command_transport_samples_s: tuple = ()
+    lead_samples_s: tuple = ()
     source: str = "parametric"
 
     def __post_init__(self):
@@ -59,12 +68,13 @@ class TimingModel:
             v = getattr(self, name)
             require(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0, name,
                     "must be a finite number >= 0", v)
-        for name in ("feedback_transport_s", "command_transport_s"):
+        for name in ("feedback_transport_s", "command_transport_s", "lead_s"):
             v = tuple(getattr(self, name))
             require(len(v) == 2 and all(math.isfinite(x) and x >= 0 for x in v)
                     and v[0] <= v[1], name, "must be [lo, hi] with 0 <= lo <= hi", v)
         for name in ("controller_lateness_s", "plant_lateness_s",
-                     "feedback_transport_samples_s", "command_transport_samples_s"):
+                     "feedback_transport_samples_s", "command_transport_samples_s",
+                     "lead_samples_s"):
             v = getattr(self, name)
             require(all(math.isfinite(x) and x >= 0 for x in v), name,
                     "samples must be finite and >= 0", "...")
@@ -95,7 +105,8 @@ class TimingModel:
             return float(np.quantile(a, f)) if len(a) else math.nan
         out = {"source": self.source}
         for name in ("controller_lateness_s", "plant_lateness_s",
-                     "feedback_transport_samples_s", "command_transport_samples_s"):
+                     "feedback_transport_samples_s", "command_transport_samples_s",
+                     "lead_samples_s"):
             a = np.asarray(getattr(self, name))
             if len(a):
                 out[name] = {"n": len(a), "p50": q(a, 0.5), "p99": q(a, 0.99),
@@ -124,8 +135,12 @@ def _grid_ticks(period, duration, late, rng_stalls=()):
 
 
 def draw_timeline(model: TimingModel, duration_s, dt_s, sensor_dt_s, seed=0):
-    """A timeline of ``duration_s`` drawn from ``model`` (deterministic for ``seed``)."""
+    """A timeline of ``duration_s`` (after its lead) drawn from ``model`` (deterministic
+    for ``seed``)."""
     rng = np.random.default_rng(seed)
+    lead = float(rng.choice(np.asarray(model.lead_samples_s)) if model.lead_samples_s
+                 else rng.uniform(*model.lead_s))
+    duration_s = duration_s + lead
 
     def lateness(samples, n):
         if len(samples):
@@ -159,7 +174,7 @@ def draw_timeline(model: TimingModel, duration_s, dt_s, sensor_dt_s, seed=0):
                     transport(model.feedback_transport_samples_s, model.feedback_transport_s,
                               len(plant)),
                     transport(model.command_transport_samples_s, model.command_transport_s,
-                              len(ticks)))
+                              len(ticks)), lead_s=lead)
 
 
 def tick_steps(model: TimingModel, n_periods, dt_s, seed=0):
@@ -172,7 +187,7 @@ def tick_steps(model: TimingModel, n_periods, dt_s, seed=0):
     sample_step rules). Transport times are not modelled here (the plant's sensor delay
     stands in for them); :func:`draw_timeline` has the whole timing."""
     tl = draw_timeline(model, n_periods * dt_s, dt_s, dt_s, seed)
-    p = np.unique(np.round(tl.tick_s / dt_s).astype(np.int64))
+    p = np.unique(np.round((tl.tick_s - tl.lead_s) / dt_s).astype(np.int64))
     p = p[(p >= 0) & (p < n_periods)]
     out = np.zeros(n_periods, dtype=np.int64)
     if len(p):
@@ -230,13 +245,31 @@ def _series(phase, wire):
 
 
 def timeline_from_wire(phase, wire):
-    """The recorded run's own timing (the run replayed as it happened)."""
+    """The recorded run's own timing (the run replayed as it happened), from the plant's
+    start to the end of the schedule. The plant's clock (``sim_time_s`` in its
+    diagnostics) tells when it started; a recording without it starts at the first
+    command the recorder has."""
     ticks, plant, fb_tr, cmd_tr = _series(phase, wire)
-    keep_t = (ticks >= 0.0) & (ticks <= phase.schedule.duration_s + 0.1)
-    keep_p = (plant >= 0.0) & (plant <= phase.schedule.duration_s + 0.1)
-    if keep_t.sum() < 10 or keep_p.sum() < 10:
+    t0 = min(s[0] for s in wire.setpoints) - phase.schedule.times_s[0]
+    if wire.plant_clock:
+        start = float(np.median([(t - t0) - sim for t, sim in wire.plant_clock]))
+    else:
+        start = min(wire.commands) - t0 if wire.commands else 0.0
+    start = min(0.0, start)
+    end = phase.schedule.duration_s + 0.1
+    keep_t = (ticks >= start) & (ticks <= end)
+    keep_p = (plant >= start) & (plant <= end)
+    if (ticks[keep_t] >= 0).sum() < 10 or (plant[keep_p] >= 0).sum() < 10:
         raise ParameterError("timing", "the recording does not cover the schedule")
-    return Timeline(ticks[keep_t], plant[keep_p], fb_tr[keep_p], cmd_tr[keep_t])
+    return Timeline(ticks[keep_t] - start, plant[keep_p] - start, fb_tr[keep_p],
+                    cmd_tr[keep_t], lead_s=-start)
+
+
+def _schedule_only(tl):
+    """The part of a timeline within the schedule (start-up left out)."""
+    kt, kp = tl.tick_s >= tl.lead_s, tl.plant_s >= tl.lead_s
+    return Timeline(tl.tick_s[kt] - tl.lead_s, tl.plant_s[kp] - tl.lead_s,
+                    tl.feedback_transport_s[kp], tl.command_transport_s[kt])
 
 
 MODEL_QUANTILES = 2000    # an empirical distribution is kept as this many quantiles
@@ -254,9 +287,11 @@ def _quantiles(a):
 def model_from_wires(phase_wires, source="recordings"):
     """An empirical :class:`TimingModel` from ``[(phase, wire), ...]``: the lateness of both
     timers and the transport times over the schedules (start-up left out), pooled."""
-    cl, pl, fb, cm = [], [], [], []
+    cl, pl, fb, cm, leads = [], [], [], [], []
     for phase, wire in phase_wires:
-        tl = timeline_from_wire(phase, wire)
+        full = timeline_from_wire(phase, wire)
+        leads.append(full.lead_s)
+        tl = _schedule_only(full)
         cl.append(_lateness(tl.tick_s, phase.controller.core.dt_s))
         pl.append(_lateness(tl.plant_s, 1.0 / phase.plant.sensor_rate_hz))
         fb.append(tl.feedback_transport_s)
@@ -264,7 +299,7 @@ def model_from_wires(phase_wires, source="recordings"):
     r = lambda a: _quantiles(np.concatenate(a))
     return TimingModel(controller_lateness_s=r(cl), plant_lateness_s=r(pl),
                        feedback_transport_samples_s=r(fb), command_transport_samples_s=r(cm),
-                       source=source)
+                       lead_samples_s=tuple(round(float(x), 4) for x in leads), source=source)
 
 
 def lateness_stats(late, period):
@@ -298,7 +333,7 @@ def main(argv=None):
         phase = phase_for(b, args.phase)
         wire, _, _ = read_bag(b)
         pairs.append((phase, wire))
-        tl = timeline_from_wire(phase, wire)
+        tl = _schedule_only(timeline_from_wire(phase, wire))
         dt, sdt = phase.controller.core.dt_s, 1.0 / phase.plant.sensor_rate_hz
         per_run.append({"bag": b, "controller": lateness_stats(_lateness(tl.tick_s, dt), dt),
                         "plant": lateness_stats(_lateness(tl.plant_s, sdt), sdt),

@@ -28,6 +28,7 @@ class WireData:
     feedback: list = field(default_factory=list)    # (stamp_s, receive_s): joint_states
     commands: list = field(default_factory=list)    # receive_s of effort_command
     diagnostics: dict = field(default_factory=dict)  # status name -> its last values
+    plant_clock: list = field(default_factory=list)  # (stamp_s, plant's sim_time_s)
 
     def add_truth(self, m):
         self.truth.append((stamp_s(m.header.stamp), list(m.name), list(m.position),
@@ -47,7 +48,12 @@ class WireData:
 
     def add_diagnostics(self, m):
         for st in m.status:
-            self.diagnostics[st.name] = {kv.key: kv.value for kv in st.values}
+            v = self.diagnostics[st.name] = {kv.key: kv.value for kv in st.values}
+            if "sim_time_s" in v:
+                try:
+                    self.plant_clock.append((stamp_s(m.header.stamp), float(v["sim_time_s"])))
+                except ValueError:
+                    pass
 
     def add_setpoint(self, m):
         self.setpoints.append((stamp_s(m.header.stamp), list(m.name), list(m.position)))

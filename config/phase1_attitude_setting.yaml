@@ -11,7 +11,7 @@ controller:
     setpoint_max_deg: 30.0
     controller_type: enhanced
     a_c_deg_s2: 5.0                     # Table 2
-    r_deg_s2: 3.5                       # Table 2 gives 5 (= a_c): MATH.md s5 needs r < a_c - |a_d|; margin for the live loop (README)
+    r_deg_s2: 3.0                       # Table 2 gives 5 (= a_c): r < a_c - |a_d| is needed to follow the profile; braking margin (README, "Test phases")
     h0: 0.1                             # Table 2
     e_max_deg: 0.01                     # Table 2
     theta_d0_deg: 0.001                 # Table 2

@@ -54,7 +54,10 @@ class PlantNode(Node):
         self.timed_out = True
         self.pub_js = self.create_publisher(JointState, "turntable/joint_states",
                                             qos_profile_sensor_data)
-        self.pub_truth = self.create_publisher(JointState, "plant/truth", QoSProfile(depth=100))
+        # reliable, 2 s of history: a subscriber (the recorder) stalled for 1 s loses nothing
+        self.pub_truth = self.create_publisher(
+            JointState, "plant/truth",
+            QoSProfile(depth=min(5000, int(2.0 * extra["truth_rate_hz"]) + 1)))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         if self.cfg.actuator_mode == "relay":
             self.create_subscription(Int8MultiArray, "turntable/relay_command", self.on_command,
@@ -66,6 +69,7 @@ class PlantNode(Node):
                                  QoSProfile(depth=10))
         self.truth_every = max(1, int(round(self.cfg.sensor_rate_hz / extra["truth_rate_hz"])))
         self.ticks = 0
+        self.truths = 0
         self.js = JointState(name=list(self.cfg.axes))
         self.truth = JointState(name=list(self.cfg.axes))
         self.t0 = time.monotonic()
@@ -119,12 +123,15 @@ class PlantNode(Node):
             p.substep()
         stamp = self.get_clock().now().to_msg()
         self.js.header.stamp = stamp
+        self.js.header.frame_id = f"seq:{self.ticks}"       # the stream's number (README)
         self.js.position = [m[0] for m in p.measured]
         self.js.velocity = [m[1] for m in p.measured]
         self.pub_js.publish(self.js)
         self.ticks += 1
         if self.ticks % self.truth_every == 0:
             self.truth.header.stamp = stamp
+            self.truth.header.frame_id = f"seq:{self.truths}"
+            self.truths += 1
             self.truth.position = list(p.angle)
             self.truth.velocity = list(p.rate)
             # effort carries the true disturbance torque I*a_d [N m] (friction included)

@@ -17,9 +17,9 @@ Figures asserted and where they come from:
   printed"); the measured largest error is printed;
 - counts equal to what the injector sent (within best-effort loss on this host).
 
-A timeline whose checks fail while the scheduler stalled a process for over 10 ms is run
-again, at most 4 times (the rule of test_graph.py): this shared VM stalls processes for
-tens of milliseconds, and in heavier moments for much longer.
+Each timeline runs once: a failure is a failure. The machine's own stalls are measured
+by an independent canary process (``test/canary.py``: a 1 ms sleep loop that notes how
+late it wakes) and printed beside the results, so a report says what the machine did.
 """
 import collections
 import io
@@ -34,6 +34,7 @@ import numpy as np
 import pytest
 
 from adrc_attitude.bench import command_for, ros_env, stop
+from adrc_attitude.controller_node import DIAG_WINDOW_S
 from conftest import PHASE_FILES, ROOT, next_domain_id
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
@@ -292,47 +293,22 @@ FAULTS_A = [("drop", 1.0), ("delay", 3.0), ("duplicate", 2.0), ("reorder", 2.0),
 RECOVER = 5.0
 
 
-ATTEMPTS = 4
-STALL_S = 0.010
-
-
-def worst_stall(g):
-    """The longest the controller's loop or this probe went without running [s]: the
-    controller's reported worst period error, and the largest gap between commands
-    received here (outside a dead controller's window)."""
-    err = max((float(c.get("period_err_max_us", 0.0)) for _, _, c in g.diag), default=0.0)
-    ts = [t for t, _ in g.torque]
-    gaps = [b - a for a, b in zip(ts, ts[1:]) if not any(
-        k0 <= a <= k1 for k0, k1 in getattr(g, "dead", ()))]
-    return max(err * 1e-6, max(gaps, default=0.0) - 0.002)
-
-
-def conclusive(run, checks):
-    """Run a timeline and its checks; as in test_graph.py, a run in which a check fails
-    while the scheduler stalled a process for more than STALL_S is inconclusive and run
-    again, at most ATTEMPTS times. A failure without such a stall stands. The tests then
-    check the run returned (and fail with their own message if it still fails)."""
-    for _ in range(ATTEMPTS):
+def with_canary(run):
+    """Run a timeline once, with the canary beside it."""
+    canary = subprocess.Popen([sys.executable, str(ROOT / "test" / "canary.py")],
+                              stdout=subprocess.PIPE, text=True)
+    try:
         g, w = run()
-        failed = []
-        for chk in checks:
-            try:
-                chk((g, w))
-            except AssertionError as exc:
-                failed.append(f"{chk.__name__}: {exc}")
-        stall = worst_stall(g)
-        if not failed or stall <= STALL_S:
-            return g, w
-        print(f"inconclusive timeline (stall {stall * 1e3:.0f} ms): {failed}")
+    finally:
+        canary.send_signal(signal.SIGINT)
+        out = canary.communicate(timeout=10)[0].strip()
+    print(f"machine stalls during the timeline (canary): {out}")
     return g, w
-
-
-CHECKS_A, CHECKS_B = [], []       # the tests of each timeline, filled at the end
 
 
 @pytest.fixture(scope="module")
 def timeline_a(tmp_path_factory):
-    return conclusive(lambda: run_timeline_a(tmp_path_factory.mktemp("faults_a")), CHECKS_A)
+    return with_canary(lambda: run_timeline_a(tmp_path_factory.mktemp("faults_a")))
 
 
 def run_timeline_a(tmp):
@@ -352,8 +328,14 @@ def run_timeline_a(tmp):
                      "--subscribers", "2"],                   # controller and recorder
                     env=ros_env(g.domain), cwd=str(ROOT), stdout=subprocess.PIPE, text=True)
                 t0 = time.monotonic()
-                g.spin(dur + 0.5)
-                out, _ = flood.communicate(timeout=30)
+                # the injector relays every sample: it keeps spinning until the flood is
+                # over, never blocked on the flooding process
+                t_end = t0 + dur + 30.0
+                while flood.poll() is None and time.monotonic() < t_end:
+                    g.spin(0.02)
+                if flood.poll() is None:
+                    flood.kill()
+                out = flood.stdout.read()
                 t1 = time.monotonic()
                 windows["flood_sent"] = int(out.split()[0])
             else:
@@ -428,6 +410,7 @@ def test_nan_bursts_never_reach_the_command(timeline_a):
     s0, s1 = w["nan_short"]                               # 20 ms: control carries on
     assert g.error(s0, s1 + 0.5) <= RIDE_THROUGH
     assert g.back_in_band(s1, s1 + RECOVER) < g.recovery_bound(s1)
+    assert g.levels(s1 + DIAG_WINDOW_S + 1.0, s1 + RECOVER) == {0}   # cleared after the burst
     n = int(g.last_counts()["not_finite"])
     print(f"nan: {g.sent['nan']} NaN messages published, {n} refused")
     assert 0.9 * g.sent["nan"] <= n <= g.sent["nan"]
@@ -439,7 +422,9 @@ def test_unknown_axis_names_are_refused(timeline_a):
     n = int(g.last_counts()["unknown_axis"])
     assert 0.9 * g.sent["unknown"] <= n <= g.sent["unknown"]
     assert g.zero_after(t0) <= TIMEOUT + 0.05            # nothing usable: stale
-    assert 1 in g.levels(t1, w["end"]) or 2 in g.levels(t0, w["end"])   # WARN / ERROR
+    assert g.levels(t0, t1 + 0.6) & {1, 2}               # WARN (rejected) / ERROR (stale)
+    # the level comes from the recent rate of rejections: it clears once they stop
+    assert g.levels(t1 + DIAG_WINDOW_S + 1.0, t1 + RECOVER) == {0}, g.levels(t1, t1 + RECOVER)
     assert g.back_in_band(t1, t1 + RECOVER) < g.recovery_bound(t1)
 
 
@@ -468,8 +453,11 @@ def test_setpoint_flood_at_10_khz_does_not_stop_the_loop(timeline_a):
           f"back in band {rec:.2f} s after it stopped (allowed {bound:.2f})")
     assert w["flood_sent"] >= 2000
     assert during >= 100.0 and after >= 0.8 * base
-    warned = [c for t, lv, c in g.diag if t0 <= t <= t1 and lv == 1]
-    assert warned, "no WARN while flooded"
+    warned = [c for t, lv, c in g.diag if t0 <= t <= t1 + 0.6 and lv == 1
+              and float(c.get("setpoints_per_s", 0)) > 200]
+    assert warned, "no WARN of a setpoint flood while flooded"
+    # the flood warning clears once the flood is over (the loop may still be catching up)
+    assert 0 in g.levels(t1 + DIAG_WINDOW_S + 1.0, w["end"]), g.levels(t1, w["end"])
     from adrc_attitude.phase import load_phase
     limit = max(load_phase(PHASE3).controller.torque_per_u_nm()) * (1 + 1e-9)   # I a_c u_max
     assert all(math.isfinite(x) and abs(x) <= limit for t, v in g.torque
@@ -498,7 +486,7 @@ def test_the_recording_holds_every_fault(timeline_a):
 # --- timeline B: processes restarted or killed ----------------------------------------
 @pytest.fixture(scope="module")
 def timeline_b(tmp_path_factory):
-    return conclusive(lambda: run_timeline_b(tmp_path_factory.mktemp("faults_b")), CHECKS_B)
+    return with_canary(lambda: run_timeline_b(tmp_path_factory.mktemp("faults_b")))
 
 
 def run_timeline_b(tmp):
@@ -578,15 +566,3 @@ def test_recorder_killed_keeps_what_it_had_and_the_loop_runs_on(timeline_b):
     before = [t for t in st if t < w["controller_killed"]]
     assert w["controller_killed"] - before[-1] < 0.1
     assert any(w["controller_started"] < t < w["plant_killed"] for t in st)
-
-
-CHECKS_A[:] = [test_dropped_feedback_gives_zero_torque_then_recovers,
-               test_delayed_feedback_keeps_control,
-               test_duplicated_feedback_is_dropped_and_harmless,
-               test_reordered_feedback_is_refused_and_harmless,
-               test_nan_bursts_never_reach_the_command, test_unknown_axis_names_are_refused,
-               test_setpoint_flood_at_10_khz_does_not_stop_the_loop,
-               test_the_recording_holds_every_fault]
-CHECKS_B[:] = [test_controller_restarted_while_the_plant_runs,
-               test_plant_restarted_under_a_running_controller,
-               test_recorder_killed_keeps_what_it_had_and_the_loop_runs_on]

@@ -17,7 +17,8 @@ from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay", "rerun",
-               "simulate", "compare", "phase-plane", "robustness", "timing")
+               "simulate", "compare", "phase-plane", "robustness", "timing",
+               "live-acceptance")
 
 
 @pytest.fixture(scope="module")
@@ -151,6 +152,15 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
     for topic in ("/plant/truth", "/controller/state", "/attitude/setpoint",
                   "/turntable/joint_states", "/turntable/effort_command", "/diagnostics"):
         assert rec["topics"].get(topic, 0) > 0, (topic, rec["topics"])
+    # counted streams: nothing reliable lost, best effort nearly all there, and an
+    # independent reader counts what report counts
+    for t in RELIABLE:
+        assert rec["sequence"][t]["lost"] == 0, (t, rec["sequence"][t])
+    for t in BEST_EFFORT:
+        q = rec["sequence"][t]
+        assert q["recorded"] >= 0.999 * q["published"], (t, q)
+    assert rosbags_counts(os.path.join(live["run_dir"], "bag")) == \
+        {t: n for t, n in rec["topics"].items() if n}
 
     # the Foxglove layout in config/ names only topics and fields this recording holds
     from mcap.reader import make_reader
@@ -191,3 +201,66 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
                         "--set", "h0=0.05"], capture_output=True, text=True, timeout=120,
                        cwd=str(ROOT))
     assert r.returncode == 0 and not json.loads(r.stdout)["identical"]
+
+
+RELIABLE = ("/controller/state", "/plant/truth", "/attitude/setpoint")
+BEST_EFFORT = ("/turntable/joint_states", "/turntable/effort_command",
+               "/turntable/relay_command")
+
+
+def rosbags_counts(bag):
+    """Messages per topic as an independent reader (rosbags) counts them."""
+    from rosbags.rosbag2 import Reader
+    n = {}
+    with Reader(bag) as r:
+        for conn, _, _ in r.messages():
+            n[conn.topic] = n.get(conn.topic, 0) + 1
+    return n
+
+
+def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
+    """SIGSTOP the recorder for 1 s in the middle of a docking run, then SIGCONT. Every
+    reliable numbered stream is complete in the bag (the publishers keep 2 s of history);
+    on the best-effort ones the sequence numbers count exactly what is missing; rosbags
+    reads the same number of messages as the report."""
+    import signal as sig
+    from adrc_attitude.report import read_bag
+    domain = next_domain_id()
+    env = bench.ros_env(domain)
+    args = ["--ros-args", "--params-file", str(PHASE3)]
+    procs = {"recorder": subprocess.Popen(
+        bench.command_for("recorder") + ["--ros-args", "-p", f"output_dir:={tmp_path / 'bag'}"],
+        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)}
+    try:
+        for name in ("plant", "controller"):
+            procs[name] = subprocess.Popen(bench.command_for(name) + args, env=env,
+                                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                           text=True)
+        bench.wait_until_controlling(domain, procs, 30.0)
+        seq = procs["sequencer"] = subprocess.Popen(
+            bench.command_for("sequencer") + args + ["-p", "wait_for_nodes:=[controller, recorder]"],
+            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        time.sleep(4.0)
+        os.kill(procs["recorder"].pid, sig.SIGSTOP)
+        time.sleep(1.0)
+        os.kill(procs["recorder"].pid, sig.SIGCONT)
+        assert seq.wait(timeout=60) == 0, seq.stderr.read()[-2000:]
+        time.sleep(1.0)
+    finally:
+        os.kill(procs["recorder"].pid, sig.SIGCONT)
+        for name in sorted(procs, key=lambda n: n == "recorder"):
+            bench.stop(procs[name])
+    _, counts, gaps = read_bag(tmp_path / "bag")
+    seqs = {t: gaps[t]["sequence"] for t in RELIABLE + BEST_EFFORT if t in gaps}
+    print("sequence counts with the recorder stopped for 1 s:", seqs)
+    assert set(seqs) == set(RELIABLE + BEST_EFFORT), sorted(gaps)
+    for t in RELIABLE:
+        assert seqs[t]["lost"] == 0 and seqs[t]["published"] > 10, (t, seqs[t])
+    for t in BEST_EFFORT:
+        q = seqs[t]
+        assert q["recorded"] + q["lost"] == q["published"], (t, q)
+        assert q["recorded"] + q["duplicates"] == counts[t], (t, q, counts[t])
+    # the 1 s pause itself: the reliable state stream spans it without a gap in numbers,
+    # while its receive times show the pause
+    assert gaps["/controller/state"]["longest_gap_ms"] > 500
+    assert rosbags_counts(tmp_path / "bag") == {t: n for t, n in counts.items() if n}

@@ -69,7 +69,7 @@ def test_report_from_a_bag_equals_the_offline_scores_and_skips_unknown_topics(tm
     logs = run_phase(phase)
     offline = score_run(phase, logs)
     synthetic_bag(tmp_path / "bag", phase, logs)
-    got, scores, counts, md = rep.report(tmp_path / "bag", phase_file=PHASE3)
+    got, scores, counts, md, _ = rep.report(tmp_path / "bag", phase_file=PHASE3)
     assert counts["/operator/notes"] > 0            # counted, left alone
     assert [s.passed for s in scores] == [s.passed for s in offline] == [True, True]
     for a, b in zip(scores, offline):

@@ -6,7 +6,8 @@ Crash safety: messages go into chunks of ``chunk_size`` bytes; each finished chu
 written and flushed to the OS at once, so after SIGKILL everything up to the last
 finished chunk is on disk, readable with ``mcap``'s non-seeking reader (the summary and
 index at the end are then missing). ``close()`` writes the summary, the indexes and
-``metadata.yaml``; its ``custom_data`` holds each topic's gap report (``gaps.py``).
+``metadata.yaml``; its ``custom_data`` holds each topic's gap report (``gaps.py``) and,
+for the numbered streams, what was published, recorded and lost (``seq.py``).
 """
 import json
 import pathlib
@@ -16,6 +17,7 @@ from mcap.well_known import MessageEncoding, Profile, SchemaEncoding
 from mcap.writer import CompressionType, Writer
 
 from .gaps import gap_report
+from .seq import SeqCounter, seq_of
 
 ROSBAG2_VERSION = 9
 
@@ -57,6 +59,7 @@ class BagWriter:
         self.counts = {}
         self.seq = {}
         self.times = {}           # topic -> receive times [ns], for the gap report
+        self.seqs = {}            # topic -> SeqCounter of the publishers' sequence numbers
         self.first_ns = None
         self.last_ns = None
         self.closed = False
@@ -76,9 +79,11 @@ class BagWriter:
         self.counts[topic] = 0
         self.seq[topic] = 0
         self.times[topic] = []
+        self.seqs[topic] = SeqCounter()
 
     def write(self, topic, data: bytes, log_time_ns: int, publish_time_ns: int = None):
-        cid = self.channels[topic][0]
+        cid, type_name, _ = self.channels[topic]
+        self.seqs[topic].add(seq_of(type_name, data))
         self.w.add_message(channel_id=cid, log_time=log_time_ns, data=data,
                            publish_time=log_time_ns if publish_time_ns is None
                            else publish_time_ns, sequence=self.seq[topic])
@@ -114,10 +119,17 @@ class BagWriter:
             "relative_file_paths": [self.file_name],
             "files": [{"path": self.file_name, "starting_time": {"nanoseconds_since_epoch": start},
                        "duration": {"nanoseconds": dur}, "message_count": total}],
-            "custom_data": {f"adrc_attitude.gaps.{t}": json.dumps(gap_report(v))
-                            for t, v in self.times.items()},
+            "custom_data": {**{f"adrc_attitude.gaps.{t}": json.dumps(gap_report(v))
+                               for t, v in self.times.items()},
+                            **{f"adrc_attitude.sequence.{t}": json.dumps(c.report())
+                               for t, c in self.seqs.items() if c.recorded}},
             "ros_distro": "jazzy"}}
 
     def gaps(self):
-        """``{topic: gap_report}`` of what was received so far."""
-        return {t: gap_report(v) for t, v in self.times.items()}
+        """``{topic: gap_report}`` of what was received so far, with the sequence count
+        (published, recorded, lost: ``seq.SeqCounter``) of numbered topics."""
+        out = {t: gap_report(v) for t, v in self.times.items()}
+        for t, c in self.seqs.items():
+            if c.recorded:
+                out[t]["sequence"] = c.report()
+        return out
