@@ -116,8 +116,9 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
     fields = []
 
     def on_state(m):
-        if not fields and len(m.layout.dim) == 2:
-            fields.extend(m.layout.dim[1].label.split(":", 1)[1].split(","))
+        if not fields:
+            fields.extend(next((d.label.split(":", 1)[1].split(",") for d in m.layout.dim
+                                if d.label.startswith("field:")), ()))
         rows.append(m.data[:len(fields)] if fields else m.data)
     node.create_subscription(Float64MultiArray, "controller/state", on_state,
                              QoSProfile(depth=2000))

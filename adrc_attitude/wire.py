@@ -35,9 +35,11 @@ class WireData:
                            list(m.effort)))
 
     def add_state(self, m):
-        if self.state_layout is None and len(m.layout.dim) == 2:
-            self.state_layout = (m.layout.dim[0].label.split(":", 1)[1].split(","),
-                                 m.layout.dim[1].label.split(":", 1)[1].split(","))
+        if self.state_layout is None:
+            labels = {d.label.split(":", 1)[0]: d.label.split(":", 1)[1]
+                      for d in m.layout.dim if ":" in d.label}
+            if "axis" in labels and "field" in labels:
+                self.state_layout = (labels["axis"].split(","), labels["field"].split(","))
         self.state.append(list(m.data))
 
     def add_feedback(self, m, receive_s):

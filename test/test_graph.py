@@ -204,8 +204,8 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
 
 
 RELIABLE = ("/controller/state", "/plant/truth", "/attitude/setpoint")
-BEST_EFFORT = ("/turntable/joint_states", "/turntable/effort_command",
-               "/turntable/relay_command")
+# (turntable/relay_command goes out only to a node other than a recorder: not here)
+BEST_EFFORT = ("/turntable/joint_states", "/turntable/effort_command")
 
 
 def rosbags_counts(bag):

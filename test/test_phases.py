@@ -77,8 +77,8 @@ def test_baseline_relay_and_literal_law_fail_phase1(kind):
     failed = [s for s in sc if not s.passed]
     assert failed
     # they fail by overshooting past the paper's limit, as MATH.md section 5 says of the
-    # literal law (by several times the 0.01 deg allowed)
-    assert max(s.overshoot_deg for s in sc) > 5 * 0.01
+    # literal law (by how much depends on the profile's r: 0.015 deg at the file's 3.0)
+    assert max(s.overshoot_deg for s in sc) > 0.01
 
 
 def test_same_phase_same_scores():
