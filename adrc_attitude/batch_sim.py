@@ -87,8 +87,10 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
             cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
         else:
             n = tick_steps[k][:, None]
+            held = bc.u            # what the actuator holds: the command last sent
             for i in range(int(n.max())):
                 bc.step_masked(sp, y, i < n, i == n - 1)
+                bc.hold_masked(i < n - 1, held)
             u = bc.u
             ticking = np.flatnonzero(n[:, 0] > 0)
             new = bc.relay_state if relay_mode else u * per_u

@@ -26,18 +26,20 @@ CLOCK_PERIOD_S = 0.01
 def load_messages(bag, topics=None):
     """``(channels, [(log_time_ns, topic, data), ...])`` in log-time order."""
     from mcap.exceptions import McapError
-    from mcap.reader import make_reader
+    from mcap.reader import NonSeekingReader
     path = mcap_file(bag)
     channels, msgs = {}, []
     try:
         with open(path, "rb") as f:
-            r = make_reader(f)
-            for schema, ch, m in r.iter_messages(topics=topics, log_time_order=True):
+            # front to back: a bag cut short by a kill has no summary to seek through
+            r = NonSeekingReader(f)
+            for schema, ch, m in r.iter_messages(topics=topics, log_time_order=False):
                 channels[ch.topic] = (schema.name, ch.metadata.get("offered_qos_profiles", ""))
                 msgs.append((m.log_time, ch.topic, m.data))
     except (McapError, EOFError, ValueError, struct.error) as exc:
         if not msgs:
             raise BagError(f"{path}: not a readable MCAP file: {exc}") from None
+    msgs.sort(key=lambda x: x[0])
     return channels, msgs
 
 

@@ -45,13 +45,15 @@ def read_bag(bag_dir):
     holds its sequence count (``sequence``: published, recorded, lost, duplicates, gaps),
     read from the messages themselves."""
     from mcap.exceptions import McapError
-    from mcap.reader import make_reader
+    from mcap.reader import NonSeekingReader
     from mcap_ros2.decoder import DecoderFactory
     path = mcap_file(bag_dir)
     data, counts, times, seqs = WireData(), {}, {}, {}
     try:
         with open(path, "rb") as f:
-            reader = make_reader(f, decoder_factories=[DecoderFactory()])
+            # front to back, not through the summary: a bag cut short by a kill has none
+            # (its footer is garbage), and everything before the cut is still read
+            reader = NonSeekingReader(f, decoder_factories=[DecoderFactory()])
             for schema, channel, message, decoded in reader.iter_decoded_messages(
                     topics=None, log_time_order=False):
                 counts[channel.topic] = counts.get(channel.topic, 0) + 1

@@ -80,7 +80,7 @@ def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None
             sp = min(hi, max(lo, sched.target_at(a, t, initial[j])))
             y = plant.measured[i][0] * RAD2DEG
             if n:                  # no tick in this period (late): the command is held
-                u_last[j] = step_axis(c, sp, y, n, n - 1)
+                u_last[j] = step_axis(c, sp, y, n, n - 1, u_last[j])
                 cmd[i] = float(c.relay_state) if relay_mode else u_last[j] * per_u[j]
             u = u_last[j]
             SP[k, j], MEAS[k, j], TQ[k, j] = sp, y, u * per_u[j]
@@ -107,12 +107,17 @@ def score_run(phase: Phase, logs):
     return out
 
 
-def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=None):
+PLANT_COMMAND_TIMEOUT_S = 0.1    # the plant node's command_timeout_s default
+
+
+def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=None,
+                    command_timeout_s=PLANT_COMMAND_TIMEOUT_S):
     """``phase`` under a live timeline: the plant node's and the controller node's timers
     fire when the timeline says, messages take its transport times, and both sides run
     the nodes' own logic (the controller's :class:`adrc_attitude.core.loop.ControlLoop`;
-    the plant integrating up to each of its ticks with the command it holds, pausing only
-    after a stall longer than ``plant_catch_up_s``, default the plant node's). The loop
+    the plant integrating up to each of its ticks with the command it holds, zero torque
+    once no command came for ``command_timeout_s``, pausing only after a stall longer than
+    ``plant_catch_up_s``, default the plant node's). The loop
     starts ``timeline.lead_s`` before the schedule, holding the initial attitude, as the
     live graph does. Logged at the plant's ticks (the truth the live graph publishes),
     on the schedule's time base, from its start."""
@@ -145,6 +150,7 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     rows_t, SP, ANG, MEAS, TQ, DIST, ST = [], [], [], [], [], [], []
     cmd = [0.0] * plant.n
     t0 = -lead                     # the plant's steady time of sim time 0
+    cmd_at = None                  # when the last command arrived
     last_sp = [min(hi, max(lo, x)) for x in initial]
     torques = [0.0] * na
     samples = {}                   # sample id -> (stamp, measured degrees)
@@ -156,6 +162,14 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             if due * h > cap:      # a stall longer than the plant catches up: pause
                 t0 += due * h - cap
                 due = int(cap / h + 1e-9)
+            if cmd_at is not None:  # the held command runs until it times out
+                held = max(0, int((cmd_at + command_timeout_s - t0) / h + 1e-9) - plant.k)
+                if held < due:
+                    for _ in range(held):
+                        plant.substep()
+                    due -= held
+                    plant.command([0.0] * plant.n)
+                    cmd_at = None
             for _ in range(max(0, due)):
                 plant.substep()
             meas = [plant.measured[i][0] * RAD2DEG for i in idx]
@@ -172,6 +186,7 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             ST.append([c.state() for c in controllers])
         elif kind == 1:            # a command arrives: the plant holds it from now on
             plant.command(commands.pop(k))
+            cmd_at = t
         elif kind == 2:            # a sample arrives at the controller
             stamp, meas = samples.pop(k)
             loop.feedback(meas, t, stamp)

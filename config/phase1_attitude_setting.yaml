@@ -20,7 +20,7 @@ controller:
     beta01: -20.0                       # Table 2
     beta02: -300.0                      # Table 2
     beta03: -20.0                       # Table 2
-    delta_deg: 0.005                    # not in the paper: 10x the sensor noise RMS
+    delta_deg: 0.01                     # not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README)
     switching_tau_s: 0.12               # s = e + tau*e_dot (MATH.md s5)
 plant:
   ros__parameters:

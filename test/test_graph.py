@@ -125,7 +125,7 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
     the offline replay of this run's own timing (``simulate --timing BAG``)."""
     from adrc_attitude.report import read_bag
     from adrc_attitude.timing import timeline_from_wire
-    rc, live = run_live(PHASE3, tmp_path)
+    rc, live = run_live(PHASE3, tmp_path / "runs")
     summary = [(s["axis"], s["settling_time_s"], s["overshoot_deg"], s["steady_state_error_deg"])
                for s in live["steps"]]
     print("live:", summary, live["loop"])
@@ -141,6 +141,20 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
             assert s["passed"] and off.passed, (s, off)
             assert abs(s["settling_time_s"] - off.settling_time_s) <= 0.1, (s, off)
             assert s["overshoot_deg"] <= 0.01 and s["steady_state_error_deg"] <= 0.01
+    # the timing tool on this recording: its statistics, and a model simulate draws from
+    model = tmp_path / "timing.json"
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.timing",
+                        os.path.join(live["run_dir"], "bag"), "--out", str(model), "--json"],
+                       capture_output=True, text=True, timeout=120, cwd=str(ROOT))
+    assert r.returncode == 0, r.stderr[-2000:]
+    stats = json.loads(r.stdout)["runs"][0]
+    assert stats["controller"]["ticks"] > 0.9 * 500 * phase.schedule.duration_s
+    lead = json.loads(model.read_text())["lead_samples_s"]
+    assert len(lead) == 1 and 0.0 < lead[0] < 10.0      # the plant started before the schedule
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.simulate", str(PHASE3),
+                        "--timing", str(model), "--repeat", "2"], capture_output=True,
+                       text=True, timeout=120, cwd=str(ROOT))
+    assert r.returncode == 0, r.stdout + r.stderr[-2000:]
 
     # the recording: the report computed from the bag alone equals the live scores
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.report",

@@ -77,12 +77,35 @@ def test_control_loop_goes_stale_and_resumes_keeping_the_rate_after_a_short_loss
         assert loop.tick(t, [10.0]) is not None
     rate = c.neso.z2
     assert rate == pytest.approx(2.0, abs=0.3)
-    assert loop.tick(t + 0.1, [10.0]) is None and loop.stale
-    loop.feedback([2.0 * (t + 0.2)], t + 0.2, t + 0.2)    # back after 0.2 s
+    t_lost = t
+    while t < t_lost + 0.2:                                # the loop ticks on, no feedback
+        t += DT
+        out = loop.tick(t, [10.0])
+    assert out is None and loop.stale
+    loop.feedback([2.0 * t], t, t)                         # back after 0.2 s
     epoch = loop.epoch
-    assert loop.tick(t + 0.2, [10.0]) is not None and loop.resumed
+    assert loop.tick(t + DT, [10.0]) is not None and loop.resumed
     assert loop.epoch == epoch + 1
-    assert c.ntd.x2 == pytest.approx(rate, abs=0.05)       # the profile starts moving
+    # the profile restarts moving, at the rate the observer predicted through the loss
+    # (zero torque applied: the rate it had, plus what the disturbance estimate adds)
+    assert c.ntd.x2 == pytest.approx(rate, abs=0.3) and c.ntd.x2 > 1.0
+
+
+def test_a_stall_of_the_loop_itself_is_no_feedback_loss():
+    """One tick 60 ms late (the whole machine stalled), the feedback as old: the loop
+    catches up (predicting, holding the command it sent) instead of going stale."""
+    c = make_axis_controller(ControllerConfig(controller_type="enhanced", rate_hz=500.0))
+    loop = ControlLoop([c], DT, 0.05)
+    for k in range(100):
+        loop.feedback([0.0], k * DT, k * DT)
+        assert loop.tick(k * DT, [0.0]) is not None
+    t = 99 * DT + 0.060
+    assert loop.tick(t, [0.0]) is not None and not loop.stale
+    assert loop.steps == 30 and loop.sample_step == -1      # no new sample: all predicted
+    t2 = t + 0.060                                          # and now the feedback stops
+    for k in range(40):
+        out = loop.tick(t2 + k * DT, [0.0])
+    assert out is None and loop.stale
 
 
 def test_grid_ticks_skip_the_slots_a_late_tick_overran():

@@ -110,3 +110,43 @@ def test_rerun_refuses_a_bad_bag_with_the_file_named(tmp_path):
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.rerun", str(junk), "--phase",
                         str(PHASE3)], capture_output=True, text=True, cwd=str(ROOT), timeout=60)
     assert r.returncode == 2 and "junk.mcap" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_damaged_bag_is_reported_with_counts_not_refused(tmp_path):
+    """Numbered feedback with a gap of 10, 3 duplicates, and the file cut at 60 % (a kill
+    mid-write): read_bag reads what is there, and the sequence count says what is missing.
+    Reference: the stream as this test wrote it."""
+    from adrc_attitude.recording.seq import seq_label
+    w = BagWriter(tmp_path / "bag", chunk_size=4096)
+    ty = "sensor_msgs/msg/JointState"
+    w.add_topic("/turntable/joint_states", ty, message_definition(ty))
+    written = [n for n in range(2000) if not 500 <= n < 510]
+    written[100:100] = [99, 99, 99]                           # three duplicates of 99
+    for k, n in enumerate(written):
+        m = JointState(name=["rx"], position=[float(n)])
+        m.header.frame_id = seq_label(n)
+        w.write("/turntable/joint_states", serialize_message(m), T0_NS + k * 2_000_000)
+    w.close()
+    f = tmp_path / "bag" / "bag_0.mcap"
+    data = f.read_bytes()
+    f.write_bytes(data[:int(0.6 * len(data))])
+    _, counts, gaps = rep.read_bag(tmp_path / "bag")
+    got = counts["/turntable/joint_states"]
+    q = gaps["/turntable/joint_states"]["sequence"]
+    assert 500 < got < len(written)                           # a prefix, past the gap
+    assert q["duplicates"] == 3 and q["lost"] == 10 and q["gap_ranges"] == [[500, 509]]
+    assert q["recorded"] + q["duplicates"] == got
+    assert q["recorded"] + q["lost"] == q["published"]
+    # nothing before the damage is lost: the messages read are the first ones written
+    from mcap.stream_reader import StreamReader
+    import io
+    n_msgs = sum(type(r).__name__ == "Message" for r in _records(io.BytesIO(f.read_bytes()),
+                                                                   StreamReader))
+    assert n_msgs == got
+
+
+def _records(fh, StreamReader):
+    try:
+        yield from StreamReader(fh).records
+    except Exception:          # the cut tail
+        return

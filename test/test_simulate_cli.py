@@ -28,3 +28,27 @@ def test_plot_writes_a_png_per_axis(tmp_path):
     pngs = sorted(tmp_path.glob("*.png"))
     assert len(pngs) == 2
     assert pngs[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_unusable_timing_exits_2_naming_it(tmp_path, capsys):
+    from adrc_attitude.cli import run_main
+    empty = tmp_path / "empty_bag"
+    empty.mkdir()
+    bad_json = tmp_path / "t.json"
+    bad_json.write_text('{"late_share": 2.0}')
+    for timing, needle in ((str(empty), "empty_bag"), (str(bad_json), "late_share"),
+                           (str(tmp_path / "nope.txt"), "nope.txt")):
+        assert run_main(simulate.main, [PHASE3, "--timing", timing]) == 2
+        err = capsys.readouterr().err
+        assert needle in err and "Traceback" not in err, err
+    assert run_main(simulate.main, [PHASE3, "--repeat", "3"]) == 2       # no timing model
+    assert "--repeat" in capsys.readouterr().err
+
+
+def test_repeat_draws_a_timing_model_and_counts_the_passes(tmp_path, capsys):
+    from adrc_attitude.timing import TimingModel
+    TimingModel(late_share=0.05, lead_s=(0.5, 1.5)).to_json(tmp_path / "t.json")
+    assert simulate.main([PHASE3, "--timing", str(tmp_path / "t.json"), "--repeat", "2",
+                          "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["passed"] == 2 and [r["timing_seed"] for r in out["runs"]] == [0, 1]

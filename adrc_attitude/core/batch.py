@@ -139,11 +139,12 @@ class BatchController:
             self.integral = z.copy()
         elif self.kind == "ladrc":
             self.z1, self.z2 = y.copy(), z.copy()
+            self.c = (y.copy(), z.copy(), z.copy())
 
     # the state of each kind, for a step that only some runs take (step_masked)
     STATE = {"adrc": ("z1", "z2", "z3", "u", "relay_state"),
              "relay": ("prev", "rate", "u", "relay_state"),
-             "ladrc": ("z1", "z2", "z3", "u"),
+             "ladrc": ("z1", "z2", "z3", "u", "c"),
              "pid": ("prev", "rate", "integral", "u")}
 
     def _family(self):
@@ -167,6 +168,16 @@ class BatchController:
             obj, attr = (self.ntd, n[4:]) if n.startswith("ntd.") else (self, n)
             setattr(obj, attr, np.where(active, getattr(obj, attr), old))
         return self.u
+
+    def hold_masked(self, mask, held):
+        """Where ``mask``: the actuator holds ``held`` through the next step instead of
+        the command just computed (the scalar controllers' ``hold``)."""
+        if self.kind == "ladrc":
+            c1, c2, c3 = self.c
+            T, bu = self.dt, self.a_c * held
+            self.z1 = np.where(mask, c1 + T * c2 + 0.5 * T * T * (c3 + bu), self.z1)
+            self.z2 = np.where(mask, c2 + T * (c3 + bu), self.z2)
+        self.u = np.where(mask, held, self.u)
 
     def _rate(self, y):
         raw = (y - self.prev) / self.dt
@@ -221,6 +232,7 @@ class BatchController:
         self.z1 = c1 + T * c2 + 0.5 * T * T * (c3 + bu)
         self.z2 = c2 + T * (c3 + bu)
         self.z3 = c3
+        self.c = (c1, c2, c3)
         self.u = u
         return u
 

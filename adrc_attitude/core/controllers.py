@@ -94,6 +94,12 @@ class _AxisController:
     def _rate(self):
         return None                         # no rate estimate to keep
 
+    def hold(self, u: float) -> None:
+        """The actuator holds ``u`` through the next step instead of the command this step
+        computed (a catch-up step whose command is never sent, a stall): the observer,
+        where there is one, integrates what was applied."""
+        self.u = float(u)
+
     def _set_rate(self, rate):
         pass
 
@@ -259,6 +265,15 @@ class LinearADRC(_AxisController):
         self.z2 = rate
         self.c = (self.c[0], rate, self.c[2])
         self.ntd.x2 = rate
+
+    def hold(self, u: float) -> None:
+        # the prediction x(k+1|k) made with the computed command, made again with the held
+        u = float(u)
+        c1, c2, c3 = self.c
+        T, bu = self.T, self.b0 * u
+        self.z1 = c1 + T * c2 + 0.5 * T * T * (c3 + bu)
+        self.z2 = c2 + T * (c3 + bu)
+        self.u = u
 
     def step(self, setpoint_deg: float, measured_deg) -> float:
         if not self.started:

@@ -37,7 +37,7 @@ class StepClock:
         dt = self.dt_s
         if self.t is None or now - self.t > self.max_catch_up * dt:
             self.t = now - dt
-        n = max(1, int((now - self.t) / dt))
+        n = max(1, int((now - self.t) / dt + 1e-9))     # not lost to rounding
         t_prev = self.t
         self.t = t_prev + n * dt
         return n, t_prev
@@ -53,19 +53,24 @@ def sample_step(n: int, t_prev: float, dt_s: float, sample_t) -> int:
     return min(n - 1, max(0, j))
 
 
-def step_axis(controller, setpoint_deg: float, measured_deg: float, n: int, j: int) -> float:
+def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
+              held=None) -> float:
     """Step ``controller`` ``n`` times; step ``j`` takes ``measured_deg``, the others only
-    predict (``None``). A controller not started yet starts on ``measured_deg``.
-    Returns the last command."""
+    predict (``None``). The commands of all but the last step are never sent: with
+    ``held`` (the command the actuator holds meanwhile) the observer integrates that one
+    instead. A controller not started yet starts on ``measured_deg``. Returns the last
+    command."""
     if not controller.started:
         controller.reset(measured_deg)
     u = 0.0
     for i in range(n):
         u = controller.step(setpoint_deg, measured_deg if i == j else None)
+        if held is not None and i < n - 1:
+            controller.hold(held)
     return u
 
 
-MAX_CATCH_UP = 20          # control periods a late tick may catch up; beyond: restart the clock
+MAX_CATCH_UP = 100         # control periods a late tick may catch up; beyond: restart the clock
 RESUME_KEEP_RATE_S = 0.5   # feedback back within this: resume from the estimated rate
 
 
@@ -93,7 +98,8 @@ class ControlLoop:
         self.steps = 0              # of the last tick
         self.sample_step = -1       # of the last tick
         self.resumed = False        # the last tick restarted after stale feedback
-
+        self.sent = [0.0] * len(self.controllers)   # the commands the actuator holds
+        self.last_tick = None
     def feedback(self, measured, arrival_t, sample_t=None):
         self.measured = list(measured)
         self.feedback_at = arrival_t
@@ -106,15 +112,25 @@ class ControlLoop:
                 c.reset(y, keep_disturbance, keep_rate)
         self.epoch += 1
 
-    def fresh(self, now):
-        return self.feedback_at is not None and now - self.feedback_at <= self.timeout
+    def fresh(self, now, late=0.0):
+        """Feedback arrived within the timeout, not counting ``late``: how late this tick
+        itself is (a stall of the loop's own process is no loss of feedback; after a stall
+        of the whole machine the timer often runs before the samples queued meanwhile)."""
+        return (self.feedback_at is not None
+                and now - self.feedback_at - late <= self.timeout)
 
     def tick(self, now, setpoints):
         self.resumed = False
-        if not self.fresh(now):
+        dt = self.clock.dt_s
+        late = 0.0 if self.last_tick is None else max(0.0, now - self.last_tick - dt)
+        if late > MAX_CATCH_UP * dt:
+            late = 0.0                  # too long a stall to ride through: a loss
+        self.last_tick = now
+        if not self.fresh(now, late):
             if not self.stale:
                 self.stale_since = self.feedback_at
             self.stale = True
+            self._coast(now, setpoints)
             return None
         if self.stale:
             self.clock.restart()
@@ -128,5 +144,20 @@ class ControlLoop:
         self.sample_t = None
         self.missed += n - 1
         self.steps, self.sample_step = n, j
-        return [step_axis(c, sp, y, n, j)
-                for c, sp, y in zip(self.controllers, setpoints, self.measured)]
+        us = [step_axis(c, sp, y, n, j, held)
+              for c, sp, y, held in zip(self.controllers, setpoints, self.measured, self.sent)]
+        self.sent = us
+        return us
+
+    def _coast(self, now, setpoints):
+        """While feedback is stale the output is zero: the observers go on predicting with
+        what the actuator holds (the last command, then zero), so that a resume after a
+        short loss starts from a rate estimate that is up to date, not from the last one."""
+        if self.measured is None or not all(c.started for c in self.controllers):
+            return
+        n, _ = self.clock.advance(now)
+        for c, sp, held in zip(self.controllers, setpoints, self.sent):
+            c.hold(held)
+            step_axis(c, sp, None, n, -1, 0.0)
+            c.hold(0.0)
+        self.sent = [0.0] * len(self.controllers)
