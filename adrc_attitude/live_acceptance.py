@@ -23,6 +23,17 @@ PHASES = ("phase1_attitude_setting", "phase2_separation_hold", "phase3_docking_i
 RELIABLE = ("/controller/state", "/plant/truth", "/attitude/setpoint")
 
 
+def worst_stall_ms(live, phase):
+    """The controller's latest tick [ms] over the whole schedule, from the recording (its
+    /diagnostics only keep the last few thousand periods)."""
+    from .report import read_bag
+    from .timing import _lateness, _schedule_only, timeline_from_wire
+    wire, _, _ = read_bag(pathlib.Path(live["run_dir"]) / "bag")
+    tl = _schedule_only(timeline_from_wire(phase, wire))
+    late = _lateness(tl.tick_s, phase.controller.core.dt_s)
+    return float(late.max() * 1e3) if len(late) else float("nan")
+
+
 def recording_check(live):
     """Per run: lost on reliable topics (sum), the smallest recorded share of a best-effort
     topic, and whether rosbags (an independent reader) counts what the report counted."""
@@ -79,12 +90,13 @@ def main(argv=None):
                             and s["kind"] == "step"), default=None)
             if live.get("run_dir"):
                 live["recording"] = recording_check(live)
+                live["worst_late_ms"] = worst_stall_ms(live, phase)
             rows.append((live, d_settle))
             lp = live.get("loop", {})
             print(f"{phase.name} run {i + 1}/{args.runs}: "
                   f"{'PASS' if live.get('passed') else 'FAIL'}; late ticks "
-                  f"{lp.get('overruns')}, worst period {lp.get('period_err_max_us')} us, CPU "
-                  f"{lp.get('cpu_total_pct')} %", file=sys.stderr, flush=True)
+                  f"{lp.get('overruns')}, latest tick {live.get('worst_late_ms', 0):.1f} ms "
+                  f"late, CPU {lp.get('cpu_total_pct')} %", file=sys.stderr, flush=True)
         results[phase.name] = (f, rows)
     # the timing of every recording, pooled, and each phase offline under draws of it
     bags = [str(pathlib.Path(live["run_dir"]) / "bag") for _, rows in results.values()
@@ -119,15 +131,14 @@ def write(args, results, draws, model, wall_s):
           "the recording); the offline draws simulate the phase under the timing of all these "
           f"recordings pooled (`{model}`, written by the `timing` tool).", "",
           "| phase | live runs passed | settling vs offline, worst [s] | late ticks per run "
-          "(min-max) | worst period [ms] | CPU of the graph [% of a core] (max) | offline "
+          "(min-max) | latest tick [ms late] | CPU of the graph [% of a core] (max) | offline "
           "draws passed |", "|---|---|---|---|---|---|---|"]
     for name, (_, rows) in results.items():
         lives = [live for live, _ in rows]
         n_ok = sum(bool(x.get("passed")) for x in lives)
         ds = [d for _, d in rows if d is not None]
         late = [int(x["loop"]["overruns"]) for x in lives if x.get("loop", {}).get("overruns")]
-        worst = [float(x["loop"]["period_err_max_us"]) / 1e3 for x in lives
-                 if x.get("loop", {}).get("period_err_max_us")]
+        worst = [x["worst_late_ms"] for x in lives if "worst_late_ms" in x]
         cpu = [x["loop"]["cpu_total_pct"] for x in lives if x.get("loop")]
         dr = draws.get(name)
         md.append(f"| {name} | {n_ok} of {len(lives)} | {max(ds):.3f} | "
@@ -138,7 +149,8 @@ def write(args, results, draws, model, wall_s):
            "smallest share recorded of a best-effort one, and whether rosbags, an independent "
            "reader, counts what the report counts):", "",
            "| phase | run | result | worst overshoot [deg] | worst steady-state error [deg] | "
-           "late ticks | caught up | CPU: controller / plant / recorder / sequencer [%] | "
+           "late ticks | latest tick [ms late] | CPU: controller / plant / recorder / "
+           "sequencer [%] | "
            "reliable lost | best effort recorded | rosbags agrees | recording |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, (_, rows) in results.items():
@@ -149,7 +161,8 @@ def write(args, results, draws, model, wall_s):
             ss = max((s["steady_state_error_deg"] or 0.0 for s in st), default=float("nan"))
             lost, share, same = live.get("recording", ("-", float("nan"), "-"))
             md.append(f"| {name} | {i + 1} | {'PASS' if live.get('passed') else 'FAIL'} | "
-                      f"{ov:.4f} | {ss:.4f} | {lp.get('overruns')} | {lp.get('missed_cycles')} | "
+                      f"{ov:.4f} | {ss:.4f} | {lp.get('overruns')} | "
+                      f"{live.get('worst_late_ms', float('nan')):.1f} | "
                       f"{lp.get('cpu_controller_pct')} / {lp.get('cpu_plant_pct')} / "
                       f"{lp.get('cpu_recorder_pct')} / {lp.get('cpu_sequencer_pct')} | "
                       f"{lost} | {100 * share:.2f} % | {same} | "

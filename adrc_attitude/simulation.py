@@ -151,6 +151,9 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     cmd = [0.0] * plant.n
     t0 = -lead                     # the plant's steady time of sim time 0
     cmd_at = None                  # when the last command arrived
+    last_plant = -lead             # the plant's last tick
+    deferred = None                # a command that arrived while the plant was stalled
+    stall_s = 1.5 / plant.cfg.sensor_rate_hz
     last_sp = [min(hi, max(lo, x)) for x in initial]
     torques = [0.0] * na
     samples = {}                   # sample id -> (stamp, measured degrees)
@@ -172,6 +175,10 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
                     cmd_at = None
             for _ in range(max(0, due)):
                 plant.substep()
+            last_plant = t
+            if deferred is not None:   # the plant node takes them after its timer
+                plant.command(deferred[1])
+                cmd_at, deferred = deferred[0], None
             meas = [plant.measured[i][0] * RAD2DEG for i in idx]
             samples[k] = (t, meas)
             heapq.heappush(ev, (t + float(timeline.feedback_transport_s[k]), 2, k))
@@ -185,8 +192,14 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             DIST.append([plant.dist_acc[i] * RAD2DEG for i in idx])
             ST.append([c.state() for c in controllers])
         elif kind == 1:            # a command arrives: the plant holds it from now on
-            plant.command(commands.pop(k))
-            cmd_at = t
+            c = commands.pop(k)
+            if t - last_plant > stall_s:
+                # the plant's process is stalled: after it, its timer runs first and
+                # integrates the stall with the command held before it
+                deferred = (t, c)
+            else:
+                plant.command(c)
+                cmd_at = t
         elif kind == 2:            # a sample arrives at the controller
             stamp, meas = samples.pop(k)
             loop.feedback(meas, t, stamp)
