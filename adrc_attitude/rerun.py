@@ -50,6 +50,7 @@ def rerun(bag, phase, overrides=None):
     for j, a in enumerate(axes):
         c = make_axis_controller(phase.controller.core)
         epoch, same, worst, n = None, 0, 0.0, 0
+        sent = 0.0                  # the command of the previous tick: what the plant held
         for k, row in enumerate(rows):
             r = row[j * nf:(j + 1) * nf]
             sp, y = r[ix["setpoint_deg"]], r[ix["measured_deg"]]
@@ -61,14 +62,17 @@ def rerun(bag, phase, overrides=None):
                                    "cannot be resumed from its recorded state")
                 c.restore(tuple(r[i] for i in state_cols))
                 epoch = r[ix["epoch"]]
+                sent = r[ix["u"]]
                 continue
             if r[ix["epoch"]] != epoch:
                 # the controller was reset on this tick (how depends on why: a stale-feedback
                 # restart keeps the disturbance estimate): resume from the recorded state
                 epoch = r[ix["epoch"]]
                 c.restore(tuple(r[i] for i in state_cols))
+                sent = r[ix["u"]]
                 continue
-            u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]))
+            u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]), sent)
+            sent = r[ix["u"]]
             du = abs(u - r[ix["u"]])
             same += du == 0.0
             worst = max(worst, du)

@@ -107,24 +107,24 @@ def score_run(phase: Phase, logs):
     return out
 
 
-PLANT_COMMAND_TIMEOUT_S = 0.1    # the plant node's command_timeout_s default
-
-
 def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=None,
-                    command_timeout_s=PLANT_COMMAND_TIMEOUT_S):
+                    command_timeout_s=None):
     """``phase`` under a live timeline: the plant node's and the controller node's timers
     fire when the timeline says, messages take its transport times, and both sides run
     the nodes' own logic (the controller's :class:`adrc_attitude.core.loop.ControlLoop`;
     the plant integrating up to each of its ticks with the command it holds, zero torque
-    once no command came for ``command_timeout_s``, pausing only after a stall longer than
+    once no command came for ``command_timeout_s`` (default the plant node's), pausing
+    only after a stall longer than
     ``plant_catch_up_s``, default the plant node's). The loop
     starts ``timeline.lead_s`` before the schedule, holding the initial attitude, as the
     live graph does. Logged at the plant's ticks (the truth the live graph publishes),
     on the schedule's time base, from its start."""
     from sim_plant import Plant
-    from sim_plant.plant import MAX_CATCH_UP_S
+    from sim_plant.plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S
     from .core.loop import ControlLoop
     cap = MAX_CATCH_UP_S if plant_catch_up_s is None else float(plant_catch_up_s)
+    if command_timeout_s is None:
+        command_timeout_s = COMMAND_TIMEOUT_S
     ctrl = phase.controller
     cfg = ctrl.core
     plant = Plant(plant_cfg or phase.plant)

@@ -22,6 +22,11 @@ from .sensor import Sensor
 # 0.2 deg after one 30 ms stall of the whole machine that way; offline:
 # ``simulate --timing BAG --plant-catch-up 0.005``).
 MAX_CATCH_UP_S = 1.0
+# No command for this long [s]: zero torque. Ten control periods at 500 Hz: ordinary late
+# ticks never reach it, and a stalled controller's last command (a relay pulse at full
+# authority) is not held for longer. Replaying the recorded phase-3 runs, the worst
+# steady-state error after a 129 ms stall fell from 0.25 deg (0.1 s) to 0.06 deg.
+COMMAND_TIMEOUT_S = 0.02
 
 
 def stream_keys(seed: int, i: int):

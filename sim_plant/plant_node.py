@@ -20,7 +20,7 @@ from std_msgs.msg import Float64MultiArray, Int8MultiArray
 from adrc_attitude.core.errors import require
 from adrc_attitude.ros_params import declare, declare_from, values_of
 from .config import PlantConfig
-from .plant import MAX_CATCH_UP_S, Plant
+from .plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S, Plant
 
 # An injected disturbance beyond this [N m] is refused as not physical (and so that no
 # injection can overflow the integration): 1e4 N m is 50x the largest torque limit here.
@@ -34,7 +34,8 @@ class PlantNode(Node):
                              element_hints={"axes": str, "disturbance_axes": str})
         declare(self, "command_axes", (), "axes of the command arrays, in order (empty: axes)",
                 ptype=ParameterType.PARAMETER_STRING_ARRAY)
-        declare(self, "command_timeout_s", 0.1, "[s] no command for this long: zero torque")
+        declare(self, "command_timeout_s", COMMAND_TIMEOUT_S,
+                "[s] no command for this long: zero torque")
         declare(self, "truth_rate_hz", 200.0, "[Hz] rate of plant/truth (scoring only)")
         self.cfg = PlantConfig.from_mapping(values_of(self, names))
         extra = values_of(self, ["command_axes", "command_timeout_s", "truth_rate_hz"])

@@ -303,6 +303,7 @@ def with_canary(run):
         canary.send_signal(signal.SIGINT)
         out = canary.communicate(timeout=10)[0].strip()
     print(f"machine stalls during the timeline (canary): {out}")
+    w["canary"] = out            # said in the ride-through failure messages
     return g, w
 
 
@@ -358,8 +359,9 @@ def ridden_through(g, w, fault):
     Returns the largest error during the fault."""
     t0, t1 = w[fault]
     err = g.error(t0, t1)
-    assert err <= RIDE_THROUGH, (fault, err)
-    assert g.back_in_band(t1, t1 + RECOVER) < g.recovery_bound(t1), fault
+    assert err <= RIDE_THROUGH, (fault, err, "canary: " + w["canary"])
+    assert g.back_in_band(t1, t1 + RECOVER) < g.recovery_bound(t1), (fault,
+                                                                      "canary: " + w["canary"])
     return err
 
 
