@@ -422,7 +422,7 @@ class ControllerNode(Node):
 
 def make_executor():
     """EventsExecutor (Jazzy's rclpy.experimental) unless ADRC_EXECUTOR=single: it holds the
-    loop rate for a fraction of the SingleThreadedExecutor's CPU (README, "Executor")."""
+    loop rate for a fraction of the SingleThreadedExecutor's CPU (docs/ros_contract.md, "Executor")."""
     import os
     if os.environ.get("ADRC_EXECUTOR", "events") == "single":
         from rclpy.executors import SingleThreadedExecutor

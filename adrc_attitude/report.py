@@ -108,7 +108,7 @@ def write_report(out_dir, phase, scores, ser, counts, gaps):
           f"{phase.scoring.settle_limit_s} s, overshoot <= {phase.scoring.overshoot_limit_deg} "
           f"deg, steady-state error within ±{phase.scoring.tolerance_deg} deg.", "", "```",
           format_table(scores), "```", "",
-          "Numbered topics carry their publisher's sequence number (README, \"Counted "
+          "Numbered topics carry their publisher's sequence number (docs/ros_contract.md, \"Counted "
           "streams\"): published is the span of numbers seen, lost the numbers missing.", "",
           "| topic | messages | published | lost | duplicates | median period [ms] | "
           "gaps in time (> 3x median) | longest interval [ms] |",

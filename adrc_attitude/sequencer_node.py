@@ -61,7 +61,7 @@ class SequencerNode(Node):
         msg = JointState(name=list(self.schedule.axes),
                          position=[math.radians(x) for x in self.current])
         msg.header.stamp = self.current_stamp
-        msg.header.frame_id = f"seq:{self.sent}"        # the stream's number (README)
+        msg.header.frame_id = f"seq:{self.sent}"        # the stream's number (docs/ros_contract.md)
         self.sent += 1
         self.pub.publish(msg)
 

@@ -124,7 +124,7 @@ class PlantNode(Node):
             p.substep()
         stamp = self.get_clock().now().to_msg()
         self.js.header.stamp = stamp
-        self.js.header.frame_id = f"seq:{self.ticks}"       # the stream's number (README)
+        self.js.header.frame_id = f"seq:{self.ticks}"       # the stream's number (docs/ros_contract.md)
         self.js.position = [m[0] for m in p.measured]
         self.js.velocity = [m[1] for m in p.measured]
         self.pub_js.publish(self.js)

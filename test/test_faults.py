@@ -13,8 +13,9 @@ Figures asserted and where they come from:
   profile needs to come back from where the fault left the axis (2*sqrt(D/r));
 - faults the loop rides through (delay, duplicates, reordering, a 20 ms NaN burst) keep
   the axis within RIDE_THROUGH = 3 x the band: this VM stalls a process for ~20 ms now and
-  then (and for seconds in heavy moments), which alone can move the axis by the band or more (README, "The bench, as
-  printed"); the measured largest error is printed;
+  then (and for seconds in heavy moments), which alone can move the axis by the band or
+  more (docs/ros_contract.md, "Faults on the live graph"); the measured largest error is
+  printed;
 - counts equal to what the injector sent (within best-effort loss on this host).
 
 Each timeline runs once: a failure is a failure. The machine's own stalls are measured
