@@ -2,8 +2,8 @@
 
 Translates only: JointState feedback and setpoints in (rad), the per-axis controller core
 stepped on a fixed-rate timer (degrees inside, the paper's units), torque and relay
-commands out, its internal state and health published. The README's "ROS 2 interface"
-section is the contract (topics, types, units, QoS, behaviour at the edges).
+commands out, its internal state and health published. docs/ros_contract.md is the
+contract (topics, types, units, QoS, behaviour at the edges).
 """
 import collections
 import gc
@@ -309,8 +309,8 @@ class ControllerNode(Node):
 
     def _publish(self, torques, relays):
         # one message object per topic, refilled every tick (building one costs more than
-        # the step); the relay topic only while someone subscribes (a plant in relay mode,
-        # a recorder): each publish to a matched reader is tens of microseconds
+        # the step); the relay topic only while a node other than a recorder subscribes (a
+        # plant in relay mode): each publish to a matched reader is tens of microseconds
         self._effort_msg.data = torques
         self._effort_msg.layout.dim[-1].label = seq_label(self.sent["effort"])
         self.sent["effort"] += 1

@@ -37,6 +37,9 @@ def build_parser():
     p.add_argument("--repeat", type=int, default=1, metavar="N",
                    help="with a timing model: N draws (seeds timing-seed ..), one line each "
                         "and the pass count; exit 1 unless all pass")
+    p.add_argument("--plant-command-timeout", type=float, metavar="S",
+                   help="[s] with --timing: the plant zeroes its torque after no command for "
+                        "this long (default: the plant node's)")
     p.add_argument("--plant-catch-up", type=float, metavar="S",
                    help="[s] the plant pauses after a stall longer than this (default: the "
                         "plant node's)")
@@ -67,7 +70,8 @@ def repeat(phase, plant_cfg, args):
     out = []
     for seed in range(args.timing_seed, args.timing_seed + args.repeat):
         tl = load_timeline(args.timing, phase, seed)
-        scores = score_run(phase, run_phase(phase, plant_cfg, tl, args.plant_catch_up))
+        scores = score_run(phase, run_phase(phase, plant_cfg, tl, args.plant_catch_up,
+                                            command_timeout_s=args.plant_command_timeout))
         ok = all(s.passed for s in scores)
         passed += ok
         worst = max(s.overshoot_deg for s in scores)
@@ -96,13 +100,17 @@ def main(argv=None):
     from .core.errors import ParameterError
     if args.plant_catch_up is not None and not args.plant_catch_up >= 0:
         raise ParameterError("--plant-catch-up", "must be >= 0", args.plant_catch_up)
+    if args.plant_command_timeout is not None and not args.plant_command_timeout > 0:
+        raise ParameterError("--plant-command-timeout", "must be > 0",
+                             args.plant_command_timeout)
     if args.repeat != 1:
         if args.repeat < 1 or not (args.timing and args.timing.endswith(".json")):
             raise ParameterError("--repeat", "needs N >= 1 and a timing model (--timing "
                                  "FILE.json)", args.repeat)
         return repeat(phase, plant_cfg, args)
     timeline = load_timeline(args.timing, phase, args.timing_seed) if args.timing else None
-    logs = run_phase(phase, plant_cfg, timeline, args.plant_catch_up)
+    logs = run_phase(phase, plant_cfg, timeline, args.plant_catch_up,
+                     command_timeout_s=args.plant_command_timeout)
     scores = score_run(phase, logs)
     ok = all(s.passed for s in scores)
     ctype = phase.controller.core.controller_type

@@ -44,7 +44,7 @@ def with_controller(phase: Phase, controller_type=None, **core_overrides) -> Pha
 
 
 def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None,
-              tick_steps=None):
+              tick_steps=None, command_timeout_s=None):
     """Simulate ``phase``; returns ``{axis: AxisLog}`` for the controlled axes. With a
     :class:`adrc_attitude.timing.Timeline`, the run has the live graph's timing instead of
     ideal periods (:func:`run_phase_timed`). ``tick_steps`` (per control period,
@@ -52,7 +52,8 @@ def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None
     batch simulator has them: a period without a tick holds the last command, a late tick
     catches up with the sample on its last step."""
     if timeline is not None:
-        return run_phase_timed(phase, timeline, plant_cfg, plant_catch_up_s)
+        return run_phase_timed(phase, timeline, plant_cfg, plant_catch_up_s,
+                               command_timeout_s)
     from sim_plant import Plant
     ctrl = phase.controller
     cfg = ctrl.core

@@ -24,8 +24,8 @@ from .sensor import Sensor
 MAX_CATCH_UP_S = 1.0
 # No command for this long [s]: zero torque. Ten control periods at 500 Hz: ordinary late
 # ticks never reach it, and a stalled controller's last command (a relay pulse at full
-# authority) is not held for longer. Replaying the recorded phase-3 runs, the worst
-# steady-state error after a 129 ms stall fell from 0.25 deg (0.1 s) to 0.06 deg.
+# authority) is not held for longer (compare a recording's replay with
+# ``simulate --timing BAG --plant-command-timeout 0.1``).
 COMMAND_TIMEOUT_S = 0.02
 
 

@@ -31,7 +31,6 @@ import subprocess
 import sys
 import time
 
-import numpy as np
 import pytest
 
 from adrc_attitude.bench import command_for, ros_env, stop

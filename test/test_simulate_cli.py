@@ -43,6 +43,8 @@ def test_unusable_timing_exits_2_naming_it(tmp_path, capsys):
         assert needle in err and "Traceback" not in err, err
     assert run_main(simulate.main, [PHASE3, "--repeat", "3"]) == 2       # no timing model
     assert "--repeat" in capsys.readouterr().err
+    assert run_main(simulate.main, [PHASE3, "--plant-command-timeout", "0"]) == 2
+    assert "--plant-command-timeout" in capsys.readouterr().err
 
 
 def test_repeat_draws_a_timing_model_and_counts_the_passes(tmp_path, capsys):

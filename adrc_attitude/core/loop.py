@@ -99,7 +99,8 @@ class ControlLoop:
         self.sample_step = -1       # of the last tick
         self.resumed = False        # the last tick restarted after stale feedback
         self.sent = [0.0] * len(self.controllers)   # the commands the actuator holds
-        self.last_tick = None
+        self.last_tick = None       # when the last tick ran
+
     def feedback(self, measured, arrival_t, sample_t=None):
         self.measured = list(measured)
         self.feedback_at = arrival_t
