@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -13,6 +15,9 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml") + glob("config/*.json")),
+    ] + [
+        ("share/" + package_name + "/" + d, glob(d + "/*.yaml"))
+        for d in sorted(glob("config/tuned/*"))
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -37,6 +42,8 @@ setup(
             "robustness = adrc_attitude.robustness:entry",
             "timing = adrc_attitude.timing:entry",
             "live-acceptance = adrc_attitude.live_acceptance:entry",
+            "tune = adrc_attitude.tune:entry",
+            "benchmarks = adrc_attitude.benchmarks:entry",
         ],
     },
 )

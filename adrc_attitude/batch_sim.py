@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The offline simulator of :mod:`adrc_attitude.simulation`, for many runs at once.
 
 ``run_batch(phase, plant_cfgs, controller_cfgs)`` runs one phase's schedule on every pair
@@ -27,6 +29,7 @@ class BatchLog:
     t: np.ndarray            # (steps,)
     angle_deg: np.ndarray    # (steps, runs, axes) true angle
     u: np.ndarray            # (steps, runs, axes) normalised command (None unless recorded)
+    relay: np.ndarray        # (steps, runs, axes) relay state (None unless recorded)
     initial_setpoint_deg: np.ndarray  # (runs, axes) setpoint before the first schedule time
 
 
@@ -37,7 +40,7 @@ def scalar_phase(phase: Phase, plant_cfg, controller_cfg) -> Phase:
 
 
 def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=False,
-              progress=None, dtype=np.float64, tick_steps=None) -> BatchLog:
+              progress=None, dtype=np.float64, tick_steps=None, record_relay=False) -> BatchLog:
     """Simulate every run; the lists default to the phase's own configs (one run) and a
     list of length 1 is used for every run. ``dtype`` is the storage type of the logged
     angle (float32 halves a campaign's memory; the simulation itself is float64).
@@ -56,7 +59,7 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     plant = BatchPlant(plant_cfgs)
     idx = [plant.axes.index(a) for a in ctrl.axes]
     na = len(idx)
-    bc = BatchController(controller_cfgs, na)
+    bc = BatchController(controller_cfgs)
     dt = controller_cfgs[0].dt_s
     n_steps = int(round(phase.schedule.duration_s / dt))
     per_u = np.array([[i * math.radians(c.a_c_deg_s2) for i in ctrl.inertia_kgm2]
@@ -70,6 +73,7 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     T = np.arange(n_steps) * dt
     ANG = np.empty((n_steps, B, na), dtype=dtype)
     U = np.empty((n_steps, B, na)) if record_u else None
+    REL = np.empty((n_steps, B, na), dtype=np.int8) if record_relay else None
     cmd = np.zeros((B, plant.n))
     sp = sp0 = np.minimum(hi, np.maximum(lo, initial))
     nxt = 0
@@ -98,15 +102,18 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
         ANG[k] = plant.angle[:, idx] * RAD2DEG
         if record_u:
             U[k] = u
+        if record_relay:
+            REL[k] = bc.relay_state
         plant.command(cmd)
         plant.advance(dt)
         if progress is not None and (k + 1) % every == 0:
             progress(k + 1, n_steps)
-    return BatchLog(tuple(ctrl.axes), T, ANG, U, sp0)
+    return BatchLog(tuple(ctrl.axes), T, ANG, U, REL, sp0)
 
 
 def score_batch(phase: Phase, log: BatchLog):
-    """Per run: the list of segment scores (every axis), as :func:`score_run` gives them."""
+    """Per run: the list of segment scores (every axis), as :func:`score_run` gives them
+    (switch counts and effort only when the log recorded the relay and ``u``)."""
     sched = phase.schedule
     out = []
     for b in range(log.angle_deg.shape[1]):
@@ -114,6 +121,8 @@ def score_batch(phase: Phase, log: BatchLog):
         for j, a in enumerate(log.axes):
             runs += score_axis(a, log.t, log.angle_deg[:, b, j], sched.times_s,
                                sched.targets_deg[a], log.initial_setpoint_deg[b, j], phase.scoring,
-                               t_end_s=sched.duration_s)
+                               t_end_s=sched.duration_s,
+                               relay=None if log.relay is None else log.relay[:, b, j],
+                               u=None if log.u is None else log.u[:, b, j])
         out.append(runs)
     return out

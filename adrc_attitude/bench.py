@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``bench``: one whole test phase over DDS, scored from what crossed the wire.
 
     bench config/phase3_docking_initial.yaml [--json] [--domain-id N]
@@ -8,8 +10,8 @@ waits for the schedule to end, stops the nodes with SIGINT (the recorder last), 
 the run from the recording (``plant/truth``, ``controller/state``, ``attitude/setpoint``)
 with the report's code, exactly as the offline simulator scores its log, and prints the
 loop's achieved rate and period jitter from the recorded ``/diagnostics`` and every
-process's CPU share. Nothing of the bench listens beside the recorder. DDS stays on this host (``ROS_AUTOMATIC_DISCOVERY_RANGE=
-LOCALHOST``) on a domain of its own.
+process's CPU share. Nothing of the bench listens beside the recorder. DDS stays on this
+host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``) on a domain of its own.
 """
 import argparse
 import json
@@ -36,7 +38,7 @@ def command_for(exe):
     """How ``ros2 run adrc_attitude <exe>`` would start it: ``<prefix>/lib/adrc_attitude/exe``
     found through the ament index; outside a colcon install, the module itself."""
     try:
-        from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+        from ament_index_python.packages import get_package_prefix
         path = os.path.join(get_package_prefix("adrc_attitude"), "lib", "adrc_attitude", exe)
         if os.access(path, os.X_OK):
             return [path]
@@ -127,28 +129,48 @@ def wait_until_controlling(domain_id, procs, timeout_s):
         rclpy.try_shutdown(context=ctx)
 
 
-def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_dir=None):
+def _on_actuator(src, dst, actuator):
+    """``dst``: the phase file ``src`` with the plant's ``actuator_mode`` and the
+    controller's ``output_mode`` set to ``actuator`` (what ``simulate --actuator`` runs)."""
+    import yaml
+    doc = yaml.safe_load(pathlib.Path(src).read_text())
+    doc["plant"]["ros__parameters"]["actuator_mode"] = actuator
+    doc["controller"]["ros__parameters"]["output_mode"] = actuator
+    pathlib.Path(dst).write_text(f"# {src} with --actuator {actuator}\n"
+                                 + yaml.safe_dump(doc, sort_keys=False))
+
+
+def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_dir=None,
+              actuator=None):
     """Run the phase over DDS, recorded, and score it from the recording. Returns
     ``(phase, scores, loop, bag)``: ``loop`` holds the controller's last /diagnostics values
     and every process's CPU share over the schedule; ``bag`` is ``(WireData, counts,
     gaps)`` as the report reads it. ``run_dir`` keeps the bag and the phase file; without
-    it they go to a temporary folder that is removed."""
+    it they go to a temporary folder that is removed. ``actuator`` ("torque" or "relay")
+    runs the phase on that actuator (plant and controller together)."""
     import tempfile
     from .report import read_bag
     phase = load_phase(phase_file)         # refuse a bad file before starting anything
     env = ros_env(domain_id)
-    args = ["--ros-args", "--params-file", str(phase_file)]
     keep = run_dir is not None
     run_dir = pathlib.Path(run_dir if keep else tempfile.mkdtemp(prefix="bench-"))
     run_dir.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(phase_file, run_dir / "phase.yaml")
+    if actuator:
+        _on_actuator(phase_file, run_dir / "phase.yaml", actuator)
+        phase_file = run_dir / "phase.yaml"
+        phase = load_phase(phase_file)
+    else:
+        shutil.copyfile(phase_file, run_dir / "phase.yaml")
+    args = ["--ros-args", "--params-file", str(phase_file)]
     procs = {}
     try:
         procs["recorder"] = subprocess.Popen(
             command_for("recorder") + ["--ros-args", "-p", f"output_dir:={run_dir / 'bag'}"],
             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        for name in ("plant", "controller"):
-            procs[name] = subprocess.Popen(command_for(name) + args, env=env,
+        # the plant reads the controller's command arrays in the controller's axis order
+        plant_args = args + ["-p", f"command_axes:=[{','.join(phase.controller.axes)}]"]
+        for name, a in (("plant", plant_args), ("controller", args)):
+            procs[name] = subprocess.Popen(command_for(name) + a, env=env,
                                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                            text=True)
         wait_until_controlling(domain_id, procs, ready_timeout_s)
@@ -205,6 +227,9 @@ def main(argv=None):
     p.add_argument("--no-record", action="store_true",
                    help="keep no files (the run is still recorded, to a temporary folder, "
                         "and scored from it)")
+    p.add_argument("--actuator", choices=("torque", "relay"),
+                   help="relay: the plant's on/off actuator and the controller's relay output "
+                        "together (default: the file's)")
     p.add_argument("--domain-id", type=int, default=None,
                    help="ROS_DOMAIN_ID for this run (default: 40 + pid %% 50)")
     args = p.parse_args(argv)
@@ -214,9 +239,11 @@ def main(argv=None):
     run_dir = None
     if not args.no_record:
         stem = pathlib.Path(args.phase_file).stem
-        run_dir = pathlib.Path(args.runs) / f"{stem}-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}"
+        name = f"{stem}-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}"
+        run_dir = pathlib.Path(args.runs) / name
     phase, scores, loop, (data, counts, gaps) = run_bench(args.phase_file, domain,
-                                                          run_dir=run_dir)
+                                                          run_dir=run_dir,
+                                                          actuator=args.actuator)
     md = None
     if run_dir is not None:
         from .report import write_report
@@ -228,8 +255,10 @@ def main(argv=None):
             "missed_cycles", "ticks") + tuple(k for k in loop if k.startswith("cpu_"))
     stats = {k: loop.get(k) for k in keys}
     if args.json:
-        print(json.dumps({"phase": phase.name, "controller": phase.controller.core.controller_type,
-                          "passed": ok, "loop": stats, "run_dir": str(run_dir) if run_dir else None,
+        print(json.dumps({"phase": phase.name,
+                          "controller": phase.controller.core.controller_type,
+                          "passed": ok, "loop": stats,
+                          "run_dir": str(run_dir) if run_dir else None,
                           "topics": counts,
                           "sequence": {t: g["sequence"] for t, g in gaps.items()
                                        if "sequence" in g},

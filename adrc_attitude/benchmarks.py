@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``python -m adrc_attitude.benchmarks``: what the control step costs and how fast the
 offline simulator runs, measured now, written to BENCHMARKS.md with the machine it ran on.
 
@@ -14,6 +16,9 @@ offline simulator runs, measured now, written to BENCHMARKS.md with the machine 
 - Growth: the tick's cost with the number of axes, the batch simulator's throughput with
   the batch size, and time and memory with the run length.
 - A profile (pyinstrument, if installed) of the batch simulator's step.
+- ``tune``: the wall time of 40 trials on phase 1 with one worker and with two.
+
+``--only batch`` or ``--only tune`` measures one section and prints it (``--json``).
 
 Numbers only; nothing here asserts a time.
 """
@@ -146,7 +151,7 @@ def tick_cost(cfg, n_axes, sp, y):
 
 
 def profile_batch(phase, runs):
-    """pyinstrument's text profile of a short batch run, or None if it is not installed."""
+    """The text profile (pyinstrument) of a short batch run, or None without pyinstrument."""
     try:
         from pyinstrument import Profiler
     except ImportError:
@@ -157,6 +162,69 @@ def profile_batch(phase, runs):
     run_batch(phase, cfgs, dtype=np.float32)
     prof.stop()
     return prof.output_text(unicode=False, color=False, show_all=False)
+
+
+def batch_section(phase, runs):
+    """Per variant: scalar and batch axis-steps/s on ``phase``, measured one after the
+    other in this process, and their ratio."""
+    out = []
+    for kind in CONTROLLER_TYPES:
+        s_rate, _ = scalar_rate(phase, kind)
+        b_rate, _el = batch_rate(phase, runs, kind)
+        out.append({"controller": kind, "scalar_axis_steps_s": s_rate,
+                    "batch_axis_steps_s": b_rate, "batch_over_scalar": b_rate / s_rate})
+    return out
+
+
+def tune_section(quick=False, trials=40):
+    """Wall time of ``tune`` on phase 1 (enhanced, the default design) with one worker and
+    with two sharing one SQLite study, each a fresh study in a temporary folder."""
+    import subprocess
+    import tempfile
+    phase = str(CONFIG / "phase1_attitude_setting.yaml")
+    small = ["--population", "2", "--nominal", "1", "--mild", "1", "--held-out", "2"] \
+        if quick else []
+    n = 4 if quick else trials
+    out = []
+    for workers in (1, 2):
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            r = subprocess.run([sys.executable, "-m", "adrc_attitude.tune", phase,
+                                "--controller", "enhanced", "--trials", str(n), "--quiet",
+                                "--workers", str(workers), "--run-dir", d, *small],
+                               capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            if r.returncode != 0:
+                raise RuntimeError(f"tune failed: {r.stderr.strip()}")
+            import json
+            summary = json.loads(r.stdout)
+            out.append({"workers": workers, "trials": n, "wall_s": wall,
+                        "search_s": summary["wall_s"]})
+    return out
+
+
+SECTIONS = ("batch", "tune")
+
+
+def only(section, args):
+    """``--only SECTION``: that section's figures alone, printed (JSON with ``--json``)."""
+    import json
+    phase = load_phase(CONFIG / "phase1_attitude_setting.yaml")
+    if section == "batch":
+        short = _shorter(phase, 0.5 if args.quick else 3.0)
+        figs = {"phase": phase.name, "simulated_s": short.schedule.duration_s,
+                "runs": 20 if args.quick else args.batch,
+                "rows": batch_section(short, 20 if args.quick else args.batch)}
+    else:
+        figs = {"rows": tune_section(args.quick)}
+    figs["machine"] = machine()
+    if args.json:
+        print(json.dumps(figs, indent=1))
+    else:
+        for row in figs["rows"]:
+            print("  ".join(f"{k} {v:,.2f}" if isinstance(v, float) else f"{k} {v}"
+                            for k, v in row.items()))
+    return 0
 
 
 def main(argv=None):
@@ -171,7 +239,14 @@ def main(argv=None):
     p.add_argument("--no-ros", action="store_true", help="skip everything that needs DDS")
     p.add_argument("--quick", action="store_true", help="small sizes (the test suite's smoke "
                    "run): the figures are not worth quoting")
+    p.add_argument("--only", choices=SECTIONS, help="measure one section and print it "
+                   "(BENCHMARKS.md is not written)")
+    p.add_argument("--json", action="store_true", help="with --only: print JSON")
     args = p.parse_args(argv)
+    if args.only:
+        return only(args.only, args)
+    if args.json:
+        p.error("--json needs --only SECTION")
     quick = args.quick
     phase = load_phase(CONFIG / "phase1_attitude_setting.yaml")
     cfg = phase.controller.core
@@ -199,13 +274,15 @@ def main(argv=None):
         print(f"simulate {ph.name}: {rate:,.0f} axis-steps/s", flush=True)
     B = 20 if quick else args.batch
     short = _shorter(phase, 0.5 if quick else 3.0)
-    per_kind = []
-    for kind in CONTROLLER_TYPES:
-        s_rate, _ = scalar_rate(short, kind)
-        b_rate, el = batch_rate(short, B, kind)
-        per_kind.append((kind, s_rate, b_rate, b_rate / s_rate))
+    per_kind = [(r["controller"], r["scalar_axis_steps_s"], r["batch_axis_steps_s"],
+                 r["batch_over_scalar"]) for r in batch_section(short, B)]
+    for kind, s_rate, b_rate, ratio in per_kind:
         print(f"batch {kind:<10} {B} runs: {b_rate:,.0f} axis-steps/s, scalar {s_rate:,.0f}: "
-              f"x{b_rate / s_rate:.0f}", flush=True)
+              f"x{ratio:.0f}", flush=True)
+    tune_rows = tune_section(quick)
+    for r in tune_rows:
+        print(f"tune {r['trials']} trials, {r['workers']} worker(s): {r['wall_s']:.1f} s",
+              flush=True)
     # --- growth -------------------------------------------------------------------------
     axes_rows = [(n, tick_cost(cfg, n, sp[:5000], y[:5000])) for n in (1, 2, 3)]
     sizes = (1, 10, 100) if quick else (1, 10, 100, 1000, 4000)
@@ -246,7 +323,8 @@ def main(argv=None):
           "| machine | |", "|---|---|"] + [f"| {k} | {v} |" for k, v in m.items()] + [
           "", "## Controller step, per axis (phase 1 parameters, "
           f"{args.steps} steps, blocks of {BLOCK})", "",
-          "| controller | median [us] | p99 [us] | ours / PyPI adrc (median) |", "|---|---|---|---|"]
+          "| controller | median [us] | p99 [us] | ours / PyPI adrc (median) |",
+          "|---|---|---|---|"]
     for kind, med, p99 in rows:
         ratio = med / t_med if math.isfinite(t_med) else math.nan
         md.append(f"| {kind} | {med:.2f} | {p99:.2f} | {ratio:.2f} |")
@@ -254,17 +332,17 @@ def main(argv=None):
     enh = dict((k, m_) for k, m_, _ in rows)["enhanced"]
     md += ["", (f"Target: at most 5 us per axis and at least 3x faster than the PyPI step. "
            f"Enhanced: {enh:.2f} us ({'met' if enh <= 5 else 'missed'}); speed-up over PyPI "
-           f"{t_med / enh:.1f}x ({'met' if t_med / enh >= 3 else 'missed'}). The PyPI wheel "
-           "only imports with its own folder on `sys.path` (its modules import each other by "
-           "bare name); the benchmark puts it there.") if math.isfinite(t_med)
+                f"{t_med / enh:.1f}x ({'met' if t_med / enh >= 3 else 'missed'}). The PyPI wheel "
+                "only imports with its own folder on `sys.path` (its modules import each other by "
+                "bare name); the benchmark puts it there.") if math.isfinite(t_med)
            else "PyPI adrc not installed.", "",
            "## Offline simulator, scalar (one core, whole phases)", "",
            "| phase | axis-steps/s | real-time factor | wall [s] |", "|---|---|---|---|"]
     md += [f"| {n} | {a:,.0f} | {r:.1f} | {e:.2f} |" for n, a, r, e in sims]
     best = max(r for _, _, _, r in per_kind)
     enh_b = dict((k, (s_, b_, r_)) for k, s_, b_, r_ in per_kind)["enhanced"]
-    md += ["", f"## Batch simulator against scalar, per variant (phase 1, {short.schedule.duration_s:g} s, "
-           f"{B} runs per batch, same run)", "",
+    md += ["", "## Batch simulator against scalar, per variant (phase 1, "
+           f"{short.schedule.duration_s:g} s, {B} runs per batch, same run)", "",
            "| controller | scalar [axis-steps/s] | batch [axis-steps/s] | batch / scalar | "
            "batch real-time factor (runs x sim s / wall s) |", "|---|---|---|---|---|"]
     na = len(phase.controller.axes)
@@ -274,6 +352,19 @@ def main(argv=None):
            f"Enhanced: {enh_b[1]:,.0f} axis-steps/s ({enh_b[1] / 1e7:.2f} of the target) and "
            f"{enh_b[2]:.0f}x scalar ({'met' if enh_b[2] >= 100 else 'missed'}); best variant "
            f"{best:.0f}x. The batch and scalar simulators agree bit for bit (test/test_batch.py)."]
+    one = tune_rows[0]
+    md += ["", f"## tune (phase 1, enhanced, {one['trials']} trials, the default design: 8 "
+           "nominal + 16 mild-joint runs per trial, NSGA-II population 10; a fresh SQLite "
+           "study each, same run)", "",
+           "| workers | wall [s], whole command | search [s] | trials / min |",
+           "|---|---|---|---|"]
+    md += [f"| {r['workers']} | {r['wall_s']:.1f} | {r['search_s']:.1f} | "
+           f"{60 * r['trials'] / r['wall_s']:.0f} |" for r in tune_rows]
+    md += ["", f"Target: 40 trials on one phase within 5 minutes: {one['wall_s']:.0f} s "
+           f"({'met' if one['wall_s'] <= 300 else 'missed'}). Two workers against one on "
+           f"this machine: {tune_rows[0]['wall_s'] / tune_rows[1]['wall_s']:.2f}x faster "
+           "(each worker evaluates its own population's batch; the machine has "
+           f"{os.cpu_count()} cores)."]
     md += ["", "## Growth", "", "Controller tick (enhanced, scalar core) with the number of axes:",
            "", "| axes | tick [us] | per axis [us] |", "|---|---|---|"]
     md += [f"| {n} | {t:.2f} | {t / n:.2f} |" for n, t in axes_rows]
@@ -283,7 +374,8 @@ def main(argv=None):
     md += [f"| {b} | {r:,.0f} | {el:.2f} |" for b, r, el in size_rows]
     md += ["", f"Run length (phase 1 schedule cut to the length; batch of "
            f"{10 if quick else 500} runs, log stored as float32):", "",
-           "| simulated [s] | scalar wall [s] | batch wall [s] | peak RSS of this process so far [MB] |",
+           "| simulated [s] | scalar wall [s] | batch wall [s] | peak RSS of this process so far "
+           "[MB] |",
            "|---|---|---|---|"]
     md += [f"| {L:g} | {s_el:.2f} | {b_el:.2f} | {pk:.0f} |" for L, s_el, b_el, pk in len_rows]
     md += ["", "The rows run in order of length, so the peak RSS column is the largest "
@@ -305,7 +397,8 @@ def main(argv=None):
                       f"{r['transport_p50_us']:.0f} / {r['transport_p99_us']:.0f} | "
                       f"{r.get('cpu_controller_pct')} / {r.get('cpu_plant_pct')} / "
                       f"{r.get('cpu_recorder_pct')} | {_mb(r.get('peak_rss_controller_mb'))} / "
-                      f"{_mb(r.get('peak_rss_plant_mb'))} / {_mb(r.get('peak_rss_recorder_mb'))} |")
+                      f"{_mb(r.get('peak_rss_plant_mb'))} / "
+                      f"{_mb(r.get('peak_rss_recorder_mb'))} |")
         slow = [f"{r['rate_hz_target']:.0f}" for r in loop_rows if r["slow_overrides"]]
         if slow:
             md += ["", f"At {', '.join(slow)} Hz the phase-3 observer gains are refused "
@@ -328,7 +421,8 @@ def main(argv=None):
                "", "| asked [msg/s] | sent [msg/s] | recorded [msg/s] | written [MB/s] | lost [%] "
                "| recorder peak RSS [MB] |", "|---|---|---|---|---|---|"]
         md += [f"| {r['asked_hz']} | {r['sent_hz']:.0f} | {r['recorded_hz']:.0f} | "
-               f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} | {_mb(r['peak_rss_mb'])} |" for r in rec_rows]
+               f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} | {_mb(r['peak_rss_mb'])} |"
+               for r in rec_rows]
     if ctrl_prof:
         lines = [ln for ln in ctrl_prof.splitlines() if ln.strip()]
         md += ["", "## Profile of the controller process at the highest rate (pyinstrument, "
@@ -342,5 +436,10 @@ def main(argv=None):
     return 0
 
 
+def entry():
+    from .cli import run_main
+    sys.exit(run_main(main))
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

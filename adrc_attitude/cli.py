@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Shared command-line plumbing: one way to fail with a clear message."""
 import sys
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``controller``: the attitude loop as a ROS 2 node, a thin shell around the core.
 
 Translates only: JointState feedback and setpoints in (rad), the per-axis controller core
@@ -6,15 +8,12 @@ commands out, its internal state and health published. docs/ros_contract.md is t
 contract (topics, types, units, QoS, behaviour at the edges).
 """
 import collections
-import gc
 import math
 import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
@@ -27,7 +26,7 @@ from .core.errors import ParameterError
 from .core.loop import ControlLoop
 from .phase import CONTROLLER_NODE_PARAMS, controller_section
 from .recording.seq import seq_label
-from .ros_params import declare, declare_from, param_value, values_of
+from sim_plant.ros import declare, declare_from, param_value, spin_node, values_of
 from sim_plant.config import AXES
 
 RAD2DEG = 180.0 / math.pi
@@ -132,7 +131,8 @@ class ControllerNode(Node):
         self.pub_state = self.create_publisher(
             Float64MultiArray, "controller/state",
             QoSProfile(depth=int(STATE_HISTORY_S * self.section.core.rate_hz)))
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
+        self.pub_diag = self.create_publisher(
+            DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         self.create_subscription(JointState, "turntable/joint_states", self.on_feedback,
                                  qos_profile_sensor_data)
         self.create_subscription(JointState, "attitude/setpoint", self.on_setpoint,
@@ -360,7 +360,9 @@ class ControllerNode(Node):
             return {}
         dt = self.section.core.dt_s
         err = sorted(abs(x - dt) for x in p)
-        q = lambda a, f: a[min(len(a) - 1, int(f * len(a)))]
+
+        def q(a, f):
+            return a[min(len(a) - 1, int(f * len(a)))]
         out = {"rate_hz": len(p) / sum(p), "period_err_p50_us": q(err, 0.5) * 1e6,
                "period_err_p99_us": q(err, 0.99) * 1e6, "period_err_max_us": err[-1] * 1e6}
         if self.ages:
@@ -418,47 +420,6 @@ class ControllerNode(Node):
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(msg)
-
-
-def make_executor():
-    """EventsExecutor (Jazzy's rclpy.experimental) unless ADRC_EXECUTOR=single: it holds the
-    loop rate for a fraction of the SingleThreadedExecutor's CPU (docs/ros_contract.md, "Executor")."""
-    import os
-    if os.environ.get("ADRC_EXECUTOR", "events") == "single":
-        from rclpy.executors import SingleThreadedExecutor
-        return SingleThreadedExecutor()
-    from rclpy.experimental import EventsExecutor
-    return EventsExecutor()
-
-
-def spin_node(factory, args=None, until=None):
-    """Shared main(): init, build, spin (until ``until(node)`` if given), clean up; a bad
-    parameter exits 2 with its name."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        try:
-            node = factory()
-        except ParameterError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
-        ex = make_executor()
-        ex.add_node(node)
-        # what start-up allocated stays: keep it out of the cyclic GC's scans, so a
-        # collection in the loop costs microseconds, not milliseconds
-        gc.collect()
-        gc.freeze()
-        # EventsExecutor.spin() does not return on SIGINT/SIGTERM in Jazzy's rclpy 7.1.6;
-        # rclpy's signal handler does clear rclpy.ok(), which this loop watches.
-        while rclpy.ok(context=node.context) and not (until and until(node)):
-            ex.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
 
 
 def main(args=None):

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``live-acceptance`` (``scripts/live_acceptance.sh``): the product's main job, repeated.
 
     live-acceptance [--runs N] [--seeds M] [--out LIVE.md] [--dir runs/live]
@@ -120,16 +122,23 @@ def main(argv=None):
     return 0 if ok else 1
 
 
+def _kept_model(out):
+    """Where the pooled timing model is kept with the report: ``timing_live.json``."""
+    return pathlib.Path(out).with_name("timing_live.json")
+
+
 def write(args, results, draws, model, wall_s):
     from .benchmarks import machine
     m = machine()
-    where = f"{m.get('cpu')}, {m.get('cores')} cores, Python {m.get('python')}, rclpy {m.get('rclpy')}"
+    where = (f"{m.get('cpu')}, {m.get('cores')} cores, Python {m.get('python')}, "
+             f"rclpy {m.get('rclpy')}")
     md = ["# Live acceptance", "",
           f"Written by `scripts/live_acceptance.sh --runs {args.runs} --seeds {args.seeds}` on "
           f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} ({where}), in "
           f"{wall_s / 60:.1f} min. Each run is `scripts/run.sh PHASE` (recorded, scored from "
           "the recording); the offline draws simulate the phase under the timing of all these "
-          f"recordings pooled (`{model}`, written by the `timing` tool).", "",
+          f"recordings pooled (`{model}`, written by the `timing` tool, kept beside this "
+          f"report as `{_kept_model(args.out).name}`: `tune --timing` draws from it).", "",
           "| phase | live runs passed | settling vs offline, worst [s] | late ticks per run "
           "(min-max) | latest tick [ms late] | CPU of the graph [% of a core] (max) | offline "
           "draws passed |", "|---|---|---|---|---|---|---|"]
@@ -141,7 +150,8 @@ def write(args, results, draws, model, wall_s):
         worst = [x["worst_late_ms"] for x in lives if "worst_late_ms" in x]
         cpu = [x["loop"]["cpu_total_pct"] for x in lives if x.get("loop")]
         dr = draws.get(name)
-        md.append(f"| {name} | {n_ok} of {len(lives)} | {max(ds):.3f} | "
+        worst_d = f"{max(ds):.3f}" if ds else "-"       # a hold phase has no step
+        md.append(f"| {name} | {n_ok} of {len(lives)} | {worst_d} | "
                   f"{min(late, default=0)}-{max(late, default=0)} | "
                   f"{max(worst, default=float('nan')):.1f} | {max(cpu, default=float('nan'))} | "
                   f"{dr['passed'] if dr else '-'} of {args.seeds} |")
@@ -170,6 +180,7 @@ def write(args, results, draws, model, wall_s):
     out = pathlib.Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(md) + "\n")
+    _kept_model(out).write_bytes(pathlib.Path(model).read_bytes())
     print(f"wrote {out}", file=sys.stderr)
 
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The ROS loop under load: plant, controller and recorder as processes over DDS, the
 controller at a given rate, holding its axes for a given time; measured from what the
 controller publishes (``controller/state`` every tick, all of it received here).
@@ -69,8 +71,8 @@ def plant_args(rate_hz, phase_file=PHASE):
 
 
 def profile_controller(rate_hz, seconds, domain_id, phase_file=PHASE):
-    """pyinstrument's profile of the controller process at ``rate_hz`` with a plant, as
-    text (None if pyinstrument is not installed)."""
+    """The profile (pyinstrument) of the controller process at ``rate_hz`` with a plant,
+    as text (None if pyinstrument is not installed)."""
     import shutil
     import signal
     import subprocess
@@ -82,7 +84,8 @@ def profile_controller(rate_hz, seconds, domain_id, phase_file=PHASE):
     plant = subprocess.Popen(command_for("plant") + plant_args(rate_hz, phase_file), env=env,
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     ctrl = subprocess.Popen([exe, "-i", "0.0005", "-r", "text", "-o", out, "-m",
-                             "adrc_attitude.controller_node"] + controller_args(rate_hz, phase_file),
+                             "adrc_attitude.controller_node"]
+                            + controller_args(rate_hz, phase_file),
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         time.sleep(seconds)

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Phase files: one YAML file per test phase, in the ``node_name: ros__parameters:`` form the
 nodes load with ``--ros-args --params-file``. This module reads one without ROS, for the
 offline simulator and the tools, and validates every section with the same config objects
@@ -39,6 +41,26 @@ def config_dir() -> pathlib.Path:
         return here
 
 
+GAINS = ("tuned", "hand-set")
+
+
+def tuned_file(phase_file, controller_type: str):
+    """The shipped tuned variant of a phase file for one controller,
+    ``config/tuned/<controller>/<phase file name>`` (written by ``tune``), or None."""
+    p = config_dir() / "tuned" / controller_type / pathlib.Path(phase_file).name
+    return p if p.is_file() else None
+
+
+def comparator_file(phase_file, controller_type: str, gains: str = "tuned"):
+    """``(path, label)``: the file a comparator runs a phase from. ``gains="tuned"`` takes
+    the tuned variant when one ships (label ``tuned``), else the phase file itself
+    (label ``hand-set``); ``gains="hand-set"`` always the phase file."""
+    if gains not in GAINS:
+        raise ValueError(f"gains must be one of {', '.join(GAINS)}, got {gains!r}")
+    t = tuned_file(phase_file, controller_type) if gains == "tuned" else None
+    return (t, "tuned") if t is not None else (pathlib.Path(phase_file), "hand-set")
+
+
 class PhaseFileError(ValueError):
     """A phase file could not be used; the message names the file and what is wrong."""
 
@@ -60,6 +82,7 @@ class ControllerSection:
 @dataclass(frozen=True)
 class Schedule:
     """Setpoint schedule: at ``times_s[k]`` every axis goes to ``targets_deg[axis][k]``."""
+
     axes: tuple
     duration_s: float
     times_s: tuple

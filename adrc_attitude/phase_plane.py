@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``phase-plane``: phase portraits of the baseline deadband-hysteresis relay (paper
 section 3, Figs 5-11) and the facts they show, computed rather than drawn by hand.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """PNG figures in the manner of the paper's Figs 14-18: per axis, target and output, error,
 disturbance and its estimate, command. Matplotlib with the Agg backend (no screen)."""
 import pathlib

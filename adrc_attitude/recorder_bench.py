@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Recorder throughput and loss as the message rate rises (part of scripts/bench.sh).
 
 A publisher in this process sends JointState messages (the size of the bench's

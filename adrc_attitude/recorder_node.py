@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``recorder``: writes the graph's topics to a rosbag2-compatible MCAP bag.
 
 Subscribes with serialized (raw) subscriptions to every topic it discovers (or those in
@@ -16,7 +18,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from .recording.bag import BagWriter
 from .recording.msgdefs import message_definition
-from .ros_params import declare, values_of
+from sim_plant.ros import declare, spin_node, values_of
 
 
 def message_class(type_name):
@@ -99,7 +101,6 @@ class RecorderNode(Node):
 
 
 def main(args=None):
-    from .controller_node import spin_node
     sys.exit(spin_node(RecorderNode, args))
 
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``replay``: republishes a bag's topics with their original timing.
 
     replay BAG [--rate 2.0] [--start 3.5] [--topics /a,/b] [--loop] [--clock]

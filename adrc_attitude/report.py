@@ -1,4 +1,6 @@
-"""``report``: the scores of SCENARIOS.md, figures and a Markdown summary, from a bag alone.
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""``report``: the scores of docs/SCENARIOS.md, figures and a Markdown summary, from a bag alone.
 
     report runs/<phase>-<time>/bag [--phase FILE] [--out DIR] [--json]
 
@@ -101,15 +103,17 @@ def write_report(out_dir, phase, scores, ser, counts, gaps):
                               title=f"{phase.name} / {a} (from the bag)"))
         err = target - d["angle_deg"]
         rate = np.gradient(err, d["t"]) if len(d["t"]) > 1 else np.zeros_like(err)
-        figs.append(plot_error_phase_plane(out / f"{phase.name}_{a}_phase_plane.png", a, err, rate))
+        figs.append(plot_error_phase_plane(out / f"{phase.name}_{a}_phase_plane.png", a,
+                                           err, rate))
     ok = all(s.passed for s in scores)
     md = [f"# {phase.name}: {'PASS' if ok else 'FAIL'}", "",
           f"Controller `{phase.controller.core.controller_type}`, acceptance: settling < "
           f"{phase.scoring.settle_limit_s} s, overshoot <= {phase.scoring.overshoot_limit_deg} "
           f"deg, steady-state error within ±{phase.scoring.tolerance_deg} deg.", "", "```",
           format_table(scores), "```", "",
-          "Numbered topics carry their publisher's sequence number (docs/ros_contract.md, \"Counted "
-          "streams\"): published is the span of numbers seen, lost the numbers missing.", "",
+          "Numbered topics carry their publisher's sequence number (docs/ros_contract.md, "
+          "\"Counted streams\"): published is the span of numbers seen, lost the numbers "
+          "missing.", "",
           "| topic | messages | published | lost | duplicates | median period [ms] | "
           "gaps in time (> 3x median) | longest interval [ms] |",
           "|---|---|---|---|---|---|---|---|"]
@@ -119,6 +123,23 @@ def write_report(out_dir, phase, scores, ser, counts, gaps):
         pub, lost, dup = (q["published"], q["lost"], q["duplicates"]) if q else ("-",) * 3
         md.append(f"| `{t}` | {n} | {pub} | {lost} | {dup} | {g.get('median_period_ms')} | "
                   f"{g.get('gaps')} | {g.get('longest_gap_ms')} |")
+    from .scoring import PULSE_BINS_MS, switching
+    rows = [r for a, d in ser.items()
+            for r in switching(phase, a, d["t"], d["relay"], d["dist_deg_s2"], d["times_s"])]
+    if rows:
+        bins = [f"{lo:g}-{hi:g}" if hi != float("inf") else f">{lo:g}"
+                for lo, hi in zip(PULSE_BINS_MS[:-1], PULSE_BINS_MS[1:])]
+        md += ["", "Relay switching once settled (from each step plus the settling limit to "
+               "the next; the floor is the ideal one-sided limit cycle for the segment's "
+               "mean |disturbance| on the tolerance band, docs/CHATTER.md; pulse widths on "
+               "the recording's truth time base):", "",
+               "| axis | from [s] | transitions/s | mean abs disturbance [deg/s^2] | floor [/s] "
+               "| over the floor | pulses | pulse widths [ms]: " + ", ".join(bins) + " |",
+               "|---|---|---|---|---|---|---|---|"]
+        md += [f"| {r['axis']} | {r['t_start_s']:g} | {r['transitions_per_s']:.1f} | "
+               f"{r['disturbance_deg_s2']:.3f} | {r['floor_per_s']:.2f} | "
+               f"{r['over_floor']:.1f} | {r['pulses']} | "
+               f"{' / '.join(str(x) for x in r['pulse_width_hist'])} |" for r in rows]
     md += [""] + [f"![{f.name}]({f.name})" for f in figs]
     (out / "report.md").write_text("\n".join(md) + "\n")
     return out / "report.md"

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``rerun``: feed a recorded run's controller inputs through the controller core again.
 
     rerun BAG [--phase FILE] [--set NAME=VALUE ...] [--json]

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``python -m adrc_attitude.robustness`` (``scripts/robustness.sh``): the paper's open
 limits, measured. Monte Carlo on the batch simulator, for each comparator and each phase,
 written to ROBUSTNESS.md, ``robustness/*.png`` and ``robustness/runs.json.gz``.
@@ -29,7 +31,7 @@ import numpy as np
 from .batch_sim import run_batch, scalar_phase, score_batch
 from .benchmarks import machine
 from .cli import run_main
-from .phase import PhaseFileError, config_dir, load_phase
+from .phase import GAINS, PhaseFileError, comparator_file, config_dir, load_phase
 from .simulation import run_phase, score_run, with_controller
 from sim_plant import AXES
 
@@ -204,15 +206,21 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
     import matplotlib.pyplot as plt
     phases = sorted({r.phase for r, _ in results})
     kinds = [k for k in COMPARATORS if any(r.controller == k for r, _ in results)]
+    used = getattr(args, "gains_used", {})
+
+    def gains(ph, k):
+        return used.get((ph, k), "hand-set")
     md = ["# Robustness", "",
           "Written by `scripts/robustness.sh` (`python -m adrc_attitude.robustness "
           + " ".join(args.argv) + "`); every figure below comes from that run "
           f"({len(results)} simulated runs in {elapsed_s:.0f} s on {machine}). A run passes "
-          "when every segment of every axis meets the phase's acceptance (SCENARIOS.md: "
+          "when every segment of every axis meets the phase's acceptance (docs/SCENARIOS.md: "
           "settling under 3 s, overshoot and steady-state error within +-0.01 deg, hold error "
           "in the window). Every run is in `robustness/runs.json.gz` with its factors and seed; "
           "`python -m adrc_attitude.robustness --replay ID` re-runs one alone in the scalar "
-          "simulator.", "",
+          "simulator. Each comparator runs from its tuned file in `config/tuned/` (written by "
+          "`tune`) where one ships, else from the phase file's hand-set gains; the `gains` "
+          "column says which (`--gains hand-set` runs the phase files' own).", "",
           "Factors (each sweep varies one, the rest stay at the phase file's values):", "",
           "| factor | meaning | sweep levels | joint (wide) range | joint (mild) range |",
           "|---|---|---|---|---|"]
@@ -232,9 +240,10 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
     for ph in phases:
         md += [f"## {ph}", ""]
         for design in JOINTS:
-            md += [f"### Joint Monte Carlo ({design.replace('joint_', '') if '_' in design else 'wide'})",
-                   "", "| controller | pass [%] | settle p50 / p95 [s] | overshoot p50 / p95 "
-                   "[deg] | ss error p50 / p95 [deg] |", "|---|---|---|---|---|"]
+            kind = design.replace("joint_", "") if "_" in design else "wide"
+            md += [f"### Joint Monte Carlo ({kind})",
+                   "", "| controller | gains | pass [%] | settle p50 / p95 [s] | overshoot "
+                   "p50 / p95 [deg] | ss error p50 / p95 [deg] |", "|---|---|---|---|---|---|"]
             for k in kinds:
                 js = [s for r, s in results if r.phase == ph and r.controller == k and
                       r.design == design]
@@ -243,7 +252,8 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
                 st = [s["settle_s"] for s in js]
                 ov = [s["overshoot_deg"] for s in js]
                 ss = [s["ss_error_deg"] for s in js]
-                md.append(f"| {k} | {100 * np.mean([s['passed'] for s in js]):.0f} | "
+                md.append(f"| {k} | {gains(ph, k)} | "
+                          f"{100 * np.mean([s['passed'] for s in js]):.0f} | "
                           f"{_fmt(_quant(st, .5))} / {_fmt(_quant(st, .95))} | "
                           f"{_quant(ov, .5):.4f} / {_quant(ov, .95):.4f} | "
                           f"{_fmt(_quant(ss, .5), 4)} / {_fmt(_quant(ss, .95), 4)} |")
@@ -260,7 +270,8 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
                     sel = [s for r, s in results if r.phase == ph and r.controller == k and
                            r.design == f"sweep:{f}" and r.factors[f] == lv]
                     shares.append(100 * np.mean([s["passed"] for s in sel]) if sel else math.nan)
-                md.append(f"| {k} | " + " | ".join(f"{x:.0f}" for x in shares) + " |")
+                md.append(f"| {k} ({gains(ph, k)}) | " + " | ".join(f"{x:.0f}" for x in shares)
+                          + " |")
                 ax.plot(levels, shares, marker="o", label=k)
             md.append("")
             ax.set_title(f)
@@ -325,6 +336,20 @@ def _limits(results, phases):
     return md + [""]
 
 
+def _portable(path: pathlib.Path) -> str:
+    """A phase file's path as runs.json.gz keeps it: ``config:<relative>`` for a shipped
+    file (found again wherever the package is), else as given."""
+    try:
+        return "config:" + str(pathlib.Path(path).resolve().relative_to(CONFIG.resolve()))
+    except ValueError:
+        return str(path)
+
+
+def _located(stored: str) -> pathlib.Path:
+    return CONFIG / stored[len("config:"):] if stored.startswith("config:") else \
+        pathlib.Path(stored)
+
+
 def replay(run_id: str, runs_json: pathlib.Path):
     try:
         data = json.loads(gzip.decompress(runs_json.read_bytes()))
@@ -333,7 +358,9 @@ def replay(run_id: str, runs_json: pathlib.Path):
         raise PhaseFileError(f"{runs_json}: not a campaign's runs.json.gz ({exc})") from None
     if rec is None:
         raise PhaseFileError(f"{runs_json}: no run {run_id!r} (ids read PHASE/CONTROLLER/N)")
-    phase = with_controller(load_phase(data["phase_files"][rec["phase"]]), rec["controller"])
+    files = data["phase_files"]
+    stored = files.get(f"{rec['phase']}/{rec['controller']}", files.get(rec["phase"]))
+    phase = with_controller(load_phase(_located(stored)), rec["controller"])
     plant = plant_for(phase, rec["factors"], rec["seed"])
     scores = score_run(phase, run_phase(scalar_phase(phase, plant, phase.controller.core),
                                         tick_steps=ticks_for(phase, rec["factors"], rec["seed"])))
@@ -354,6 +381,9 @@ def main(argv=None):
     p.add_argument("--joint", type=int, default=200, help="joint Monte Carlo runs")
     p.add_argument("--batch", type=int, default=500, help="runs per batch")
     p.add_argument("--base-seed", type=int, default=100)
+    p.add_argument("--gains", choices=GAINS, default="tuned",
+                   help="tuned: each comparator from config/tuned/ where it ships (default); "
+                        "hand-set: the phase files' own gains")
     p.add_argument("--out", default="ROBUSTNESS.md")
     p.add_argument("--dir", default="robustness", help="figures and runs.json.gz")
     p.add_argument("--replay", metavar="ID", help="re-run one run of runs.json.gz in the scalar "
@@ -368,10 +398,15 @@ def main(argv=None):
         if getattr(args, name) < (1 if name == "batch" else 0):
             p.error(f"--{name} must be >= {1 if name == 'batch' else 0}")
     files = [pathlib.Path(f) for f in (args.phase or sorted(CONFIG.glob("phase*.yaml")))]
-    phases = [load_phase(f) for f in files]
     kinds = args.controller or list(COMPARATORS)
-    plan = [(ph, design_runs(ph, k, args.seeds, args.joint, args.base_seed))
-            for ph in phases for k in kinds]
+    sources = {(f, k): comparator_file(f, k, args.gains) for f in files for k in kinds}
+    plan = []
+    for (f, k), (src, label) in sources.items():
+        ph = load_phase(src)
+        plan.append((ph, design_runs(ph, k, args.seeds, args.joint, args.base_seed)))
+    args.gains_used = {(ph.name, k): label for ((f, k), (src, label)), (ph, _)
+                       in zip(sources.items(), plan)}
+    phases = sorted({ph.name for ph, _ in plan})
     total = sum(len(r) for _, r in plan)
     done = [0]
     t0 = time.perf_counter()
@@ -393,7 +428,8 @@ def main(argv=None):
                       f"Python {m['python']}, {m['date']}")
     (out_dir / "runs.json.gz").write_bytes(gzip.compress(json.dumps({
         "command": "python -m adrc_attitude.robustness " + " ".join(argv),
-        "phase_files": {ph.name: str(f) for ph, f in zip(phases, files)},
+        "phase_files": {f"{ph.name}/{k}": _portable(src) for ((f, k), (src, _)), (ph, _r)
+                        in zip(sources.items(), plan)},
         "runs": [dict(id=r.id, phase=r.phase, controller=r.controller, design=r.design,
                       factors=r.factors, seed=r.seed,
                       result={k: (v if not isinstance(v, float) or math.isfinite(v) else None)

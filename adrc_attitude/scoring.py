@@ -1,4 +1,6 @@
-"""Scores of SCENARIOS.md, computed from time series of one axis (pure numpy).
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Scores of docs/SCENARIOS.md, computed from time series of one axis (pure numpy).
 
 The same function scores the offline simulator's log, the bench's live data and a
 recording, so the three can be compared number for number. Scores use the plant's true
@@ -79,7 +81,7 @@ def score_axis(axis, t, angle_deg, target_times_s, targets_deg, initial_target_d
             over = float(max(0.0, np.max(np.sign(step) * (ang - target))))
         else:
             over = 0.0
-        # steady state: from settle_limit after the step to the next step (SCENARIOS.md).
+        # steady state: from settle_limit after the step to the next step (docs/SCENARIOS.md).
         # Measured from the last entry into the band instead, it could never exceed the
         # band and would prove nothing.
         sm = ts >= t0 + scoring.settle_limit_s
@@ -127,7 +129,8 @@ def score_axis(axis, t, angle_deg, target_times_s, targets_deg, initial_target_d
 def format_table(scores, title=None):
     """A fixed-width text table of segment scores, one line per segment."""
     def f(x, nd=4):
-        return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{nd}f}"
+        return "-" if x is None or (isinstance(x, float)
+                                    and not math.isfinite(x)) else f"{x:.{nd}f}"
     lines = []
     if title:
         lines.append(title)
@@ -145,3 +148,76 @@ def format_table(scores, title=None):
             f"{f(s.switches_per_s_settled, 1):>7} {f(s.effort_u_s, 2):>7} "
             f"{f(s.estimation_error_rms_deg_s2):>8} {'PASS' if s.passed else 'FAIL'}")
     return "\n".join(lines)
+
+
+def switching_floor_per_s(band_deg: float, a_c_deg_s2: float, a_d_deg_s2: float) -> float:
+    """Transitions per second of the ideal one-sided limit cycle that holds a band of
+    total width ``band_deg`` against a constant disturbance ``a_d`` with authority ``a_c``
+    (docs/CHATTER.md "The floor"): one pulse per period ``T = sqrt(8 W a_c / (a_d (a_c -
+    a_d)))``, two transitions per pulse. 0 without a disturbance; NaN when ``a_d >= a_c``
+    (no relay can hold it)."""
+    a_d = abs(a_d_deg_s2)
+    if a_d == 0.0:
+        return 0.0
+    if a_d >= a_c_deg_s2:
+        return math.nan
+    return 2.0 / math.sqrt(8.0 * band_deg * a_c_deg_s2 / (a_d * (a_c_deg_s2 - a_d)))
+
+
+PULSE_BINS_MS = (0.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0, math.inf)
+
+
+def pulses(t, relay):
+    """The relay's pulses in a series: ``[(start_s, width_s, sign)]``, a pulse being a run
+    of one non-zero output (a pulse cut by the end of the series ends there)."""
+    t = np.asarray(t, dtype=float)
+    r = np.sign(np.asarray(relay, dtype=float))
+    out = []
+    k, n = 0, len(r)
+    while k < n:
+        if r[k] == 0:
+            k += 1
+            continue
+        j = k
+        while j + 1 < n and r[j + 1] == r[k]:
+            j += 1
+        end = t[j + 1] if j + 1 < n else t[j]
+        out.append((float(t[k]), float(end - t[k]), int(r[k])))
+        k = j + 1
+    return out
+
+
+def switching(phase, axis, t, relay, dist_deg_s2, target_times_s):
+    """Per segment of one axis, the relay's switching once settled (from ``t0 +
+    settle_limit`` to the segment's end): transitions/s, the floor of an ideal limit
+    cycle for the segment's disturbance there (mean ``|a_d|``, :func:`switching_floor_per_s`
+    on the tolerance band), their ratio, the pulse count and a histogram of pulse widths
+    over :data:`PULSE_BINS_MS`. A list of dicts."""
+    t = np.asarray(t, dtype=float)
+    relay = np.asarray(relay, dtype=float)
+    dist = np.asarray(dist_deg_s2, dtype=float)
+    a_c = phase.controller.core.a_c_deg_s2
+    band = 2.0 * phase.scoring.tolerance_deg
+    bounds = list(target_times_s) + [phase.schedule.duration_s]
+    rows = []
+    for k, t0 in enumerate(target_times_s):
+        m = (t >= t0 + phase.scoring.settle_limit_s) & (t <= bounds[k + 1])
+        if m.sum() < 2:
+            continue
+        ts, r = t[m], relay[m]
+        span = float(ts[-1] - ts[0])
+        n_tr = int(np.sum(np.diff(np.sign(r)) != 0))
+        rate = n_tr / span if span > 0 else 0.0
+        d = dist[m]
+        a_d = float(np.mean(np.abs(d[np.isfinite(d)]))) if np.isfinite(d).any() else math.nan
+        floor = switching_floor_per_s(band, a_c, a_d) if math.isfinite(a_d) else math.nan
+        ps = pulses(ts, r)
+        widths_ms = [1000.0 * w for _, w, _ in ps]
+        hist = np.histogram(widths_ms, bins=PULSE_BINS_MS)[0] if ps else \
+            np.zeros(len(PULSE_BINS_MS) - 1, dtype=int)
+        rows.append({"axis": axis, "t_start_s": float(t0), "window_s": span,
+                     "transitions_per_s": rate, "disturbance_deg_s2": a_d,
+                     "floor_per_s": floor,
+                     "over_floor": rate / floor if floor and math.isfinite(floor) else math.nan,
+                     "pulses": len(ps), "pulse_width_hist": [int(x) for x in hist]})
+    return rows

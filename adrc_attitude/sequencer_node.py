@@ -1,7 +1,10 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``sequencer``: plays a phase file's setpoint schedule on ``attitude/setpoint``, then exits.
 
 Waits (up to ``wait_for_controller_s``) until the nodes ``wait_for_nodes`` (the controller)
-subscribe, so no setpoint is lost, then at ``times_s[k]`` after its start sends every axis to ``targets_deg.<axis>[k]``
+subscribe, so no setpoint is lost, then at ``times_s[k]`` after its start sends every axis
+to ``targets_deg.<axis>[k]``
 and repeats the current targets at 2 Hz (reliable, transient-local: a late joiner gets the
 latest). Exits after ``duration_s``.
 """
@@ -16,7 +19,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 
 from .phase import schedule_section
-from .ros_params import declare, values_of
+from sim_plant.ros import declare, spin_node, values_of
 
 
 class SequencerNode(Node):
@@ -61,7 +64,8 @@ class SequencerNode(Node):
         msg = JointState(name=list(self.schedule.axes),
                          position=[math.radians(x) for x in self.current])
         msg.header.stamp = self.current_stamp
-        msg.header.frame_id = f"seq:{self.sent}"        # the stream's number (docs/ros_contract.md)
+        # the stream's number (docs/ros_contract.md)
+        msg.header.frame_id = f"seq:{self.sent}"
         self.sent += 1
         self.pub.publish(msg)
 
@@ -97,7 +101,6 @@ class SequencerNode(Node):
 
 
 def main(args=None):
-    from .controller_node import spin_node
     sys.exit(spin_node(SequencerNode, args, until=lambda node: node.done))
 
 

@@ -1,5 +1,7 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``simulate``: run a test phase offline (controller core + plant core, no ROS), score it
-as SCENARIOS.md defines and print a table with pass/fail against the paper's acceptance.
+as docs/SCENARIOS.md defines and print a table with pass/fail against the paper's acceptance.
 
     simulate config/phase1_attitude_setting.yaml
     simulate PHASE --controller ladrc --json
@@ -15,7 +17,7 @@ from .cli import parse_overrides, run_main
 from .core.config import CONTROLLER_TYPES
 from .phase import load_phase
 from .scoring import format_table
-from .simulation import run_phase, score_run, with_controller
+from .simulation import run_phase, score_run, with_actuator, with_controller
 
 
 def build_parser():
@@ -26,6 +28,9 @@ def build_parser():
     p.add_argument("--set", action="append", metavar="NAME=VALUE", default=[],
                    help="override a controller core parameter (repeatable)")
     p.add_argument("--seed", type=int, help="plant seed instead of the file's")
+    p.add_argument("--actuator", choices=("torque", "relay"),
+                   help="relay: the plant's on/off actuator and the controller's relay output "
+                        "together (default: the file's, proportional torque when shipped)")
     p.add_argument("--json", action="store_true", help="print the scores as JSON")
     p.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR")
     p.add_argument("--timing", metavar="BAG|JSON",
@@ -94,6 +99,8 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     phase = load_phase(args.phase_file)
     phase = with_controller(phase, args.controller, **parse_overrides(args.set))
+    if args.actuator:
+        phase = with_actuator(phase, args.actuator)
     plant_cfg = None
     if args.seed is not None:
         plant_cfg = phase.plant.from_mapping({"seed": args.seed}, base=phase.plant)

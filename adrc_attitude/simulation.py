@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Offline simulation of a phase: controller core and plant core, no ROS.
 
 The controller runs at ``rate_hz``; between two of its steps the plant integrates its own
@@ -11,6 +13,7 @@ import math
 import numpy as np
 
 from .core import make_axis_controller, STATE_FIELDS
+from .core.errors import ParameterError
 from .core.loop import step_axis
 from .phase import Phase
 from .scoring import score_axis
@@ -41,6 +44,21 @@ def with_controller(phase: Phase, controller_type=None, **core_overrides) -> Pha
         kw["controller_type"] = controller_type
     core = phase.controller.core.from_mapping(kw, base=phase.controller.core)
     return replace(phase, controller=replace(phase.controller, core=core))
+
+
+ACTUATORS = ("torque", "relay")
+
+
+def with_actuator(phase: Phase, actuator: str) -> Phase:
+    """The phase on another actuator: ``torque`` (proportional, the shipped phases) or
+    ``relay`` (on/off at ``relay_torque_nm``: the plant's relay actuator and the
+    controller's relay output, set together)."""
+    if actuator not in ACTUATORS:
+        raise ParameterError("--actuator", f"must be one of {', '.join(ACTUATORS)}", actuator)
+    plant = phase.plant.from_mapping({"actuator_mode": actuator}, base=phase.plant)
+    core = phase.controller.core.from_mapping({"output_mode": actuator},
+                                              base=phase.controller.core)
+    return replace(phase, plant=plant, controller=replace(phase.controller, core=core))
 
 
 def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None,
@@ -95,7 +113,7 @@ def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None
 
 
 def score_run(phase: Phase, logs):
-    """SCENARIOS.md scores of every segment of every controlled axis."""
+    """docs/SCENARIOS.md scores of every segment of every controlled axis."""
     out = []
     sched = phase.schedule
     for a, lg in logs.items():

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The live graph's timing, as the offline simulator can replay it (pure numpy, no ROS).
 
 Offline, every control period is exactly ``1/rate_hz`` and the controller reads a sample
@@ -45,6 +47,7 @@ class Timeline:
 class TimingModel:
     """How late the timers fire and how long messages take. Empirical samples, where
     given, replace the parametric draw of the same quantity."""
+
     late_share: float = 0.0             # share of ticks (each timer) that come late
     late_max_periods: float = 3.0       # a late tick is late by U(0, this) periods
     jitter_s: float = 5e-5              # an on-time tick is late by U(0, this)
@@ -296,7 +299,9 @@ def model_from_wires(phase_wires, source="recordings"):
         pl.append(_lateness(tl.plant_s, 1.0 / phase.plant.sensor_rate_hz))
         fb.append(tl.feedback_transport_s)
         cm.append(tl.command_transport_s)
-    r = lambda a: _quantiles(np.concatenate(a))
+
+    def r(a):
+        return _quantiles(np.concatenate(a))
     return TimingModel(controller_lateness_s=r(cl), plant_lateness_s=r(pl),
                        feedback_transport_samples_s=r(fb), command_transport_samples_s=r(cm),
                        lead_samples_s=tuple(round(float(x), 4) for x in leads), source=source)

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """What crossed the wire during a run, and its scores: the one computation behind the
 bench's live scores and the report's scores from a bag (pure Python, no rclpy).
 
@@ -109,7 +111,7 @@ def series(phase, col: WireData):
 
 
 def score_wire(phase, col: WireData):
-    """SCENARIOS.md scores of every controlled axis from what crossed the wire."""
+    """docs/SCENARIOS.md scores of every controlled axis from what crossed the wire."""
     has_z3 = phase.controller.core.controller_type in ("enhanced", "literal", "ladrc")
     out = []
     for a, d in series(phase, col).items():

@@ -1,4 +1,4 @@
-# Phase 1: conventional attitude setting (paper Table 2; SCENARIOS.md "Phase 1").
+# Phase 1: conventional attitude setting (paper Table 2; docs/SCENARIOS.md "Phase 1").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
 # Angles in degrees, accelerations in deg/s^2 (the paper's units); SI on the topics.
 controller:
@@ -16,12 +16,12 @@ controller:
     e_max_deg: 0.01                     # Table 2
     theta_d0_deg: 0.001                 # Table 2
     k_d_deg_per_deg_s2: 0.01            # Table 2
-    theta_d_max_deg: 0.004              # project's clamp (MATH.md s5, adaptive.py)
+    theta_d_max_deg: 0.004              # project's clamp (docs/MATH.md s5, adaptive.py)
     beta01: -20.0                       # Table 2
     beta02: -300.0                      # Table 2
     beta03: -20.0                       # Table 2
     delta_deg: 0.01                     # not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README)
-    switching_tau_s: 0.12               # s = e + tau*e_dot (MATH.md s5)
+    switching_tau_s: 0.12               # s = e + tau*e_dot (docs/MATH.md s5)
 plant:
   ros__parameters:
     axes: [rx, rz]

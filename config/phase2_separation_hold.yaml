@@ -1,4 +1,4 @@
-# Phase 2: separation test, hold the connector's yaw (paper Table 3; SCENARIOS.md "Phase 2").
+# Phase 2: separation test, hold the connector's yaw (paper Table 3; docs/SCENARIOS.md "Phase 2").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
 controller:
   ros__parameters:

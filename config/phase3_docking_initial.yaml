@@ -1,4 +1,4 @@
-# Phase 3: docking, establish the initial Rx, Rz (paper Table 4; SCENARIOS.md "Phase 3").
+# Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
 controller:
   ros__parameters:

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """sim_plant: the simulated five-DOF mock-up's attitude axes (pure core, no ROS).
 
 ``rx`` (roll) and ``rz`` (pitch) are the two-axis turntable, ``ry`` (yaw) the air-bearing

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Actuator of one axis: torque saturation and optional first-order lag, or an on/off
 (relay) actuator with a minimum on-time. ``gain`` is the delivered torque per commanded
 torque (1: the model is right; the robustness campaign varies it as authority mismatch);

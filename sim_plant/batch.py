@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The plant of :mod:`sim_plant.plant`, for many runs at once: every state is a numpy array
 of shape ``(runs, axes)`` and one :meth:`BatchPlant.substep` advances every run.
 
@@ -88,7 +90,8 @@ class BatchPlant:
         self.any_noise = bool(np.any(self.noise_rms))
         self.has_c = self.coulomb > 0.0
         self.any_c = bool(np.any(self.has_c))
-        shared_ev = bool(np.all(self.ev_t0 == self.ev_t0[:1]) and np.all(self.ev_d == self.ev_d[:1]))
+        shared_ev = bool(np.all(self.ev_t0 == self.ev_t0[:1]) and np.all(
+            self.ev_d == self.ev_d[:1]))
         self.shared_events = ([(float(self.ev_t0[0, 0, e]), float(self.ev_d[0, 0, e]),
                                 self.ev_m[:, :, e]) for e in range(ne)] if shared_ev else None)
         keys = np.array([[stream_keys(c.seed, i) for i in range(self.n)] for c in cfgs],

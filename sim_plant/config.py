@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The plant's configuration: one typed, validated object, built from a mapping.
 
 Scalar disturbance, sensor and actuator figures apply to every axis that the lists name
@@ -6,8 +8,7 @@ order of ``axes``.
 """
 from dataclasses import dataclass, fields
 
-from adrc_attitude.core.errors import finite, require
-from adrc_attitude.core.typed import check_finite_floats, from_mapping
+from .typed import check_finite_floats, finite, from_mapping, require
 
 AXES = ("rx", "ry", "rz")   # body x, y, z of Euler's equation
 
@@ -20,7 +21,7 @@ class PlantConfig:
     inertia_kgm2: tuple = (50.0, 50.0)          #: [kg m^2] principal inertia per axis
     initial_deg: tuple = ()                     #: [deg] initial angle per axis (empty: 0)
     seed: int = 1                               #: seed of every random stream
-    # disturbance on disturbance_axes, as angular acceleration (SCENARIOS.md units)
+    # disturbance on disturbance_axes, as angular acceleration (docs/SCENARIOS.md units)
     disturbance_axes: tuple = ("rx", "rz")
     bias_deg_s2: float = 0.0                    #: [deg/s^2] constant
     sine_amp_deg_s2: float = 0.0                #: [deg/s^2] sinusoid amplitude
@@ -75,6 +76,8 @@ class PlantConfig:
             require(a in self.axes, "disturbance_axes", "each must be one of axes", a)
         require(isinstance(self.seed, int) and not isinstance(self.seed, bool), "seed",
                 "must be an integer", self.seed)
+        require(0 <= self.seed < 2 ** 63, "seed", "must be in [0, 2**63) (the noise streams "
+                "key an unsigned 64-bit counter with it)", self.seed)
         for name in ("sine_freq_hz", "noise_rms_deg_s2", "coulomb_deg_s2", "sensor_noise_deg",
                      "sensor_quantisation_deg", "sensor_delay_s", "rate_noise_deg_s",
                      "actuator_lag_s", "min_on_time_s"):

@@ -1,8 +1,10 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """External disturbance profile of one axis, as angular acceleration [rad/s^2].
 
 bias + sinusoid + seeded band-limited noise (first-order Gauss-Markov, exact discretisation,
-started stationary; draws from :mod:`sim_plant.noise`) + scheduled steps and impulses. Coulomb friction depends on the state,
-so it lives in the dynamics, not here.
+started stationary; draws from :mod:`sim_plant.noise`) + scheduled steps and impulses.
+Coulomb friction depends on the state, so it lives in the dynamics, not here.
 """
 import math
 
@@ -21,7 +23,7 @@ class DisturbanceProfile:
         self.a = math.exp(-2.0 * math.pi * cfg.noise_bandwidth_hz * dt_s)
         self.b = math.sqrt(1.0 - self.a * self.a)
         self.events = [(t, d, m * k) for t, d, m in zip(cfg.event_times_s, cfg.event_durations_s,
-                                                       cfg.event_magnitudes_deg_s2)]
+                                                        cfg.event_magnitudes_deg_s2)]
         self.rng = NormalStream(seed)
         self.noise = self.noise_rms * self.rng.next() if self.noise_rms else 0.0
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Counter-based Gaussian streams: draw ``k`` of stream ``key`` is a pure function of
 ``(key, k)``.
 

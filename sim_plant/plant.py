@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The plant: dynamics, disturbance, sensor and actuator of every axis, advanced on a fixed
 substep that is independent of the controller's rate.
 
@@ -51,7 +53,8 @@ class Plant:
                                         a in cfg.disturbance_axes)
                      for i, a in enumerate(self.axes)]
         self.sensors = [Sensor(cfg.sensor_noise_deg * DEG, cfg.sensor_quantisation_deg * DEG,
-                               cfg.rate_noise_deg_s * DEG, delay_steps, *stream_keys(cfg.seed, i)[1:])
+                               cfg.rate_noise_deg_s * DEG, delay_steps,
+                               *stream_keys(cfg.seed, i)[1:])
                         for i in range(self.n)]
         self.act = [Actuator(cfg.actuator_mode, cfg.torque_limit_nm[i], cfg.actuator_lag_s,
                              cfg.relay_torque_nm[i], cfg.min_on_time_s, h, cfg.torque_gain)

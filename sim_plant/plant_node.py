@@ -1,7 +1,10 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """``plant``: the simulated mock-up as a ROS 2 node, a thin shell around ``sim_plant.Plant``.
 
 Runs the plant core in real time on its own substep (the timer fires at the sensor rate and
-integrates as many substeps as wall time has advanced; held still until the first command), applies the latest command (torque,
+integrates as many substeps as wall time has advanced; held still until the first
+command), applies the latest command (torque,
 or relay state for the on/off actuator; zero if commands stop for ``command_timeout_s``),
 publishes the measured joint states, and its true state and disturbance for scoring only.
 """
@@ -17,8 +20,8 @@ from rclpy.qos import QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Int8MultiArray
 
-from adrc_attitude.core.errors import require
-from adrc_attitude.ros_params import declare, declare_from, values_of
+from .ros import declare, declare_from, spin_node, values_of
+from .typed import require
 from .config import PlantConfig
 from .plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S, Plant
 
@@ -59,7 +62,8 @@ class PlantNode(Node):
         self.pub_truth = self.create_publisher(
             JointState, "plant/truth",
             QoSProfile(depth=min(5000, int(2.0 * extra["truth_rate_hz"]) + 1)))
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
+        self.pub_diag = self.create_publisher(
+            DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         if self.cfg.actuator_mode == "relay":
             self.create_subscription(Int8MultiArray, "turntable/relay_command", self.on_command,
                                      qos_profile_sensor_data)
@@ -124,7 +128,8 @@ class PlantNode(Node):
             p.substep()
         stamp = self.get_clock().now().to_msg()
         self.js.header.stamp = stamp
-        self.js.header.frame_id = f"seq:{self.ticks}"       # the stream's number (docs/ros_contract.md)
+        # the stream's number (docs/ros_contract.md)
+        self.js.header.frame_id = f"seq:{self.ticks}"
         self.js.position = [m[0] for m in p.measured]
         self.js.velocity = [m[1] for m in p.measured]
         self.pub_js.publish(self.js)
@@ -152,7 +157,6 @@ class PlantNode(Node):
 
 
 def main(args=None):
-    from adrc_attitude.controller_node import spin_node
     sys.exit(spin_node(PlantNode, args))
 
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Encoder model: transport delay, Gaussian noise, then quantisation (in that order, as
 a digital encoder read over a bus would add them)."""
 import collections

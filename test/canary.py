@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """An independent canary for the fault tests: sleeps 1 ms at a time and reports, on SIGINT,
 how late it woke (the machine's own stalls, not the graph's)."""
 import signal
@@ -14,7 +16,9 @@ while not stop:
 late.sort()
 n = len(late)
 if n:
-    q = lambda f: late[min(n - 1, int(f * n))] * 1e3
-    print(f"{n} wakes, late p50 {q(0.5):.2f} ms, p99 {q(0.99):.2f} ms, max {late[-1] * 1e3:.1f} ms, "
+    def q(f):
+        return late[min(n - 1, int(f * n))] * 1e3
+    print(f"{n} wakes, late p50 {q(0.5):.2f} ms, p99 {q(0.99):.2f} ms, "
+          f"max {late[-1] * 1e3:.1f} ms, "
           f"{sum(x > 0.010 for x in late)} over 10 ms")
 sys.stdout.flush()

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Shared fixtures. Every process a test starts keeps DDS on this host, on a domain id of
 its own (see ``ros_env``)."""
 import os
@@ -50,3 +52,31 @@ def ros_context():
 
 def params_args(path):
     return ["--ros-args", "--params-file", str(path)]
+
+
+# Tiers: `unit` (pure cores and tools), `node` (nodes in-process on a private context),
+# `live` (processes over DDS on this host). CI runs them all; `pytest -m unit` is the fast
+# loop. The tier follows the module (and one benchmark smoke test that starts processes).
+NODE_MODULES = {"test_controller_node", "test_fuzz"}
+LIVE_MODULES = {"test_graph", "test_faults", "test_recorder", "test_replay"}
+LIVE_TESTS = {"test_loop_benchmark_reports_every_figure"}
+
+
+def pytest_configure(config):
+    for name, what in (("unit", "pure cores and tools, no ROS graph"),
+                       ("node", "a node in-process on a private rclpy context"),
+                       ("live", "processes over DDS on this host"),
+                       ("linter", "the ament linters"), ("flake8", "ament_flake8"),
+                       ("pep257", "ament_pep257")):
+        config.addinivalue_line("markers", f"{name}: {what}")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        mod = item.module.__name__.rsplit(".", 1)[-1]
+        if mod in LIVE_MODULES or item.originalname in LIVE_TESTS:
+            item.add_marker(pytest.mark.live)
+        elif mod in NODE_MODULES:
+            item.add_marker(pytest.mark.node)
+        else:
+            item.add_marker(pytest.mark.unit)

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Test helper (test_faults.py): publish attitude/setpoint as fast as asked for a while,
 then print how many were sent.   python flood_setpoints.py --rate 10000 --seconds 2"""
 import argparse

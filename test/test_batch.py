@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The batch simulator against the scalar one: every controller variant and every plant
 feature, run by run.
 

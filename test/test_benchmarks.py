@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The benchmark command runs and writes every variant's row. It asserts no time: the
 numbers are for BENCHMARKS.md, not for the test suite."""
 from adrc_attitude import benchmarks

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The controller node in-process, on a private context, with parameters from
 ``--params-file`` exactly as a user passes them. Callbacks are driven directly, so the
 behaviour is tested without timing races; the wire itself is tested in test_graph.py."""
@@ -40,6 +42,19 @@ def test_every_phase_file_loads_into_the_node(ros_context, path):
     node.destroy_node()
 
 
+def test_an_integer_for_a_double_is_taken_as_the_phase_reader_takes_it(ros_context,
+                                                                       tmp_path):
+    """``rate_hz: 500`` loads in ``simulate`` (phase.py); the node takes it too."""
+    from adrc_attitude.phase import load_phase
+    p = bad_file(tmp_path, rate_hz=500, a_c_deg_s2=10)
+    assert load_phase(p).controller.core.rate_hz == 500.0
+    node = make_node(ros_context, p)
+    assert node.get_parameter("rate_hz").value == 500.0
+    assert node.get_parameter("rate_hz").type_ == Parameter.Type.DOUBLE
+    assert node.section.core.a_c_deg_s2 == 10.0
+    node.destroy_node()
+
+
 def bad_file(tmp_path, **changes):
     doc = yaml.safe_load(PHASE_FILES[-1].read_text())
     doc["controller"]["ros__parameters"].update(changes)
@@ -50,7 +65,7 @@ def bad_file(tmp_path, **changes):
 
 @pytest.mark.parametrize("changes,needle", [
     ({"beta02": 300.0}, "beta02"),
-    ({"rate_hz": 500}, "rate_hz"),                 # a YAML integer for a double
+    ({"rate_hz": "fast"}, "rate_hz"),              # a string for a double
     ({"r_deg_s2": 10.0}, "r_deg_s2"),
     ({"axes": ["rx", "rq"]}, "axes"),
     ({"h0": 1.5}, "h0"),                           # outside the descriptor's range

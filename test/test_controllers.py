@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Controller-level properties: bumpless start, reset, saturation, the LADRC observer's
 poles (checked against numpy), and relay output mode."""
 import math

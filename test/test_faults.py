@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Faults on the live graph: plant, controller and recorder as processes over DDS, and a
 fault injector in this process between the plant's feedback and the controller.
 
@@ -241,7 +243,7 @@ class Graph:
 
     def recovery_bound(self, t):
         """How long the way back into the band may take from where the axis is at ``t``:
-        the NTD profile needs 2*sqrt(D/r) from rest for a distance D (MATH.md section 3),
+        the NTD profile needs 2*sqrt(D/r) from rest for a distance D (docs/MATH.md section 3),
         plus the paper's 3 s settling."""
         from adrc_attitude.phase import load_phase
         r = load_phase(PHASE3).controller.core.r_deg_s2
@@ -361,7 +363,7 @@ def ridden_through(g, w, fault):
     err = g.error(t0, t1)
     assert err <= RIDE_THROUGH, (fault, err, "canary: " + w["canary"])
     assert g.back_in_band(t1, t1 + RECOVER) < g.recovery_bound(t1), (fault,
-                                                                      "canary: " + w["canary"])
+                                                                     "canary: " + w["canary"])
     return err
 
 
@@ -523,7 +525,7 @@ def run_timeline_b(tmp):
 def test_controller_restarted_while_the_plant_runs(timeline_b):
     """While no controller runs, the bias drifts the axis away. The new one starts on the
     measurement and steps back: the NTD profile needs 2*sqrt(D/r) for a distance D from
-    rest (MATH.md section 3), plus the time to brake the drift rate; allowed: that plus
+    rest (docs/MATH.md section 3), plus the time to brake the drift rate; allowed: that plus
     the paper's 3 s."""
     g, w = timeline_b
     t_k, t_s = w["controller_killed"], w["controller_started"]

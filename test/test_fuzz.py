@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Fuzz targets (hypothesis). In the suite they run with a bounded budget; for longer:
 ``HYPOTHESIS_PROFILE=long scripts/test.sh -k fuzz`` (``scripts/fuzz.sh``).
 
@@ -80,7 +82,7 @@ junk = st.one_of(st.none(), st.booleans(), st.integers(-10 ** 12, 10 ** 12),
 
 @given(data=st.data())
 def test_any_mutated_phase_file_loads_or_is_refused_with_a_named_problem(tmp_path_factory,
-                                                                          data):
+                                                                         data):
     path = data.draw(st.sampled_from(PHASE_FILES))
     doc = yaml.safe_load(path.read_text())
     section = data.draw(st.sampled_from(sorted(doc)))

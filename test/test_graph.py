@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Whole-process tests, where the process boundary is the thing under test: the colcon
 install and ``ros2 run``'s resolution of executables, and a test phase over DDS."""
 import json
@@ -16,9 +18,9 @@ from adrc_attitude.simulation import run_phase, score_run
 from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
-EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay", "rerun",
-               "simulate", "compare", "phase-plane", "robustness", "timing",
-               "live-acceptance")
+EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay",
+               "rerun", "simulate", "compare", "phase-plane", "robustness", "timing",
+               "live-acceptance", "tune", "benchmarks")
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +56,12 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     from ament_index_python.packages import get_package_share_directory
     share = get_package_share_directory("adrc_attitude")
     assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(
-        [p.name for p in PHASE_FILES] + ["foxglove_layout.json"])
+        [p.name for p in PHASE_FILES] + ["foxglove_layout.json", "tuned"])
+    shipped = sorted(p.relative_to(ROOT / "config").as_posix()
+                     for p in (ROOT / "config" / "tuned").glob("*/*.yaml"))
+    installed = sorted(f"tuned/{c}/{f}" for c in os.listdir(os.path.join(share, "config", "tuned"))
+                       for f in os.listdir(os.path.join(share, "config", "tuned", c)))
+    assert installed == shipped and shipped
 
 
 def test_installed_controller_started_like_ros2_run_publishes_torque(install, monkeypatch,
@@ -252,7 +259,8 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
                                            text=True)
         bench.wait_until_controlling(domain, procs, 30.0)
         seq = procs["sequencer"] = subprocess.Popen(
-            bench.command_for("sequencer") + args + ["-p", "wait_for_nodes:=[controller, recorder]"],
+            bench.command_for("sequencer") + args
+            + ["-p", "wait_for_nodes:=[controller, recorder]"],
             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         time.sleep(4.0)
         os.kill(procs["recorder"].pid, sig.SIGSTOP)

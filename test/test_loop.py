@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The live loop's timing rules (core/loop.py) and the timing model (timing.py).
 
 References: the rules as the module states them, checked on hand-made cases; the lateness

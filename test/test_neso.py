@@ -1,4 +1,6 @@
-"""NESO and fal (MATH.md section 4): z3 converges to a constant disturbance, the
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""NESO and fal (docs/MATH.md section 4): z3 converges to a constant disturbance, the
 Routh-Hurwitz rule refuses bad gains, and the closed-form checks agree with numpy."""
 import math
 

@@ -1,5 +1,7 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Tracking differentiator: ``fhan`` against the minimum-time solution of the double
-integrator (MATH.md section 3: rest-to-rest time ``2*sqrt(S/r)``, no overshoot)."""
+integrator (docs/MATH.md section 3: rest-to-rest time ``2*sqrt(S/r)``, no overshoot)."""
 import math
 
 import numpy as np

@@ -1,6 +1,7 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Malformed phase files are refused with a message naming the file, section and parameter;
 the command line prints that one line and exits 2 (no traceback)."""
-import pathlib
 import subprocess
 import sys
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The baseline relay's phase-plane facts (paper section 3, Figs 5-11, a_c = 0.5).
 
 Reference: with no disturbance the relay stays on ``h*theta_D`` longer on the way in than

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The paper's acceptance in the offline simulator, with sensor noise and quantisation on:
 met by the enhanced controller on every step of every shipped phase, and on variations
 that were not tuned for; failed by the baseline relay and the literal law where they fail."""
@@ -49,7 +51,7 @@ def test_enhanced_holds_for_setpoints_and_disturbances_not_tuned_for(targets, pl
 
 
 def test_a_step_longer_than_the_profile_allows_cannot_settle_in_time():
-    # the NTD's minimum time for a step S is 2*sqrt(S/r) (MATH.md section 3): with phase 1's
+    # the NTD's minimum time for a step S is 2*sqrt(S/r) (docs/MATH.md section 3): with phase 1's
     # r = 3.5 deg/s^2 a 9 deg step takes 3.21 s, so the 3 s settling is out of reach
     phase = _schedule(load_phase(PHASE_FILES[0]), [1.0, 8.0], {"rx": [3.0, -6.0],
                                                                "rz": [0.0, 0.0]})
@@ -76,7 +78,7 @@ def test_baseline_relay_and_literal_law_fail_phase1(kind):
     sc = scores(load_phase(PHASE_FILES[0]), controller_type=kind)
     failed = [s for s in sc if not s.passed]
     assert failed
-    # they fail by overshooting past the paper's limit, as MATH.md section 5 says of the
+    # they fail by overshooting past the paper's limit, as docs/MATH.md section 5 says of the
     # literal law (by how much depends on the profile's r: 0.015 deg at the file's 3.0)
     assert max(s.overshoot_deg for s in sc) > 0.01
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Plant core against analytic truth: double integrator, friction, sensor, actuator,
 coupled rigid body (torque-free Euler: kinetic energy and |H| conserved), determinism."""
 import math
@@ -107,7 +109,7 @@ def test_coupled_torque_free_motion_conserves_energy_and_momentum():
                                         disturbance_axes=[], plant_rate_hz=20000.0))
     p = Plant(cfg)
     p.rate = [0.3, 0.05, 0.2]
-    I = np.array(cfg.inertia_kgm2)
+    I = np.array(cfg.inertia_kgm2)  # noqa: E741 (Euler's equation's I)
 
     def inv():
         w = np.array(p.rate)

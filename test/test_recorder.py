@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The recorder's bag: every message published is in it, and decodes with ``mcap`` and
 ``mcap-ros2-support`` alone (no rclpy on the reading side); metadata.yaml counts match;
 a writer killed without closing leaves every finished chunk readable."""

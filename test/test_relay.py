@@ -1,4 +1,6 @@
-"""Schmitt relay against a truth table (MATH.md section 2), Basilisk-style: thresholds
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Schmitt relay against a truth table (docs/MATH.md section 2), Basilisk-style: thresholds
 probed on both sides, a sweep up and back down through the hysteresis band, reset mid-run."""
 import pytest
 
@@ -14,7 +16,7 @@ def test_on_threshold_both_sides_from_rest(e, expected):
 
 
 def test_sweep_up_and_back_down_through_the_band():
-    # truth table written from the state rules of MATH.md section 2
+    # truth table written from the state rules of docs/MATH.md section 2
     sweep = [0.0, 0.10, 0.14, 0.16, 0.14, 0.13, 0.121, 0.119, 0.0, -0.14, -0.16, -0.13,
              -0.121, -0.119, 0.0, 0.16, -0.16]
     truth = [0, 0, 0, 1, 1, 1, 1, 0, 0, 0, -1, -1, -1, 0, 0, 1, -1]

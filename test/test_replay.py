@@ -1,9 +1,11 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Replay into a fresh subscriber: the recorded sequence comes back whole and in order, with
 its inter-arrival times. Tolerance: 2 ms on the median and 10 ms on the 95th percentile of
 the spacing error (the replayer sleeps to within ~1 ms, and DDS on this host adds well
 under a millisecond, except when the scheduler stalls a process for ~20 ms, as measured in
-test_graph; a p95 of 6 ms was seen under the full suite's load); with --rate 2 the spacing halves; --start skips; bad bags exit 2."""
-import os
+test_graph; a p95 of 6 ms was seen under the full suite's load); with --rate 2 the spacing
+halves; --start skips; bad bags exit 2."""
 import subprocess
 import sys
 import time

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The report from a bag, on bags this test writes itself: an offline simulation of the
 docking phase serialized as the graph's messages, plus a topic the report does not know.
 Its scores must equal the offline simulator's (an independent path: no DDS, no wire
@@ -89,7 +91,8 @@ def test_bad_bags_are_refused_with_the_file_named(tmp_path, capsys):
         rep.read_bag(junk)
     empty = tmp_path / "empty"
     w = BagWriter(empty)
-    w.add_topic("/operator/notes", "std_msgs/msg/String", message_definition("std_msgs/msg/String"))
+    w.add_topic("/operator/notes", "std_msgs/msg/String",
+                message_definition("std_msgs/msg/String"))
     w.close()
     with pytest.raises(rep.BagError, match="no setpoint"):
         rep.report(empty, phase_file=PHASE3)
@@ -141,7 +144,7 @@ def test_a_damaged_bag_is_reported_with_counts_not_refused(tmp_path):
     from mcap.stream_reader import StreamReader
     import io
     n_msgs = sum(type(r).__name__ == "Message" for r in _records(io.BytesIO(f.read_bytes()),
-                                                                   StreamReader))
+                                                                 StreamReader))
     assert n_msgs == got
 
 

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The robustness campaign command on a small design: it writes its report, figures and
 run list, and any run of the list replays alone in the scalar simulator to the same scores
 (the reference: run_phase, the scalar simulator, an independent code path)."""
@@ -22,7 +24,8 @@ def campaign(tmp_path_factory):
                           "relay", "--seeds", "1", "--joint", "2", "--out", str(out),
                           "--dir", str(d / "fig")])
     assert rc == 0
-    return d, out.read_text(), json.loads(gzip.decompress((d / "fig" / "runs.json.gz").read_bytes()))
+    runs = json.loads(gzip.decompress((d / "fig" / "runs.json.gz").read_bytes()))
+    return d, out.read_text(), runs
 
 
 def test_report_tables_figures_and_run_list(campaign):
@@ -38,7 +41,7 @@ def test_report_tables_figures_and_run_list(campaign):
     # the phase file's own conditions: the enhanced controller passes, the bare relay does
     # not (the same outcome as `compare`, README)
     assert {r["controller"]: r["result"]["passed"] for r in nominal} == {"enhanced": True,
-                                                                        "relay": False}
+                                                                         "relay": False}
 
 
 def test_any_run_replays_alone_in_the_scalar_simulator(campaign, capsys):
@@ -62,3 +65,31 @@ def test_unknown_run_or_missing_list_is_refused_with_exit_2(campaign, tmp_path, 
     assert "nope/0" in capsys.readouterr().err
     assert run_main(robustness.main, ["--dir", str(tmp_path), "--replay", "x"]) == 2
     assert "runs.json.gz" in capsys.readouterr().err
+
+
+def test_run_list_is_portable_and_names_the_gains_each_row_used(campaign, tmp_path,
+                                                                monkeypatch):
+    d, md, runs = campaign
+    files = runs["phase_files"]
+    # the shipped files are kept relative to the package's config folder, so a replay
+    # works from any folder; each comparator ran from its tuned file where one ships
+    assert files["phase3_docking_initial/enhanced"] == \
+        "config:tuned/enhanced/phase3_docking_initial.yaml"
+    assert files["phase3_docking_initial/relay"] == \
+        "config:tuned/relay/phase3_docking_initial.yaml"
+    assert "| enhanced | tuned |" in md and "relay (tuned)" in md
+    monkeypatch.chdir(tmp_path)
+    rec = runs["runs"][0]
+    assert robustness.replay(rec["id"], d / "fig" / "runs.json.gz")["passed"] == \
+        rec["result"]["passed"]
+
+
+def test_hand_set_gains_remain_runnable(tmp_path):
+    out = tmp_path / "R.md"
+    assert robustness.main(["--phase", str(PHASE3), "--controller", "ladrc", "--seeds", "1",
+                            "--joint", "1", "--gains", "hand-set", "--out", str(out),
+                            "--dir", str(tmp_path / "fig")]) == 0
+    runs = json.loads(gzip.decompress((tmp_path / "fig" / "runs.json.gz").read_bytes()))
+    assert runs["phase_files"]["phase3_docking_initial/ladrc"] == \
+        "config:phase3_docking_initial.yaml"
+    assert "| ladrc | hand-set |" in out.read_text()

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Sequence numbers on the streams (recording/seq.py): read straight from CDR bytes, and
 counted against what was sent.
 

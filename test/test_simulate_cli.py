@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """The offline simulator's command line: table, JSON, comparator choice, figures."""
 import json
 
@@ -54,3 +56,18 @@ def test_repeat_draws_a_timing_model_and_counts_the_passes(tmp_path, capsys):
                           "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["passed"] == 2 and [r["timing_seed"] for r in out["runs"]] == [0, 1]
+
+
+def test_relay_actuator_sets_the_plant_and_the_controller_together(capsys):
+    """``--actuator relay``: the plant's on/off actuator and the controller's relay
+    output. The command is then a relay level: u in {-u_max, 0, u_max}."""
+    from adrc_attitude.phase import load_phase
+    from adrc_attitude.simulation import run_phase, with_actuator
+    phase = with_actuator(load_phase(PHASE3), "relay")
+    assert phase.plant.actuator_mode == "relay" and phase.controller.core.output_mode == "relay"
+    logs = run_phase(phase)
+    u = logs["rx"].col("u")
+    assert set(abs(float(x)) for x in u) <= {0.0, phase.controller.core.u_max}
+    assert simulate.main([PHASE3, "--actuator", "relay", "--json"]) in (0, 1)
+    out = json.loads(capsys.readouterr().out)
+    assert sum(s["relay_switches"] for s in out["steps"]) > 0

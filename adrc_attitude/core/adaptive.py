@@ -1,4 +1,6 @@
-"""Adaptive deadband and hysteresis (MATH.md section 5, paper eq. for theta_D and h(t)).
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Adaptive deadband and hysteresis (docs/MATH.md section 5, paper eq. for theta_D and h(t)).
 
     theta_D = theta_D0 + k_d * |z3|        clamped to [theta_D0, theta_D_max]
     h(t)    = h0 * (1 - |e| / e_max)       clamped to [0, h0]

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Every controller of :mod:`adrc_attitude.core.controllers`, for many runs at once.
 
 One :class:`BatchController` steps ``runs x axes`` controllers of one type as numpy arrays
@@ -70,7 +72,7 @@ def _relay(state, e, th, hyst):
 
 
 class BatchController:
-    def __init__(self, cfgs, n_axes: int):
+    def __init__(self, cfgs):
         cfgs = list(cfgs)
         if not cfgs or not all(isinstance(c, ControllerConfig) for c in cfgs):
             raise ValueError("batch controller: needs a non-empty list of ControllerConfig")
@@ -83,7 +85,6 @@ class BatchController:
                                      f"batch must share {', '.join(SHARED)}")
         c0 = cfgs[0]
         self.kind = c0.controller_type
-        self.n_axes = n_axes
         self.dt = dt = c0.dt_s
         col = lambda f: _col(cfgs, f)  # noqa: E731
         self.u_max = col(lambda c: c.u_max)
@@ -92,8 +93,8 @@ class BatchController:
         if self.kind in ("enhanced", "literal", "ladrc", "pid"):
             self.ntd = _Fhan(cfgs, dt)
         if self.kind in ("enhanced", "literal"):
-            self.b01, self.b02, self.b03 = (col(lambda c, k=k: getattr(c, k))
-                                            for k in ("beta01", "beta02", "beta03"))
+            self.b01, self.b02, self.b03 = (col(lambda c, i=i: c.neso_gains[i])
+                                            for i in range(3))
             self.delta = col(lambda c: c.delta_deg)
             self.powers = [_power_of(col(lambda c, k=k: getattr(c, k)))
                            for k in ("fal_alpha1", "fal_alpha2", "fal_alpha3")]

@@ -1,4 +1,6 @@
-"""The per-axis controllers: the paper's enhanced ADRC and the comparators of SCENARIOS.md.
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""The per-axis controllers: the paper's enhanced ADRC and the comparators of docs/SCENARIOS.md.
 
 Each has ``step(setpoint_deg, measured_deg) -> u`` (normalised command in [-u_max, u_max],
 the one actually applied and fed back to its own observer) and ``reset(measured_deg)``
@@ -7,7 +9,7 @@ gives the internal signals in the order of :data:`STATE_FIELDS`; a signal a cont
 does not have reads 0.0.
 
 - ``enhanced``: NTD -> NESO -> adaptive deadband/hysteresis relay on ``s = e + tau*e_dot``,
-  ``e = x1 - z1``, ``e_dot = x2 - z2``, plus compensation ``-z3/a_c`` (MATH.md section 5).
+  ``e = x1 - z1``, ``e_dot = x2 - z2``, plus compensation ``-z3/a_c`` (docs/MATH.md section 5).
 - ``literal``: the same blocks with the paper's switching on the position error alone
   (``s = e``), kept to show that it overshoots and limit-cycles.
 - ``relay``, ``relay_rate``: the baseline relay of paper section 3 on ``e = v - y``, the
@@ -115,7 +117,7 @@ class EnhancedADRC(_AxisController):
         self.literal = literal
         dt = cfg.dt_s
         self.ntd = TrackingDifferentiator(cfg.r_deg_s2, dt, cfg.ntd_mode)
-        self.neso = NESO(cfg.beta01, cfg.beta02, cfg.beta03, cfg.delta_deg, cfg.a_c_deg_s2, dt,
+        self.neso = NESO(*cfg.neso_gains, cfg.delta_deg, cfg.a_c_deg_s2, dt,
                          cfg.fal_alpha1, cfg.fal_alpha2, cfg.fal_alpha3)
         self.shape = AdaptiveRelayShape(cfg.theta_d0_deg, cfg.k_d_deg_per_deg_s2,
                                         cfg.theta_d_max_deg, cfg.h0, cfg.e_max_deg)
@@ -387,7 +389,6 @@ def make_axis_controller(cfg: ControllerConfig):
     if t == "pid":
         return PIDController(cfg)
     raise AssertionError(f"unreachable: {t} passed validation")  # pragma: no cover
-
 
 
 __all__ = ["EnhancedADRC", "BaselineRelay", "LinearADRC", "PIDController",

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """How a fixed-step controller core meets a live graph's timing (pure, no clock of its own).
 
 The core is fixed-step: its tracking differentiator and observer advance by ``dt_s`` per

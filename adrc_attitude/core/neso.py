@@ -1,4 +1,6 @@
-"""Nonlinear extended state observer and ``fal`` (MATH.md section 4, paper section 4.2-4.3).
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Nonlinear extended state observer and ``fal`` (docs/MATH.md section 4, paper section 4.2-4.3).
 
 With ``e1 = z1 - y`` and the paper's negative gains ``beta01, beta02, beta03 < 0``::
 
@@ -91,7 +93,7 @@ class NESO:
         poly = linear_error_poly(beta01, beta02, beta03, delta, alpha1, alpha2, alpha3)
         require(hurwitz(*poly), "beta01, beta02, beta03",
                 "observer gains fail Routh-Hurwitz: need b1*k1 * b2*k2 > b3*k3 with "
-                "b_i = -beta0i, k_i = delta**(alpha_i - 1) (MATH.md section 4)", poly)
+                "b_i = -beta0i, k_i = delta**(alpha_i - 1) (docs/MATH.md section 4)", poly)
         require(euler_stable(*poly, dt_s), "beta01, beta02, beta03",
                 f"observer too fast for the loop step {dt_s} s: forward Euler is unstable "
                 "(raise rate_hz or lower the gains)", poly)

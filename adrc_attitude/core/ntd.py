@@ -1,4 +1,6 @@
-"""Nonlinear tracking differentiator (MATH.md section 3).
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Nonlinear tracking differentiator (docs/MATH.md section 3).
 
 ``x1`` follows the command ``v`` with a minimum-time profile under ``|x2_dot| <= r``; ``x2``
 is its rate. Han's discrete ``fhan`` is the default: no chattering and no overshoot. The

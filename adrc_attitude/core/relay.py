@@ -1,4 +1,6 @@
-"""Deadband-hysteresis relay as a stateful Schmitt trigger (MATH.md section 2).
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Deadband-hysteresis relay as a stateful Schmitt trigger (docs/MATH.md section 2).
 
 The paper writes the relay's memory with the sign of the error rate; a Schmitt trigger
 keeps the memory in its own state instead, so no noisy signal is differentiated.

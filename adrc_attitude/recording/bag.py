@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """A rosbag2-compatible bag: a directory with ``<name>_0.mcap`` (MCAP, ROS 2 profile:
 schema encoding ``ros2msg``, message encoding ``cdr``, each channel's offered QoS in its
 metadata) and ``metadata.yaml`` in Jazzy's rosbag2 format (version 9).

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Gaps in a topic's stream: an interval between consecutive messages longer than
 ``factor`` times the topic's median interval (the topics here are periodic: joint states,
 truth, commands and controller state at fixed rates)."""

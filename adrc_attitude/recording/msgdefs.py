@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Full ``ros2msg`` schema text of a message type, as MCAP's ROS 2 profile wants it: the
 type's own ``.msg`` text, then each dependency once (depth first, in order of use), each
 after a line of 80 ``=`` and a ``MSG: pkg/Type`` line (the rosbag2 convention).

@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Message paths of the Foxglove kind (``/topic.field[3].sub``), resolved on decoded
 messages: how the tests prove that config/foxglove_layout.json names only what a bag
 holds."""

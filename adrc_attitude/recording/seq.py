@@ -1,3 +1,5 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
 """Sequence numbers on the product's streams, and counting what a recording lost.
 
 ROS 2 headers have no sequence number, so every stream the product publishes carries its

@@ -1,4 +1,11 @@
-"""Building a frozen config dataclass from a plain mapping, one way for every config.
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Typed configuration, one way for every config of both packages: the one exception a
+bad parameter raises (:class:`ParameterError`, naming it), and building a frozen config
+dataclass from a plain mapping.
+
+This is the lowest layer: ``sim_plant`` imports nothing from ``adrc_attitude``, and the
+controller's configs use these helpers from here.
 
 Values come from YAML or ROS parameters: an integer where a float is declared is accepted
 (and made a float), lists become tuples, anything else of the wrong type is refused with
@@ -6,7 +13,29 @@ a :class:`ParameterError` naming the field.
 """
 from dataclasses import fields, replace
 
-from .errors import ParameterError, finite, require
+
+class ParameterError(ValueError):
+    """A parameter broke a rule. ``name`` is the parameter, ``rule`` what it must satisfy."""
+
+    def __init__(self, name: str, rule: str, value=None):
+        self.name = name
+        self.rule = rule
+        self.value = value
+        shown = "" if value is None else f" (got {value!r})"
+        super().__init__(f"parameter '{name}': {rule}{shown}")
+
+
+def require(ok: bool, name: str, rule: str, value=None) -> None:
+    """Raise :class:`ParameterError` naming ``name`` unless ``ok``."""
+    if not ok:
+        raise ParameterError(name, rule, value)
+
+
+def finite(x) -> bool:
+    try:
+        return x == x and abs(x) != float("inf")
+    except TypeError:
+        return False
 
 
 def check_finite_floats(obj) -> None:

@@ -1,4 +1,7 @@
-"""Declaring a node's parameters from a config dataclass, and reading them back.
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""The ROS helpers every node of both packages uses: declaring a node's parameters from a
+config dataclass and reading them back, the executor, and the nodes' shared ``main``.
 
 One place turns a typed config (``ControllerConfig``, ``PlantConfig``) into ROS parameters
 with descriptors (description from the field's ``#:`` comment, type, range where one is
@@ -6,15 +9,19 @@ simple), and turns ROS parameter values back into the plain mapping the config's
 ``from_mapping`` validates. Nodes call :func:`declare_from` and :func:`values_of`.
 """
 import dataclasses
+import gc
 import inspect
 import re
+import sys
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
+import rclpy
+from rclpy.executors import ExternalShutdownException
 from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
                               ParameterUninitializedException)
 from rclpy.parameter import Parameter
 
-from .core.errors import ParameterError
+from .typed import ParameterError
 
 _TYPES = {float: ParameterType.PARAMETER_DOUBLE, int: ParameterType.PARAMETER_INTEGER,
           str: ParameterType.PARAMETER_STRING, bool: ParameterType.PARAMETER_BOOL}
@@ -61,6 +68,7 @@ def declare(node, name, default, description, ptype=None, float_range=None, read
                                                         to_value=float(float_range[1]),
                                                         step=0.0)]
     value = list(default) if isinstance(default, tuple) else default
+    _integer_to_double(node, name, ptype)
     try:
         if isinstance(default, tuple) and not default:
             node.declare_parameter(name, _PTYPE[ptype], desc)
@@ -75,6 +83,19 @@ def declare(node, name, default, description, ptype=None, float_range=None, read
                              given) from exc
     except InvalidParameterValueException as exc:
         raise ParameterError(name, f"out of its declared range {float_range}") from exc
+
+
+def _integer_to_double(node, name, ptype):
+    """A params-file integer given for a double (``rate_hz: 500``) is taken as that double,
+    as the phase-file reader takes it. rclpy would refuse the type; the override is
+    converted before the declaration reads it (rclpy keeps overrides in
+    ``Node._parameter_overrides``, its only store of them)."""
+    overrides = getattr(node, "_parameter_overrides", None)
+    if ptype != ParameterType.PARAMETER_DOUBLE or not isinstance(overrides, dict):
+        return
+    given = overrides.get(name)
+    if given is not None and given.type_ == Parameter.Type.INTEGER:
+        overrides[name] = Parameter(name, Parameter.Type.DOUBLE, float(given.value))
 
 
 def declare_from(node, cls, skip=(), ranges=None, read_only=(), element_hints=None):
@@ -115,3 +136,45 @@ def param_value(p: Parameter):
     if hasattr(v, "tolist"):
         v = v.tolist()
     return tuple(v) if isinstance(v, list) else v
+
+
+def make_executor():
+    """The EventsExecutor (Jazzy's rclpy.experimental) unless ADRC_EXECUTOR=single: it
+    holds the loop rate for a fraction of the SingleThreadedExecutor's CPU
+    (docs/ros_contract.md, "Executor")."""
+    import os
+    if os.environ.get("ADRC_EXECUTOR", "events") == "single":
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
+
+
+def spin_node(factory, args=None, until=None):
+    """Shared main(): init, build, spin (until ``until(node)`` if given), clean up; a bad
+    parameter exits 2 with its name."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        try:
+            node = factory()
+        except ParameterError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        ex = make_executor()
+        ex.add_node(node)
+        # what start-up allocated stays: keep it out of the cyclic GC's scans, so a
+        # collection in the loop costs microseconds, not milliseconds
+        gc.collect()
+        gc.freeze()
+        # EventsExecutor.spin() does not return on SIGINT/SIGTERM in Jazzy's rclpy 7.1.6;
+        # rclpy's signal handler does clear rclpy.ok(), which this loop watches.
+        while rclpy.ok(context=node.context) and not (until and until(node)):
+            ex.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

@@ -1,0 +1,384 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""``tune``: gains for one controller on one phase, found by Optuna on the batch simulator.
+
+    tune config/phase1_attitude_setting.yaml --controller ladrc --trials 40
+    tune PHASE --controller pid --workers 2 --out config/tuned/phase1_attitude_setting.pid.yaml
+    tune PHASE --controller enhanced --storage postgresql://user@db/tuning --study bench-a
+
+The study is multi-objective, NSGA-II (Optuna's ``NSGAIISampler``): the objectives of
+:mod:`adrc_attitude.tuning` (fail share, switching over the floor, effort, settling) are
+of different kinds and pull against each other, NSGA-II keeps the whole Pareto front so
+the final ordered choice (:func:`adrc_attitude.tuning.choose`) is made on evidence, and it
+works in generations: a worker asks a population's worth of trials and the batch simulator
+runs all their candidates together in one lockstep batch, which is where its speed comes
+from. (CMA-ES optimises one scalar and asks one trial at a time.) Candidates that break a
+parameter rule are scored as failing every run.
+
+Studies live in an Optuna RDB storage: SQLite in the run folder by default
+(``runs/tune/<study>/study.db``), or any SQLAlchemy URL. The study stops at ``--trials``
+complete trials however many workers share it; run the same command again to resume an
+interrupted one. The output is a phase file; the input file is never changed.
+"""
+import argparse
+import hashlib
+import json
+import math
+import multiprocessing
+import os
+import pathlib
+import sys
+import time
+import warnings
+
+from .core.config import CONTROLLER_TYPES
+from .core.errors import ParameterError
+from .phase import PhaseFileError, load_phase
+from .simulation import with_actuator, with_controller
+from . import tuning
+
+HEARTBEAT_S = 10
+GRACE_S = 60
+
+
+class TuneError(Exception):
+    """A problem with the command line or the storage: one line, exit 2."""
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="tune", description=__doc__.split("\n\n")[0])
+    p.add_argument("phase_file", help="a phase parameter file (config/*.yaml)")
+    p.add_argument("--controller", required=True, metavar="C",
+                   help=f"controller to tune: {', '.join(CONTROLLER_TYPES)}")
+    p.add_argument("--trials", type=int, default=40, metavar="N",
+                   help="complete trials the study ends with (default 40)")
+    p.add_argument("--seed", type=int, default=0, metavar="S",
+                   help="seed of the sampler and of the scenario design (default 0)")
+    p.add_argument("--storage", metavar="URL",
+                   help="Optuna RDB storage URL (default sqlite in the run folder)")
+    p.add_argument("--study", metavar="NAME",
+                   help="study name (default <phase>-<controller>-s<seed>)")
+    p.add_argument("--workers", type=int, default=1, metavar="N",
+                   help="worker processes on this machine sharing the study (default 1)")
+    p.add_argument("--out", metavar="FILE",
+                   help="tuned phase file (default runs/tune/<study>/<phase>.<C>.yaml)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing --out")
+    p.add_argument("--population", type=int, default=10, metavar="P",
+                   help="NSGA-II population: trials a worker evaluates in one batch")
+    p.add_argument("--nominal", type=int, default=8, metavar="N",
+                   help="nominal runs in the design (noise seeds)")
+    p.add_argument("--mild", type=int, default=16, metavar="N",
+                   help="runs drawn from the campaign's mild joint design")
+    p.add_argument("--held-out", type=int, default=48, metavar="N",
+                   help="runs of the held-out design (half nominal, half mild)")
+    p.add_argument("--actuator", choices=("torque", "relay"), default=None,
+                   help="tune for this actuator (relay: the plant's on/off actuator and the "
+                        "controller's relay output; default: the file's)")
+    p.add_argument("--timing", metavar="FILE.json",
+                   help="controller ticks drawn from this timing model (the `timing` tool "
+                        "writes one from live recordings) instead of the design's late factor")
+    p.add_argument("--run-dir", default="runs/tune", metavar="DIR",
+                   help="folder of the default storage and output (default runs/tune)")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    return p
+
+
+def _check(args):
+    if args.controller not in CONTROLLER_TYPES:
+        raise TuneError(f"unknown controller {args.controller!r}: "
+                        f"one of {', '.join(CONTROLLER_TYPES)}")
+    for name in ("trials", "workers", "population", "nominal"):
+        if getattr(args, name) < 1:
+            raise TuneError(f"--{name} must be at least 1, got {getattr(args, name)}")
+    if args.mild < 0 or args.held_out < 2:
+        raise TuneError("--mild must be >= 0 and --held-out >= 2")
+
+
+def _settings(args, phase_text: str, timing_text: str = ""):
+    """What a study is: resuming it with other settings would mix two designs. The phase
+    file counts by its values, so a comment edited in it does not orphan its studies."""
+    import yaml
+    values = json.dumps(yaml.safe_load(phase_text), sort_keys=True)
+    return {"phase_sha256": hashlib.sha256(values.encode()).hexdigest(),
+            "timing_sha256": hashlib.sha256(timing_text.encode()).hexdigest()
+            if timing_text else None,
+            "controller": args.controller, "actuator": args.actuator,
+            "seed": args.seed, "nominal": args.nominal,
+            "mild": args.mild, "population": args.population}
+
+
+def _storage(url):
+    import optuna
+    # heartbeats are Optuna-experimental, and meant for study.optimize; this tool records
+    # them itself around each batch (work), which is what they are for
+    warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
+    warnings.filterwarnings("ignore", message="Heartbeat of storage")
+    try:
+        return optuna.storages.RDBStorage(url, heartbeat_interval=HEARTBEAT_S,
+                                          grace_period=GRACE_S)
+    except Exception as exc:            # SQLAlchemy's errors name the URL's problem
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise TuneError(f"cannot open storage {url!r}: {msg}") from None
+
+
+def _open_study(url, name, settings, population, seed, start=None):
+    import optuna
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    storage = _storage(url)
+    sampler = optuna.samplers.NSGAIISampler(population_size=population, seed=seed)
+    try:
+        study = optuna.create_study(storage=storage, study_name=name, sampler=sampler,
+                                    directions=["minimize"] * len(tuning.OBJECTIVES),
+                                    load_if_exists=True)
+    except Exception as exc:
+        raise TuneError(f"cannot open study {name!r} in {url!r}: "
+                        f"{str(exc).splitlines()[0]}") from None
+    stored = study.user_attrs.get("settings")
+    if stored is None:
+        study.set_user_attr("settings", settings)
+        if start:                       # the phase's own gains are the first trial
+            study.enqueue_trial(start, user_attrs={"start": "the phase file's gains"})
+    elif stored != settings:
+        diff = sorted(k for k in settings if stored.get(k) != settings[k])
+        raise TuneError(f"study {name!r} was made with other settings ({', '.join(diff)}); "
+                        "pass another --study or the same settings")
+    return study
+
+
+def _alive(study):
+    from optuna.trial import TrialState
+    return study.get_trials(deepcopy=False, states=(TrialState.COMPLETE, TrialState.RUNNING,
+                                                    TrialState.WAITING))
+
+
+def _phase(phase_file, controller, actuator):
+    phase = with_controller(load_phase(phase_file), controller)
+    return with_actuator(phase, actuator) if actuator else phase
+
+
+def work(url, name, settings, phase_file, controller, target, population, seed, nominal,
+         mild, timing=None, actuator=None, quiet=True, worker=0):
+    """One worker: ask up to a population of trials, evaluate them in one batch, tell,
+    until the study holds ``target`` complete trials. Returns the trials it evaluated."""
+    import optuna
+    from optuna.trial import TrialState
+    study = _open_study(url, name, settings, population, seed + worker)
+    storage = study._storage
+    phase = _phase(phase_file, controller, actuator)
+    runs = tuning.design(nominal, mild, seed)
+    ranges = tuning.space(phase, controller)
+    model = _timing_model(timing)
+    done = []
+    t0 = time.monotonic()
+    while True:
+        optuna.storages.fail_stale_trials(study)
+        batch = []
+        try:
+            finished = _generation(study, storage, phase, runs, ranges, target, population,
+                                   batch, done, model)
+        except BaseException:           # an interrupt or a crash: nothing left RUNNING
+            for t, _c in batch:
+                if t.number not in done:
+                    study.tell(t, state=TrialState.FAIL)
+            raise
+        if finished:
+            break
+        if not quiet:
+            _progress(study, target, time.monotonic() - t0)
+    if not quiet:
+        print(file=sys.stderr)
+    return done
+
+
+def _generation(study, storage, phase, runs, ranges, target, population, batch, done, model):
+    """Ask up to ``population`` trials into ``batch``, evaluate them in one batch, tell
+    them (their numbers go to ``done``). True when the study has its trials."""
+    from optuna.trial import TrialState
+    while len(batch) < population:
+        if len(_alive(study)) >= target:
+            break
+        trial = study.ask()
+        ahead = [t for t in _alive(study) if t.number <= trial.number]
+        if len(ahead) > target:          # another worker asked the last one first
+            study.tell(trial, state=TrialState.FAIL)
+            break
+        storage.record_heartbeat(trial._trial_id)
+        batch.append((trial, None))
+        vals = {k: trial.suggest_float(k, lo, hi, log=log)
+                for k, (lo, hi, log) in ranges.items()}
+        try:
+            batch[-1] = (trial, tuning.candidate(phase, vals))
+        except ParameterError as exc:
+            trial.set_user_attr("invalid", str(exc))
+    if not batch:
+        return True
+    good = [(t, c) for t, c in batch if c is not None]
+
+    def beat(*_):
+        for t, _c in batch:
+            storage.record_heartbeat(t._trial_id)
+    evals = tuning.evaluate(phase, [c for _, c in good], runs, beat, model) if good else []
+    by_trial = {t.number: e for (t, _c), e in zip(good, evals)}
+    for t, _c in batch:
+        e = by_trial.get(t.number)
+        if e is None:                      # broke a rule: fails every run
+            values = (1.0, 1e6, 1e6, 1e6)
+        else:
+            t.set_user_attr("evaluation", e.__dict__)
+            values = e.objectives()
+        t.set_user_attr("worker", f"{os.uname().nodename}:{os.getpid()}")
+        study.tell(t, values)
+        done.append(t.number)
+    return False
+
+
+def evaluated(study):
+    """``[(trial, Evaluation)]`` of the study's complete, valid trials."""
+    from optuna.trial import TrialState
+    out = []
+    for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+        e = t.user_attrs.get("evaluation")
+        if e is not None:
+            out.append((t, tuning.Evaluation(**e)))
+    return out
+
+
+def _progress(study, target, elapsed):
+    from optuna.trial import TrialState
+    n = len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
+    width = 30
+    bar = "#" * int(width * min(n, target) / target)
+    ev = evaluated(study)
+    best = ""
+    if ev:
+        t, e = tuning.choose([(t, e) for t, e in ev])
+        best = (f"  best #{t.number}: pass {100 * e.pass_share:.0f} %, "
+                f"{e.switching_over_floor:.1f}x floor, effort {e.effort_u_s:.2f}, "
+                f"settle {e.settle_s:.2f} s")
+    end = "\r" if sys.stderr.isatty() else "\n"
+    print(f"tune [{bar:<{width}}] {n}/{target} trials, {elapsed:.0f} s{best}", end=end,
+          file=sys.stderr, flush=True)
+
+
+def _timing_model(path):
+    if path is None:
+        return None
+    from .timing import TimingModel
+    try:
+        return TimingModel.from_json(path)
+    except (OSError, ValueError, TypeError, KeyError) as exc:
+        raise TuneError(f"--timing {path}: not a timing model ({exc})") from None
+
+
+def _worker_entry(kw):
+    try:
+        work(**kw)
+    except KeyboardInterrupt:
+        pass
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    _check(args)
+    phase_path = pathlib.Path(args.phase_file)
+    if not phase_path.is_file():
+        raise PhaseFileError(f"{phase_path}: no such phase file")
+    phase = _phase(phase_path, args.controller, args.actuator)
+    stem = phase_path.stem
+    name = args.study or (f"{stem}-{args.controller}"
+                          + (f"-{args.actuator}" if args.actuator else "") + f"-s{args.seed}")
+    run_dir = pathlib.Path(args.run_dir) / name
+    out = pathlib.Path(args.out) if args.out else run_dir / f"{stem}.{args.controller}.yaml"
+    if out.exists() and out.resolve() == phase_path.resolve():
+        raise TuneError(f"--out {out} is the input phase file; it is never changed")
+    if out.exists() and not args.force:
+        raise TuneError(f"--out {out} exists; pass --force to overwrite it")
+    if not out.parent.is_dir() and out.parent.exists():
+        raise TuneError(f"--out {out}: {out.parent} is not a folder")
+    url = args.storage
+    if url is None:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        url = f"sqlite:///{(run_dir / 'study.db').resolve()}"
+    _timing_model(args.timing)                                  # fails early
+    settings = _settings(args, phase_path.read_text(),
+                         pathlib.Path(args.timing).read_text() if args.timing else "")
+    base = phase.controller.core
+    start = {k: min(hi, max(lo, getattr(base, k)))
+             for k, (lo, hi, _log) in tuning.space(phase, args.controller).items()}
+    _open_study(url, name, settings, args.population, args.seed, start)  # fails early
+    kw = dict(url=url, name=name, settings=settings, phase_file=str(phase_path),
+              controller=args.controller, target=args.trials, population=args.population,
+              seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
+              actuator=args.actuator)
+    t0 = time.monotonic()
+    ctx = multiprocessing.get_context("spawn")
+    procs = [ctx.Process(target=_worker_entry, args=({**kw, "worker": w},))
+             for w in range(1, args.workers)]
+    for p in procs:
+        p.start()
+    try:
+        work(**kw, quiet=args.quiet, worker=0)
+    except KeyboardInterrupt:
+        for p in procs:
+            p.join()
+        print(f"\ntune: interrupted; the study is kept in {url}: run the same command to "
+              "resume", file=sys.stderr)
+        return 130
+    for p in procs:
+        p.join()
+    wall = time.monotonic() - t0
+    study = _open_study(url, name, settings, args.population, args.seed)
+    ev = evaluated(study)
+    if not ev:
+        raise TuneError(f"study {name!r}: no candidate passed the parameter rules")
+    best, e = tuning.choose(ev)
+    # as written to the file (6 significant digits), so the held-out figures are its own
+    values = {k: float(tuning.yaml_number(best.params[k]))
+              for k in tuning.space(phase, args.controller)}
+    held = tuning.evaluate(phase, [tuning.candidate(phase, values)],
+                           tuning.design(args.held_out // 2, args.held_out - args.held_out // 2,
+                                         args.seed + tuning.HELD_OUT_OFFSET),
+                           timing=_timing_model(args.timing))[0]
+    n_complete = len(study.get_trials(deepcopy=False))
+    header = [
+        f"Tuned by: tune {phase_path} --controller {args.controller} --trials {args.trials} "
+        f"--seed {args.seed}" + (f" --actuator {args.actuator}" if args.actuator else "")
+        + (f" --timing {args.timing}" if args.timing else ""),
+        f"study {name!r} (NSGA-II, population {args.population}), {args.trials} complete "
+        f"trials ({n_complete} asked), chosen trial #{best.number}",
+        f"design: {args.nominal} nominal + {args.mild} mild-joint runs"
+        + (f", controller ticks from the timing model {args.timing}" if args.timing else "")
+        + "; objectives of "
+        f"the chosen trial: pass {e.pass_share:.3f}, switching {e.switches_per_s:.2f} /s "
+        f"({e.switching_over_floor:.2f}x floor), effort {e.effort_u_s:.3f}, "
+        f"settle {e.settle_s:.3f} s",
+        f"held-out design ({held.runs} runs, other seeds and draws): pass "
+        f"{held.pass_share:.3f}, switching {held.switches_per_s:.2f} /s, settle "
+        f"{held.settle_s:.3f} s",
+        f"search wall time {wall:.0f} s with {args.workers} worker(s)",
+        "",
+    ]
+    tuning.write_tuned(phase_path, out, args.controller, values, header,
+                       f"tuned ({name} #{best.number})", actuator=args.actuator)
+    summary = {"study": name, "storage": url, "out": str(out), "trial": best.number,
+               "params": values, "design": e.__dict__, "held_out": held.__dict__,
+               "wall_s": round(wall, 1), "workers": args.workers}
+    print(json.dumps(summary, indent=1, default=lambda x: None if isinstance(x, float)
+                     and not math.isfinite(x) else x))
+    return 0
+
+
+def entry():
+    from .cli import run_main
+
+    def guarded(argv):
+        try:
+            return main(argv)
+        except TuneError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+    sys.exit(run_main(guarded))
+
+
+if __name__ == "__main__":
+    entry()

@@ -1,0 +1,214 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""What ``tune`` optimises, with no optimiser in it: the scenario design, the evaluation
+of candidate gains on the batch simulator, the choice of the best trial and the tuned
+phase file.
+
+- A **design** is a fixed list of runs ``(factors, seed)``: nominal runs that differ in
+  their noise seed, and runs with every factor of the campaign's mild joint design
+  (:data:`adrc_attitude.robustness.JOINT_MILD`: inertia, authority, noise, quantisation,
+  delay, saturation, disturbance, late ticks) drawn at once. Every candidate meets the same
+  runs (common random numbers), so two candidates differ by their gains only.
+- :func:`evaluate` runs every candidate on every run of the design in one lockstep batch
+  and returns, per candidate, the four objectives in their order of importance: the share
+  of runs that fail the phase's acceptance, relay transitions per second (settled, worst
+  axis) over the floor of an ideal limit cycle for the phase's disturbance
+  (:func:`adrc_attitude.scoring.switching_floor_per_s`), the effort ``int |u| dt``, and
+  the worst settling time.
+- :func:`choose` picks one trial from the evaluated ones in that order.
+"""
+from dataclasses import dataclass
+import math
+import pathlib
+import re
+
+import numpy as np
+
+from .batch_sim import run_batch, score_batch
+from .core.config import ControllerConfig, search_space
+from .core.errors import ParameterError
+from .phase import load_phase
+from .robustness import JOINT_MILD, plant_for, summarise, ticks_for
+from .scoring import switching_floor_per_s
+
+HELD_OUT_OFFSET = 50_000          # held-out designs draw from seeds this far away
+OBJECTIVES = ("fail_share", "switching_over_floor", "effort_u_s", "settle_s")
+
+
+@dataclass(frozen=True)
+class DesignRun:
+    factors: dict
+    seed: int
+
+
+def design(n_nominal: int, n_mild: int, seed: int):
+    """``n_nominal`` nominal runs (seeds ``seed, seed+1, ..``) and ``n_mild`` runs drawn
+    from the mild joint design (factors from ``default_rng(seed)``, seeds from
+    ``seed + 1000``). The held-out design of a study is ``design(.., seed +
+    HELD_OUT_OFFSET)``: other seeds, other draws."""
+    runs = [DesignRun({}, seed + i) for i in range(n_nominal)]
+    rng = np.random.default_rng(seed)
+    for j in range(n_mild):
+        runs.append(DesignRun({k: float(rng.uniform(lo, hi)) for k, (lo, hi)
+                               in JOINT_MILD.items()}, seed + 1000 + j))
+    return runs
+
+
+def phase_floor(phase) -> float:
+    """Transitions/s of the ideal limit cycle for the phase's disturbance: its constant
+    bias plus the sine amplitude (the largest steady push), on the tolerance band."""
+    p = phase.plant
+    a_d = abs(p.bias_deg_s2) + abs(p.sine_amp_deg_s2)
+    return switching_floor_per_s(2.0 * phase.scoring.tolerance_deg,
+                                 phase.controller.core.a_c_deg_s2, a_d)
+
+
+@dataclass
+class Evaluation:
+    pass_share: float
+    switches_per_s: float
+    switching_over_floor: float
+    effort_u_s: float
+    settle_s: float
+    runs: int
+
+    def objectives(self):
+        """The values the study minimises, in :data:`OBJECTIVES` order."""
+        return (1.0 - self.pass_share, self.switching_over_floor, self.effort_u_s,
+                self.settle_s)
+
+
+def _finite(x, fallback):
+    return x if x is not None and math.isfinite(x) else fallback
+
+
+def evaluate(phase, candidates, runs, progress=None, timing=None):
+    """Every candidate (a :class:`ControllerConfig` of the phase's controller) on every
+    run of the design, in one batch; a list of :class:`Evaluation` in candidate order.
+    With a :class:`adrc_attitude.timing.TimingModel`, each run's controller ticks are
+    drawn from it (with the run's seed) instead of from the design's ``late`` factor."""
+    n = len(runs)
+    plants = [plant_for(phase, r.factors, r.seed) for r in runs]
+    steps = int(round(phase.schedule.duration_s / phase.controller.core.dt_s))
+    if timing is not None:
+        from .timing import tick_steps
+        ticks = [tick_steps(timing, steps, phase.controller.core.dt_s, r.seed) for r in runs]
+    else:
+        ticks = [ticks_for(phase, r.factors, r.seed) for r in runs]
+    ts = None
+    if any(t is not None for t in ticks):
+        one = np.stack([np.ones(steps, dtype=np.int64) if t is None else t for t in ticks],
+                       axis=1)
+        ts = np.tile(one, (1, len(candidates)))
+    ctrls = [c for c in candidates for _ in range(n)]
+    lg = run_batch(phase, plants * len(candidates), ctrls, record_u=True, record_relay=True,
+                   dtype=np.float32, tick_steps=ts, progress=progress)
+    scores = score_batch(phase, lg)
+    floor = phase_floor(phase)
+    limit = phase.scoring.settle_limit_s
+    out = []
+    for i in range(len(candidates)):
+        mine = scores[i * n:(i + 1) * n]
+        summ = [summarise(sc) for sc in mine]
+        sw = [max((_finite(s.switches_per_s_settled, 0.0) for s in sc), default=0.0)
+              for sc in mine]
+        eff = [sum(_finite(s.effort_u_s, 0.0) for s in sc) for sc in mine]
+        settle = [_finite(s["settle_s"], 2.0 * limit) if not math.isnan(s["settle_s"])
+                  else 0.0 for s in summ]
+        rate = float(np.mean(sw))
+        out.append(Evaluation(
+            pass_share=float(np.mean([s["passed"] for s in summ])),
+            switches_per_s=rate,
+            switching_over_floor=rate / floor if floor > 0.0 else rate,
+            effort_u_s=float(np.mean(eff)), settle_s=float(np.mean(settle)), runs=n))
+    return out
+
+
+def candidate(phase, values: dict) -> ControllerConfig:
+    """The phase's controller with ``values`` set (validated: a rule broken raises
+    :class:`ParameterError`)."""
+    return ControllerConfig.from_mapping(values, base=phase.controller.core)
+
+
+def space(phase, controller_type: str) -> dict:
+    """``{name: (lo, hi, log)}``: the search ranges of ``controller_type`` on this phase
+    (ranges with a scale follow the phase's own values)."""
+    base = phase.controller.core
+    return {k: (*s.bounds(base), s.log) for k, s in search_space(controller_type).items()}
+
+
+def choose(evaluated):
+    """The best of ``[(key, Evaluation)]``: the highest pass share; of those, switching
+    within 10 % (or 0.1 of the floor) of the lowest; of those, the least
+    ``effort / min effort + settle / min settle``. Returns ``(key, Evaluation)``."""
+    if not evaluated:
+        raise ValueError("no evaluated trial to choose from")
+    top = max(e.pass_share for _, e in evaluated)
+    pool = [(k, e) for k, e in evaluated if e.pass_share >= top - 1e-12]
+    low = min(e.switching_over_floor for _, e in pool)
+    pool = [(k, e) for k, e in pool if e.switching_over_floor <= 1.1 * low + 0.1]
+    eff = max(min(e.effort_u_s for _, e in pool), 1e-9)
+    st = max(min(e.settle_s for _, e in pool), 1e-9)
+    return min(pool, key=lambda ke: ke[1].effort_u_s / eff + ke[1].settle_s / st)
+
+
+def yaml_number(v: float) -> str:
+    text = f"{float(v):.6g}"
+    if "e" in text:
+        mant, exp = text.split("e")
+        text = (mant if "." in mant else mant + ".0") + "e" + exp
+    elif "." not in text:
+        text += ".0"
+    return text
+
+
+_TOP = re.compile(r"^\S")
+
+
+def _set_in_section(lines, section, todo, note, src):
+    """Set ``todo`` (``{name: text}``) in the ``section:`` block of ``lines``, in place."""
+    try:
+        start = lines.index(f"{section}:")
+    except ValueError:
+        raise ParameterError(section, "section not found in the phase file",
+                             str(src)) from None
+    end = next((i for i in range(start + 1, len(lines)) if _TOP.match(lines[i])
+                and not lines[i].startswith("#")), len(lines))
+    todo = dict(todo)
+    for i in range(start, end):
+        m = re.match(r"^(\s+)(\w+):\s*([^#]*?)\s*(#.*)?$", lines[i])
+        if m and m.group(2) in todo:
+            name = m.group(2)
+            was = m.group(3)
+            lines[i] = f"{m.group(1)}{name}: {todo.pop(name)}  # {note}; was {was}"
+    lines[end:end] = [f"    {k}: {v}  # {note}" for k, v in todo.items()]
+
+
+def write_tuned(src, out, controller_type: str, values: dict, header, note: str,
+                actuator: str = None):
+    """Write ``out``: the phase file ``src`` with the controller section's
+    ``controller_type`` and ``values`` set (a line each, marked ``note``; with
+    ``actuator``, the controller's ``output_mode`` and the plant's ``actuator_mode`` too),
+    ``header`` comment lines first; every other line as it was. The result is loaded back
+    before it is kept; ``src`` is never written."""
+    src, out = pathlib.Path(src), pathlib.Path(out)
+    if out.exists() and out.resolve() == src.resolve():
+        raise ParameterError("--out", "is the input phase file; it is never changed", str(out))
+    lines = src.read_text().splitlines()
+    ctrl = {"controller_type": controller_type,
+            **{k: yaml_number(v) for k, v in values.items()}}
+    if actuator:
+        ctrl["output_mode"] = actuator
+        _set_in_section(lines, "plant", {"actuator_mode": actuator}, note, src)
+    _set_in_section(lines, "controller", ctrl, note, src)
+    text = "\n".join([f"# {h}" if h else "#" for h in header] + lines) + "\n"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".tmp")
+    tmp.write_text(text)
+    try:
+        load_phase(tmp)
+    except Exception:
+        tmp.unlink()
+        raise
+    tmp.replace(out)
+    return out
