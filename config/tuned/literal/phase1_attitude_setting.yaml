@@ -1,8 +1,8 @@
-# Tuned by: tune config/phase1_attitude_setting.yaml --controller literal --trials 200 --seed 0
-# study 'phase1_attitude_setting-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #189
-# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 0.417, switching 11.57 /s (3.81x floor), effort 16.879, settle 4.691 s
-# held-out design (48 runs, other seeds and draws): pass 0.417, switching 11.41 /s, settle 4.057 s
-# search wall time 86 s with 1 worker(s)
+# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller literal --trials 200 --seed 0 --timing results/timing_live.json
+# study 'phase1_attitude_setting-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #194
+# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 0.375, switching 12.39 /s (4.09x floor), effort 16.590, settle 4.536 s
+# held-out design (48 runs, other seeds and draws): pass 0.417, switching 11.91 /s, settle 4.167 s
+# search wall time 85 s with 1 worker(s)
 #
 # Phase 1: conventional attitude setting (paper Table 2; docs/SCENARIOS.md "Phase 1").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -15,20 +15,20 @@ controller:
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
-    controller_type: literal  # tuned (phase1_attitude_setting-literal-s0 #189); was enhanced
+    controller_type: literal  # tuned (phase1_attitude_setting-literal-s0 #194); was enhanced
     a_c_deg_s2: 5.0                     # Table 2
-    r_deg_s2: 2.28864  # tuned (phase1_attitude_setting-literal-s0 #189); was 3.0
-    h0: 0.0169108  # tuned (phase1_attitude_setting-literal-s0 #189); was 0.1
+    r_deg_s2: 2.19836  # tuned (phase1_attitude_setting-literal-s0 #194); was 3.0
+    h0: 0.0222109  # tuned (phase1_attitude_setting-literal-s0 #194); was 0.1
     e_max_deg: 0.01                     # Table 2
-    theta_d0_deg: 0.00367642  # tuned (phase1_attitude_setting-literal-s0 #189); was 0.001
+    theta_d0_deg: 0.00356306  # tuned (phase1_attitude_setting-literal-s0 #194); was 0.001
     k_d_deg_per_deg_s2: 0.01            # Table 2
     theta_d_max_deg: 0.004              # project's clamp (docs/MATH.md s5, adaptive.py)
     beta01: -20.0                       # Table 2
     beta02: -300.0                      # Table 2
     beta03: -20.0                       # Table 2
-    delta_deg: 0.00965295  # tuned (phase1_attitude_setting-literal-s0 #189); was 0.01
+    delta_deg: 0.00260154  # tuned (phase1_attitude_setting-literal-s0 #194); was 0.01
     switching_tau_s: 0.12               # s = e + tau*e_dot (docs/MATH.md s5)
-    neso_omega_o_rad_s: 28.0138  # tuned (phase1_attitude_setting-literal-s0 #189)
+    neso_omega_o_rad_s: 32.639  # tuned (phase1_attitude_setting-literal-s0 #194)
 plant:
   ros__parameters:
     axes: [rx, rz]

@@ -1,8 +1,8 @@
-# Tuned by: tune config/phase2_separation_hold.yaml --controller literal --trials 200 --seed 0
-# study 'phase2_separation_hold-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #111
-# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 0.542, switching 15.59 /s (3.59x floor), effort 10.068, settle 0.000 s
-# held-out design (48 runs, other seeds and draws): pass 0.625, switching 16.53 /s, settle 0.000 s
-# search wall time 75 s with 1 worker(s)
+# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller literal --trials 200 --seed 0 --timing results/timing_live.json
+# study 'phase2_separation_hold-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #122
+# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 0.542, switching 19.81 /s (4.56x floor), effort 10.636, settle 0.000 s
+# held-out design (48 runs, other seeds and draws): pass 0.646, switching 24.28 /s, settle 0.000 s
+# search wall time 74 s with 1 worker(s)
 #
 # Phase 2: separation test, hold the connector's yaw (paper Table 3; docs/SCENARIOS.md "Phase 2").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -14,20 +14,20 @@ controller:
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
-    controller_type: literal  # tuned (phase2_separation_hold-literal-s0 #111); was enhanced
+    controller_type: literal  # tuned (phase2_separation_hold-literal-s0 #122); was enhanced
     a_c_deg_s2: 14.0                    # Table 3
-    r_deg_s2: 4.46704  # tuned (phase2_separation_hold-literal-s0 #111); was 1.0
-    h0: 0.0222109  # tuned (phase2_separation_hold-literal-s0 #111); was 0.1
+    r_deg_s2: 5.20746  # tuned (phase2_separation_hold-literal-s0 #122); was 1.0
+    h0: 0.0169108  # tuned (phase2_separation_hold-literal-s0 #122); was 0.1
     e_max_deg: 0.01                     # Table 3
-    theta_d0_deg: 0.00356306  # tuned (phase2_separation_hold-literal-s0 #111); was 0.001
+    theta_d0_deg: 0.000517377  # tuned (phase2_separation_hold-literal-s0 #122); was 0.001
     k_d_deg_per_deg_s2: 0.01            # Table 3
     theta_d_max_deg: 0.004              # project's clamp
     beta01: -60.0                       # Table 3
     beta02: -1000.0                     # Table 3
     beta03: -60.0                       # Table 3
-    delta_deg: 0.0214724  # tuned (phase2_separation_hold-literal-s0 #111); was 0.005
+    delta_deg: 0.0213438  # tuned (phase2_separation_hold-literal-s0 #122); was 0.005
     switching_tau_s: 0.12
-    neso_omega_o_rad_s: 37.3922  # tuned (phase2_separation_hold-literal-s0 #111)
+    neso_omega_o_rad_s: 38.314  # tuned (phase2_separation_hold-literal-s0 #122)
 plant:
   ros__parameters:
     axes: [ry]

@@ -1,8 +1,8 @@
-# Tuned by: tune config/phase3_docking_initial.yaml --controller literal --trials 200 --seed 0
-# study 'phase3_docking_initial-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #144
-# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 0.583, switching 16.90 /s (10.74x floor), effort 10.152, settle 3.167 s
-# held-out design (48 runs, other seeds and draws): pass 0.729, switching 19.02 /s, settle 2.344 s
-# search wall time 52 s with 1 worker(s)
+# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller literal --trials 200 --seed 0 --timing results/timing_live.json
+# study 'phase3_docking_initial-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #103
+# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 0.542, switching 15.77 /s (10.02x floor), effort 9.575, settle 3.047 s
+# held-out design (48 runs, other seeds and draws): pass 0.667, switching 16.27 /s, settle 2.297 s
+# search wall time 50 s with 1 worker(s)
 #
 # Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -14,20 +14,20 @@ controller:
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
-    controller_type: literal  # tuned (phase3_docking_initial-literal-s0 #144); was enhanced
+    controller_type: literal  # tuned (phase3_docking_initial-literal-s0 #103); was enhanced
     a_c_deg_s2: 10.0                    # Table 4
-    r_deg_s2: 2.63599  # tuned (phase3_docking_initial-literal-s0 #144); was 0.5
-    h0: 0.028655  # tuned (phase3_docking_initial-literal-s0 #144); was 0.1
+    r_deg_s2: 4.39671  # tuned (phase3_docking_initial-literal-s0 #103); was 0.5
+    h0: 0.0169108  # tuned (phase3_docking_initial-literal-s0 #103); was 0.1
     e_max_deg: 0.01                     # Table 4
-    theta_d0_deg: 0.0032266  # tuned (phase3_docking_initial-literal-s0 #144); was 0.001
+    theta_d0_deg: 0.00356306  # tuned (phase3_docking_initial-literal-s0 #103); was 0.001
     k_d_deg_per_deg_s2: 0.01            # Table 4
     theta_d_max_deg: 0.004              # project's clamp
     beta01: -40.0                       # Table 4
     beta02: -1000.0                     # Table 4
     beta03: -40.0                       # Table 4
-    delta_deg: 0.0278787  # tuned (phase3_docking_initial-literal-s0 #144); was 0.005
+    delta_deg: 0.00285992  # tuned (phase3_docking_initial-literal-s0 #103); was 0.005
     switching_tau_s: 0.12
-    neso_omega_o_rad_s: 26.4708  # tuned (phase3_docking_initial-literal-s0 #144)
+    neso_omega_o_rad_s: 30.3029  # tuned (phase3_docking_initial-literal-s0 #103)
 plant:
   ros__parameters:
     axes: [rx, rz]
