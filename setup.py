@@ -17,7 +17,7 @@ setup(
         ("share/" + package_name + "/config", glob("config/*.yaml") + glob("config/*.json")),
     ] + [
         ("share/" + package_name + "/" + d, glob(d + "/*.yaml"))
-        for d in ["config/paper"] + sorted(glob("config/tuned/*"))
+        for d in sorted(glob("config/tuned/*"))
     ],
     install_requires=["setuptools"],
     zip_safe=True,

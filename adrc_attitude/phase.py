@@ -45,17 +45,9 @@ GAINS = ("tuned", "hand-set")
 
 
 def tuned_file(phase_file, controller_type: str):
-    """The shipped tuned variant of a phase file for one comparator,
-    ``config/tuned/<controller>/<phase file name>`` (written by ``tune``), or None. (The
-    shipped phase files themselves hold the enhanced controller's tuned gains.)"""
+    """The shipped tuned variant of a phase file for one controller,
+    ``config/tuned/<controller>/<phase file name>`` (written by ``tune``), or None."""
     p = config_dir() / "tuned" / controller_type / pathlib.Path(phase_file).name
-    return p if p.is_file() else None
-
-
-def paper_file(phase_file):
-    """The phase with the paper's own gains (Tables 2-4), ``config/paper/<name>``, or
-    None."""
-    p = config_dir() / "paper" / pathlib.Path(phase_file).name
     return p if p.is_file() else None
 
 
@@ -69,16 +61,16 @@ def gains_of(path) -> str:
 
 
 def comparator_file(phase_file, controller_type: str, gains: str = "tuned"):
-    """``(path, label)``: the file a comparator runs a phase from. ``gains="tuned"``: its
-    tuned variant in ``config/tuned/`` when one ships, else the phase file itself;
-    ``gains="hand-set"``: the paper's gains (``config/paper/``) when the phase ships them,
-    else the phase file. The label says which gains the file holds."""
+    """``(path, label)``: the file a comparator runs a phase from. ``gains="tuned"`` takes
+    the tuned variant when one ships, else the phase file itself; ``gains="hand-set"``
+    always the phase file. The label says which gains the file holds for that
+    controller."""
     if gains not in GAINS:
         raise ValueError(f"gains must be one of {', '.join(GAINS)}, got {gains!r}")
-    t = tuned_file(phase_file, controller_type) if gains == "tuned" else paper_file(phase_file)
+    t = tuned_file(phase_file, controller_type) if gains == "tuned" else None
     src = t if t is not None else pathlib.Path(phase_file)
     label = gains_of(src)
-    if gains == "tuned" and controller_type != load_phase(src).controller.core.controller_type:
+    if label == "tuned" and controller_type != load_phase(src).controller.core.controller_type:
         label = "hand-set"        # another controller's tuned file: this one's gains are not
     return src, label
 

@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
-# The shipped gains: every controller on every phase, tuned by the same study (trials,
-# population, design, seed) under the live timing model of results/LIVE.md, from the
-# paper's phase files (config/paper/, never changed): the enhanced controller's into the
-# shipped phase files config/<phase file>, every comparator's into
-# config/tuned/<controller>/<phase file>. Two studies run at a time; the studies stay in
-# runs/tune/ (running it again resumes them).
+# The shipped tuned files: every controller on every phase, tuned by the same study
+# (trials, population, design, seed) under the live timing model config/timing_live_2core.json
+# (pooled by live-acceptance from 30 recorded runs of the phase files), from
+# the phase files (never changed), written to config/tuned/<controller>/<phase file>. Two
+# studies run at a time; the studies stay in runs/tune/ (running it again resumes them).
 #   scripts/tune_all.sh [--trials N] [--controllers a,b]   (default 200, all six)
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/enter.sh"
@@ -20,14 +19,13 @@ done
 mkdir -p runs/tune
 jobs=()
 for c in ${controllers//,/ }; do
-  for f in config/paper/phase1_attitude_setting.yaml config/paper/phase2_separation_hold.yaml \
-           config/paper/phase3_docking_initial.yaml; do
+  for f in config/phase1_attitude_setting.yaml config/phase2_separation_hold.yaml \
+           config/phase3_docking_initial.yaml; do
     jobs+=("$c $f")
   done
 done
 printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
   'python -m adrc_attitude.tune "$1" --controller "$0" --trials '"$trials"' --population 20 \
-     --timing results/timing_live.json --quiet --force \
-     --out "$(if [ "$0" = enhanced ]; then echo config; else echo "config/tuned/$0"; fi)/$(basename "$1")" \
-     > "runs/tune/$0-$(basename "$1" .yaml).json"'
-echo "wrote config/phase*.yaml and config/tuned/ (summaries in runs/tune/)"
+     --timing config/timing_live_2core.json --quiet --force \
+     --out "config/tuned/$0/$(basename "$1")" > "runs/tune/$0-$(basename "$1" .yaml).json"'
+echo "wrote config/tuned/ (summaries in runs/tune/)"

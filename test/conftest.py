@@ -10,8 +10,8 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "config"
-PHASE_FILES = sorted(CONFIG.glob("phase*.yaml"))      # shipped: the enhanced gains tuned
-PAPER_FILES = sorted((CONFIG / "paper").glob("phase*.yaml"))   # the paper's Tables 2-4
+PHASE_FILES = sorted(CONFIG.glob("phase*.yaml"))
+TUNED_ENHANCED = sorted((CONFIG / "tuned" / "enhanced").glob("phase*.yaml"))
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 

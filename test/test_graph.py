@@ -56,9 +56,8 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     from ament_index_python.packages import get_package_share_directory
     share = get_package_share_directory("adrc_attitude")
     assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(
-        [p.name for p in PHASE_FILES] + ["foxglove_layout.json", "paper", "tuned"])
-    assert sorted(os.listdir(os.path.join(share, "config", "paper"))) == sorted(
-        p.name for p in PHASE_FILES)
+        [p.name for p in PHASE_FILES]
+        + ["foxglove_layout.json", "timing_live_2core.json", "tuned"])
     shipped = sorted(p.relative_to(ROOT / "config").as_posix()
                      for p in (ROOT / "config" / "tuned").glob("*/*.yaml"))
     installed = sorted(f"tuned/{c}/{f}" for c in os.listdir(os.path.join(share, "config", "tuned"))

@@ -9,7 +9,7 @@ import pytest
 
 from adrc_attitude.phase import load_phase
 from adrc_attitude.simulation import run_phase, score_run, with_controller
-from conftest import PAPER_FILES, PHASE_FILES
+from conftest import PHASE_FILES, TUNED_ENHANCED
 
 
 def scores(phase, plant_kw=None, **core):
@@ -18,7 +18,7 @@ def scores(phase, plant_kw=None, **core):
     return score_run(phase, run_phase(phase, plant))
 
 
-@pytest.mark.parametrize("path", PHASE_FILES + PAPER_FILES,
+@pytest.mark.parametrize("path", PHASE_FILES + TUNED_ENHANCED,
                          ids=lambda p: f"{p.parent.name}/{p.stem}")
 def test_enhanced_meets_the_acceptance_on_every_step(path):
     phase = load_phase(path)
@@ -76,8 +76,7 @@ def test_separation_hold_with_other_seeds_and_a_larger_impulse(seed):
 
 @pytest.mark.parametrize("kind", ["relay", "literal"])
 def test_baseline_relay_and_literal_law_fail_phase1(kind):
-    # with the paper's gains (its Table 2): the comparison the paper's figures make
-    sc = scores(load_phase(PAPER_FILES[0]), controller_type=kind)
+    sc = scores(load_phase(PHASE_FILES[0]), controller_type=kind)
     failed = [s for s in sc if not s.passed]
     assert failed
     # they fail by overshooting past the paper's limit, as docs/MATH.md section 5 says of the

@@ -275,14 +275,15 @@ def test_compare_runs_each_comparator_from_its_tuned_file_and_says_so(capsys):
 
 
 def test_every_shipped_tuned_file_loads_and_names_its_study():
-    """The comparators' tuned files, and the shipped phase files (the enhanced controller's
-    tuned gains), each tuned from the paper's phase file of the same name."""
+    """Every controller's tuned file, tuned from the shipped phase file of the same name."""
     tuned = sorted((ROOT / "config" / "tuned").glob("*/*.yaml"))
-    assert len(tuned) == (len(CONTROLLER_TYPES) - 1) * len(PHASE_FILES)
-    for p in tuned + PHASE_FILES:
+    assert len(tuned) == len(CONTROLLER_TYPES) * len(PHASE_FILES)
+    for p in tuned:
         ph = load_phase(p)
-        kind = "enhanced" if p in PHASE_FILES else p.parent.name
+        kind = p.parent.name
         assert ph.controller.core.controller_type == kind
-        assert f"tune config/paper/{p.name} --controller {kind}" in p.read_text()
+        head = p.read_text().splitlines()[:6]
+        assert head[0].startswith(f"# Tuned by: tune config/{p.name} --controller {kind}")
+        assert "held-out design" in "\n".join(head)
         head = p.read_text().splitlines()[:6]
         assert head[0].startswith("# Tuned by: tune ") and "held-out design" in "\n".join(head)

@@ -1,8 +1,8 @@
-# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller ladrc --trials 200 --seed 0 --timing results/timing_live.json
+# Tuned by: tune config/phase2_separation_hold.yaml --controller ladrc --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase2_separation_hold-ladrc-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #197
-# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 1.000, switching 0.00 /s (0.00x floor), effort 1.686, settle 0.000 s
+# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 0.00 /s (0.00x floor), effort 1.686, settle 0.000 s
 # held-out design (48 runs, other seeds and draws): pass 1.000, switching 0.00 /s, settle 0.000 s
-# search wall time 69 s with 1 worker(s)
+# search wall time 0 s with 1 worker(s)
 #
 # Phase 2: separation test, hold the connector's yaw (paper Table 3; docs/SCENARIOS.md "Phase 2").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>

@@ -1,8 +1,8 @@
-# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller literal --trials 200 --seed 0 --timing results/timing_live.json
+# Tuned by: tune config/phase1_attitude_setting.yaml --controller literal --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase1_attitude_setting-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #194
-# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 0.375, switching 12.39 /s (4.09x floor), effort 16.590, settle 4.536 s
+# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 0.375, switching 12.39 /s (4.09x floor), effort 16.590, settle 4.536 s
 # held-out design (48 runs, other seeds and draws): pass 0.417, switching 11.91 /s, settle 4.167 s
-# search wall time 85 s with 1 worker(s)
+# search wall time 0 s with 1 worker(s)
 #
 # Phase 1: conventional attitude setting (paper Table 2; docs/SCENARIOS.md "Phase 1").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>

@@ -1,8 +1,8 @@
-# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller literal --trials 200 --seed 0 --timing results/timing_live.json
+# Tuned by: tune config/phase3_docking_initial.yaml --controller literal --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase3_docking_initial-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #103
-# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model results/timing_live.json; objectives of the chosen trial: pass 0.542, switching 15.77 /s (10.02x floor), effort 9.575, settle 3.047 s
+# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 0.542, switching 15.77 /s (10.02x floor), effort 9.575, settle 3.047 s
 # held-out design (48 runs, other seeds and draws): pass 0.667, switching 16.27 /s, settle 2.297 s
-# search wall time 50 s with 1 worker(s)
+# search wall time 0 s with 1 worker(s)
 #
 # Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>

@@ -1,3 +1,9 @@
+# Tuned by: tune config/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
+# study 'phase1_attitude_setting-enhanced-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #132
+# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 3.47 /s (1.14x floor), effort 7.999, settle 2.267 s
+# held-out design (48 runs, other seeds and draws): pass 1.000, switching 3.55 /s, settle 2.268 s
+# search wall time 0 s with 1 worker(s)
+#
 # Phase 1: conventional attitude setting (paper Table 2; docs/SCENARIOS.md "Phase 1").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
 # Angles in degrees, accelerations in deg/s^2 (the paper's units); SI on the topics.
@@ -9,19 +15,20 @@ controller:
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
-    controller_type: enhanced
+    controller_type: enhanced  # tuned (phase1_attitude_setting-enhanced-s0 #132); was enhanced
     a_c_deg_s2: 5.0                     # Table 2
-    r_deg_s2: 3.0                       # Table 2 gives 5 (= a_c): r < a_c - |a_d| is needed to follow the profile; braking margin (README, "Test phases")
-    h0: 0.1                             # Table 2
+    r_deg_s2: 3.62013  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 3.0
+    h0: 0.642817  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 0.1
     e_max_deg: 0.01                     # Table 2
-    theta_d0_deg: 0.001                 # Table 2
+    theta_d0_deg: 0.00338334  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 0.001
     k_d_deg_per_deg_s2: 0.01            # Table 2
     theta_d_max_deg: 0.004              # project's clamp (docs/MATH.md s5, adaptive.py)
     beta01: -20.0                       # Table 2
     beta02: -300.0                      # Table 2
     beta03: -20.0                       # Table 2
-    delta_deg: 0.01                     # not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README)
-    switching_tau_s: 0.12               # s = e + tau*e_dot (docs/MATH.md s5)
+    delta_deg: 0.00262365  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 0.01
+    switching_tau_s: 0.0868335  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 0.12
+    neso_omega_o_rad_s: 14.873  # tuned (phase1_attitude_setting-enhanced-s0 #132)
 plant:
   ros__parameters:
     axes: [rx, rz]
