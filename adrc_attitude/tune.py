@@ -27,6 +27,7 @@ import math
 import multiprocessing
 import os
 import pathlib
+import signal
 import sys
 import time
 import warnings
@@ -39,6 +40,17 @@ from . import tuning
 
 HEARTBEAT_S = 10
 GRACE_S = 60
+_STOP = []          # set by the first Ctrl-C: finish the trials in flight, then stop
+
+
+def _on_interrupt(signum, frame):
+    """The first interrupt lets the batch in flight finish and be told (no trial is left
+    half-written in the storage); a second one aborts at once."""
+    if _STOP:
+        raise KeyboardInterrupt
+    _STOP.append(True)
+    print("\ntune: interrupted; finishing the trials in flight (interrupt again to abort)",
+          file=sys.stderr, flush=True)
 
 
 class TuneError(Exception):
@@ -170,7 +182,7 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
     model = _timing_model(timing)
     done = []
     t0 = time.monotonic()
-    while True:
+    while not _STOP:
         optuna.storages.fail_stale_trials(study)
         batch = []
         try:
@@ -194,7 +206,7 @@ def _generation(study, storage, phase, runs, ranges, target, population, batch, 
     """Ask up to ``population`` trials into ``batch``, evaluate them in one batch, tell
     them (their numbers go to ``done``). True when the study has its trials."""
     from optuna.trial import TrialState
-    while len(batch) < population:
+    while len(batch) < population and not _STOP:
         if len(_alive(study)) >= target:
             break
         trial = study.ask()
@@ -271,6 +283,7 @@ def _timing_model(path):
 
 
 def _worker_entry(kw):
+    signal.signal(signal.SIGINT, _on_interrupt)
     try:
         work(**kw)
     except KeyboardInterrupt:
@@ -311,6 +324,7 @@ def main(argv=None):
               seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
               actuator=args.actuator)
     t0 = time.monotonic()
+    signal.signal(signal.SIGINT, _on_interrupt)
     ctx = multiprocessing.get_context("spawn")
     procs = [ctx.Process(target=_worker_entry, args=({**kw, "worker": w},))
              for w in range(1, args.workers)]
@@ -319,13 +333,13 @@ def main(argv=None):
     try:
         work(**kw, quiet=args.quiet, worker=0)
     except KeyboardInterrupt:
-        for p in procs:
-            p.join()
-        print(f"\ntune: interrupted; the study is kept in {url}: run the same command to "
-              "resume", file=sys.stderr)
-        return 130
+        _STOP.append(True)
     for p in procs:
         p.join()
+    if _STOP:
+        print(f"tune: stopped; the study is kept in {url}: run the same command to resume",
+              file=sys.stderr)
+        return 130
     wall = time.monotonic() - t0
     study = _open_study(url, name, settings, args.population, args.seed)
     ev = evaluated(study)
