@@ -93,10 +93,13 @@ class RecorderNode(Node):
         for t, g in self.bag.gaps().items():
             q = g.get("sequence")
             lost = f"; numbered: {q['published']} published, {q['lost']} lost" if q else ""
-            log = self.get_logger().warn if g["gaps"] or (q and q["lost"]) else \
-                self.get_logger().info
-            log(f"{t}: {g['count']} messages, median period {g['median_period_ms']} ms, "
-                f"{g['gaps']} gaps (longest interval {g['longest_gap_ms']} ms){lost}")
+            line = (f"{t}: {g['count']} messages, median period {g['median_period_ms']} ms, "
+                    f"{g['gaps']} gaps (longest interval {g['longest_gap_ms']} ms){lost}")
+            # one call site per severity: rclpy refuses a call site whose severity changes
+            if g["gaps"] or (q and q["lost"]):
+                self.get_logger().warn(line)
+            else:
+                self.get_logger().info(line)
         return super().destroy_node()
 
 

@@ -29,6 +29,19 @@ def read_all(path):
         return [(ch.topic, m.log_time, dec) for _, ch, m, dec in r.iter_decoded_messages()]
 
 
+def test_closing_reports_topics_with_and_without_gaps(ros_context, tmp_path):
+    """The closing report mixes warnings (gaps, losses) and infos; rclpy refuses a log call
+    site whose severity changes between calls, which made closing fail when the first
+    topic had gaps and the next none (found by a fresh-clone CI run)."""
+    ctx = ros_context()
+    rec = RecorderNode(context=ctx, parameter_overrides=[
+        Parameter("output_dir", value=str(tmp_path / "bag"))])
+    row = {"count": 3, "median_period_ms": 1.0, "longest_gap_ms": 5.0}
+    rec.bag.gaps = lambda: {"/a": {**row, "gaps": 1}, "/b": {**row, "gaps": 0},
+                            "/c": {**row, "gaps": 2}, "/d": {**row, "gaps": 0}}
+    rec.destroy_node()
+
+
 def test_recorded_messages_decode_without_rclpy_and_counts_match(ros_context, tmp_path):
     ctx = ros_context()
     out = tmp_path / "bag"
