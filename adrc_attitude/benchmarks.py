@@ -318,7 +318,7 @@ def main(argv=None):
     md = ["# Benchmarks", "",
           "Written by `scripts/bench.sh` (`python -m adrc_attitude.benchmarks"
           + (" " + " ".join(argv) if argv else "") + "`); every figure below was measured in "
-          "that run. Targets are the benchmarks issue's; nothing here is asserted by the test "
+          "that run. Targets are the project's; nothing here is asserted by the test "
           "suite.", "",
           "| machine | |", "|---|---|"] + [f"| {k} | {v} |" for k, v in m.items()] + [
           "", "## Controller step, per axis (phase 1 parameters, "

@@ -52,7 +52,7 @@ SWEEPS = {
                                                                        0.15), ""),
 }
 # joint Monte Carlo, every factor drawn uniformly at once (the coupled plant is a sweep
-# level of its own): "wide" spans the issue's ranges, "mild" what a calibrated bench sees
+# level of its own): "wide" spans the widest ranges studied, "mild" what a calibrated bench sees
 JOINT = {"inertia": (0.7, 1.3), "authority": (0.7, 1.3), "noise": (1.0, 10.0),
          "quantisation": (0.0001, 0.002), "delay": (0.0, 0.010), "saturation": (0.7, 1.0),
          "disturbance": (0.0, 0.5), "late": (0.0, 0.15)}
@@ -230,8 +230,8 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
                   + (f"{jr[0]:g} to {jr[1]:g}" if jr else "-") + " | "
                   + (f"{jm[0]:g} to {jm[1]:g}" if jm else "-") + " |")
     md += ["", f"Sweeps: {args.seeds} seeds per level. Joint: {args.joint} runs per phase, "
-           "controller and range set, every factor drawn uniformly at once (wide: the ranges "
-           "the issue asks for, all at their worst together; mild: what a calibrated bench "
+           "controller and range set, every factor drawn uniformly at once (wide: the widest "
+           "ranges studied, all at their worst together; mild: what a calibrated bench "
            "should stay within). Noise multiplies the phase's "
            "sensor noise RMS; disturbance replaces the phase's bias with +-level x a_c "
            "(sign alternating with the seed); saturation scales the torque limit (1 = I a_c, "
