@@ -179,6 +179,7 @@ def batch_section(phase, runs):
 def tune_section(quick=False, trials=40):
     """Wall time of ``tune`` on phase 1 (enhanced, the default design) with one worker and
     with two sharing one SQLite study, each a fresh study in a temporary folder."""
+    import json
     import subprocess
     import tempfile
     phase = str(CONFIG / "phase1_attitude_setting.yaml")
@@ -196,7 +197,6 @@ def tune_section(quick=False, trials=40):
             wall = time.perf_counter() - t0
             if r.returncode != 0:
                 raise RuntimeError(f"tune failed: {r.stderr.strip()}")
-            import json
             summary = json.loads(r.stdout)
             out.append({"workers": workers, "trials": n, "wall_s": wall,
                         "search_s": summary["wall_s"]})

@@ -51,28 +51,14 @@ def tuned_file(phase_file, controller_type: str):
     return p if p.is_file() else None
 
 
-def gains_of(path) -> str:
-    """``tuned`` for a file ``tune`` wrote (its first line says so), else ``hand-set``."""
-    try:
-        first = pathlib.Path(path).read_text().split("\n", 1)[0]
-    except OSError:
-        return "hand-set"
-    return "tuned" if first.startswith("# Tuned by: tune ") else "hand-set"
-
-
 def comparator_file(phase_file, controller_type: str, gains: str = "tuned"):
     """``(path, label)``: the file a comparator runs a phase from. ``gains="tuned"`` takes
-    the tuned variant when one ships, else the phase file itself; ``gains="hand-set"``
-    always the phase file. The label says which gains the file holds for that
-    controller."""
+    the tuned variant when one ships (label ``tuned``), else the phase file itself (label
+    ``hand-set``); ``gains="hand-set"`` always the phase file."""
     if gains not in GAINS:
         raise ValueError(f"gains must be one of {', '.join(GAINS)}, got {gains!r}")
     t = tuned_file(phase_file, controller_type) if gains == "tuned" else None
-    src = t if t is not None else pathlib.Path(phase_file)
-    label = gains_of(src)
-    if label == "tuned" and controller_type != load_phase(src).controller.core.controller_type:
-        label = "hand-set"        # another controller's tuned file: this one's gains are not
-    return src, label
+    return (t, "tuned") if t is not None else (pathlib.Path(phase_file), "hand-set")
 
 
 class PhaseFileError(ValueError):

@@ -148,8 +148,9 @@ def _open_study(url, name, settings, population, seed, start=None):
     stored = study.user_attrs.get("settings")
     if stored is None:
         study.set_user_attr("settings", settings)
-        if start:                       # the phase's own gains are the first trial
-            study.enqueue_trial(start, user_attrs={"start": "the phase file's gains"})
+        if start:     # the phase's own gains, clipped into the ranges, are the first trial
+            study.enqueue_trial(start, user_attrs={"start": "the phase file's gains, "
+                                                            "clipped into the ranges"})
     elif stored != settings:
         diff = sorted(k for k in settings if stored.get(k) != settings[k])
         raise TuneError(f"study {name!r} was made with other settings ({', '.join(diff)}); "
@@ -177,9 +178,9 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
     study = _open_study(url, name, settings, population, seed + worker)
     storage = study._storage
     phase = _phase(phase_file, controller, actuator)
-    runs = tuning.design(nominal, mild, seed)
     ranges = tuning.space(phase, controller)
-    model = _timing_model(timing)
+    # the design's plants and ticks do not depend on the candidates: built once
+    runs = tuning.prepare(phase, tuning.design(nominal, mild, seed), _timing_model(timing))
     done = []
     t0 = time.monotonic()
     while not _STOP:
@@ -187,7 +188,7 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
         batch = []
         try:
             finished = _generation(study, storage, phase, runs, ranges, target, population,
-                                   batch, done, model)
+                                   batch, done)
         except BaseException:           # an interrupt or a crash: nothing left RUNNING
             for t, _c in batch:
                 if t.number not in done:
@@ -202,7 +203,7 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
     return done
 
 
-def _generation(study, storage, phase, runs, ranges, target, population, batch, done, model):
+def _generation(study, storage, phase, runs, ranges, target, population, batch, done):
     """Ask up to ``population`` trials into ``batch``, evaluate them in one batch, tell
     them (their numbers go to ``done``). True when the study has its trials."""
     from optuna.trial import TrialState
@@ -229,7 +230,7 @@ def _generation(study, storage, phase, runs, ranges, target, population, batch, 
     def beat(*_):
         for t, _c in batch:
             storage.record_heartbeat(t._trial_id)
-    evals = tuning.evaluate(phase, [c for _, c in good], runs, beat, model) if good else []
+    evals = tuning.evaluate(phase, [c for _, c in good], runs, beat) if good else []
     by_trial = {t.number: e for (t, _c), e in zip(good, evals)}
     for t, _c in batch:
         e = by_trial.get(t.number)
@@ -263,7 +264,7 @@ def _progress(study, target, elapsed):
     ev = evaluated(study)
     best = ""
     if ev:
-        t, e = tuning.choose([(t, e) for t, e in ev])
+        t, e = tuning.choose(ev)
         best = (f"  best #{t.number}: pass {100 * e.pass_share:.0f} %, "
                 f"{e.switching_over_floor:.1f}x floor, effort {e.effort_u_s:.2f}, "
                 f"settle {e.settle_s:.2f} s")
@@ -312,13 +313,13 @@ def main(argv=None):
     if url is None:
         run_dir.mkdir(parents=True, exist_ok=True)
         url = f"sqlite:///{(run_dir / 'study.db').resolve()}"
-    _timing_model(args.timing)                                  # fails early
+    model = _timing_model(args.timing)                          # fails early
     settings = _settings(args, phase_path.read_text(),
                          pathlib.Path(args.timing).read_text() if args.timing else "")
     base = phase.controller.core
     start = {k: min(hi, max(lo, getattr(base, k)))
              for k, (lo, hi, _log) in tuning.space(phase, args.controller).items()}
-    _open_study(url, name, settings, args.population, args.seed, start)  # fails early
+    study = _open_study(url, name, settings, args.population, args.seed, start)  # fails early
     kw = dict(url=url, name=name, settings=settings, phase_file=str(phase_path),
               controller=args.controller, target=args.trials, population=args.population,
               seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
@@ -341,7 +342,6 @@ def main(argv=None):
               file=sys.stderr)
         return 130
     wall = time.monotonic() - t0
-    study = _open_study(url, name, settings, args.population, args.seed)
     ev = evaluated(study)
     if not ev:
         raise TuneError(f"study {name!r}: no candidate passed the parameter rules")
@@ -352,14 +352,14 @@ def main(argv=None):
     held = tuning.evaluate(phase, [tuning.candidate(phase, values)],
                            tuning.design(args.held_out // 2, args.held_out - args.held_out // 2,
                                          args.seed + tuning.HELD_OUT_OFFSET),
-                           timing=_timing_model(args.timing))[0]
-    n_complete = len(study.get_trials(deepcopy=False))
+                           timing=model)[0]
+    n_asked = len(study.get_trials(deepcopy=False))
     header = [
         f"Tuned by: tune {phase_path} --controller {args.controller} --trials {args.trials} "
         f"--seed {args.seed}" + (f" --actuator {args.actuator}" if args.actuator else "")
         + (f" --timing {args.timing}" if args.timing else ""),
         f"study {name!r} (NSGA-II, population {args.population}), {args.trials} complete "
-        f"trials ({n_complete} asked), chosen trial #{best.number}",
+        f"trials ({n_asked} asked), chosen trial #{best.number}",
         f"design: {args.nominal} nominal + {args.mild} mild-joint runs"
         + (f", controller ticks from the timing model {args.timing}" if args.timing else "")
         + "; objectives of "

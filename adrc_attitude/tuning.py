@@ -82,12 +82,19 @@ def _finite(x, fallback):
     return x if x is not None and math.isfinite(x) else fallback
 
 
-def evaluate(phase, candidates, runs, progress=None, timing=None):
-    """Every candidate (a :class:`ControllerConfig` of the phase's controller) on every
-    run of the design, in one batch; a list of :class:`Evaluation` in candidate order.
-    With a :class:`adrc_attitude.timing.TimingModel`, each run's controller ticks are
-    drawn from it (with the run's seed) instead of from the design's ``late`` factor."""
-    n = len(runs)
+@dataclass(frozen=True)
+class Prepared:
+    """A design made ready for a phase: every run's plant and controller ticks. They do
+    not depend on the candidates, so a study builds them once (:func:`prepare`)."""
+
+    plants: list
+    ticks: np.ndarray        # (steps, runs) core steps per period, or None: ideal timing
+
+
+def prepare(phase, runs, timing=None) -> Prepared:
+    """The plants and ticks of ``runs`` on ``phase``. With a
+    :class:`adrc_attitude.timing.TimingModel`, each run's controller ticks are drawn from
+    it (with the run's seed) instead of from the design's ``late`` factor."""
     plants = [plant_for(phase, r.factors, r.seed) for r in runs]
     steps = int(round(phase.schedule.duration_s / phase.controller.core.dt_s))
     if timing is not None:
@@ -95,11 +102,22 @@ def evaluate(phase, candidates, runs, progress=None, timing=None):
         ticks = [tick_steps(timing, steps, phase.controller.core.dt_s, r.seed) for r in runs]
     else:
         ticks = [ticks_for(phase, r.factors, r.seed) for r in runs]
-    ts = None
+    one = None
     if any(t is not None for t in ticks):
         one = np.stack([np.ones(steps, dtype=np.int64) if t is None else t for t in ticks],
                        axis=1)
-        ts = np.tile(one, (1, len(candidates)))
+    return Prepared(plants, one)
+
+
+def evaluate(phase, candidates, runs, progress=None, timing=None):
+    """Every candidate (a :class:`ControllerConfig` of the phase's controller) on every
+    run of the design (a list of :class:`DesignRun`, or a :class:`Prepared` one), in one
+    batch; a list of :class:`Evaluation` in candidate order. ``timing``: see
+    :func:`prepare`."""
+    prep = runs if isinstance(runs, Prepared) else prepare(phase, runs, timing)
+    plants = prep.plants
+    n = len(plants)
+    ts = None if prep.ticks is None else np.tile(prep.ticks, (1, len(candidates)))
     ctrls = [c for c in candidates for _ in range(n)]
     lg = run_batch(phase, plants * len(candidates), ctrls, record_u=True, record_relay=True,
                    dtype=np.float32, tick_steps=ts, progress=progress)
