@@ -89,8 +89,14 @@ class PlantNode(Node):
         values = [0.0] * self.plant.n
         for i, v in zip(self.cmd_idx, data):
             values[i] = v
+        now = time.monotonic()
+        # The world runs up to now with what was held: the command acts from when it
+        # arrived. After a stall of this process the queued commands arrive together; the
+        # newest must not be applied to the time missed before it (a relay pulse at full
+        # authority held over a 100 ms stall moved an axis by 0.1 deg in a fault test).
+        self.advance_to(now)
         self.plant.command(values)
-        self.cmd_at = time.monotonic()
+        self.cmd_at = now
         self.timed_out = False
 
     def on_disturbance(self, msg):
@@ -100,10 +106,12 @@ class PlantNode(Node):
             self.get_logger().warn(f"plant/disturbance refused: {v} (finite, |x| <= "
                                    f"{MAX_INJECT_NM:g} N m)", throttle_duration_sec=1.0)
             return
+        self.advance_to(time.monotonic())            # acts from when it arrived
         self.plant.inject([v[a] for a in self.cfg.axes])
 
-    def on_tick(self):
-        now = time.monotonic()
+    def advance_to(self, now):
+        """Integrate the substeps due by ``now`` (monotonic) with the held command, which
+        gives way to zero torque where it times out."""
         p = self.plant
         if self.cmd_at is None:
             # no loop closed yet: the mock-up is held still and its clock does not run, so a
@@ -126,6 +134,10 @@ class PlantNode(Node):
                 p.command([0.0] * p.n)
         for _ in range(max(0, due)):
             p.substep()
+
+    def on_tick(self):
+        self.advance_to(time.monotonic())
+        p = self.plant
         stamp = self.get_clock().now().to_msg()
         self.js.header.stamp = stamp
         # the stream's number (docs/ros_contract.md)

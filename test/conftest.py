@@ -58,7 +58,7 @@ def params_args(path):
 # Tiers: `unit` (pure cores and tools), `node` (nodes in-process on a private context),
 # `live` (processes over DDS on this host). CI runs them all; `pytest -m unit` is the fast
 # loop. The tier follows the module (and one benchmark smoke test that starts processes).
-NODE_MODULES = {"test_controller_node", "test_fuzz"}
+NODE_MODULES = {"test_controller_node", "test_fuzz", "test_plant_node"}
 LIVE_MODULES = {"test_graph", "test_faults", "test_recorder", "test_replay"}
 LIVE_TESTS = {"test_loop_benchmark_reports_every_figure"}
 

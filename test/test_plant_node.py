@@ -1,0 +1,73 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""The plant node's clock: what the simulated world does across a stall of the plant's own
+process. The node is built in-process on a private context and driven by hand on a fake
+monotonic clock (no timers spin)."""
+import math
+
+import pytest
+
+INERTIA = 50.0                       # [kg m^2] the PlantConfig default
+H = 1e-3                             # [s] substep: plant_rate_hz 1000
+
+
+@pytest.fixture
+def plant_node(ros_context, monkeypatch):
+    from rclpy.parameter import Parameter
+    import sim_plant.plant_node as pn
+    clock = [100.0]
+    monkeypatch.setattr(pn.time, "monotonic", lambda: clock[0])
+    ctx = ros_context()
+    node = pn.PlantNode(context=ctx, parameter_overrides=[
+        Parameter("plant_rate_hz", value=1000.0), Parameter("sensor_rate_hz", value=500.0),
+        Parameter("command_timeout_s", value=0.02)])
+    from std_msgs.msg import Float64MultiArray
+
+    def command(rx):
+        node.on_command(Float64MultiArray(data=[rx, 0.0]))
+    yield node, clock, command
+    node.destroy_node()
+
+
+def test_commands_queued_over_a_stall_act_from_when_they_arrive(plant_node):
+    """+1 N m at t = 0, then the process stalls for 110 ms; a -1 N m command that was
+    queued meanwhile is taken at the end of the stall. The world must have run the +1 until
+    its 20 ms timeout, then coasted with zero torque: angle 0.5 a T^2 + a T (t - T) with
+    a = 1/I, T = 20 ms (constant acceleration, integrated exactly by the substep). Applying
+    the late command to the missed time instead would have braked the axis for 110 ms at
+    full torque and left it moving backwards."""
+    node, clock, command = plant_node
+    command(1.0)
+    clock[0] += 0.0105
+    node.on_tick()
+    clock[0] += 0.100                                   # the stall
+    command(-1.0)
+    node.on_tick()
+    p = node.plant
+    a, T, t = 1.0 / INERTIA, 0.020, p.k * H
+    assert p.k == 110
+    expected = 0.5 * a * T * T + a * T * (t - T)
+    # the timeout falls on a substep boundary to within one substep of thrust
+    assert p.angle[0] == pytest.approx(expected, abs=1.01 * a * H * t)
+    assert p.rate[0] == pytest.approx(a * T, abs=1.01 * a * H)
+    assert p.angle[1] == 0.0
+    # and the new command acts from here on
+    clock[0] += 0.010
+    node.on_tick()
+    assert node.plant.rate[0] == pytest.approx(a * T - a * 0.010, abs=2.02 * a * H)
+
+
+def test_a_disturbance_injected_after_a_stall_acts_from_when_it_arrives(plant_node):
+    node, clock, command = plant_node
+    from geometry_msgs.msg import Vector3Stamped
+    command(0.0)
+    clock[0] += 0.0505
+    m = Vector3Stamped()
+    m.vector.x = 5.0
+    node.on_disturbance(m)
+    assert node.plant.k == 50 and node.plant.rate[0] == 0.0
+    clock[0] += 0.0105
+    node.on_tick()
+    # the injection acts on the substeps after it arrived, not on the 50 before
+    assert node.plant.rate[0] == pytest.approx(5.0 / INERTIA * (node.plant.k - 50) * H)
+    assert math.isfinite(node.plant.angle[0])
