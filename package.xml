@@ -19,6 +19,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- compiles the control-law kernels (adrc_attitude/core/kernel.py); without it they run as Python -->
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <!-- recording and reading MCAP bags, and tune: pip packages pinned in requirements.txt -->

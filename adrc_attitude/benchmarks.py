@@ -62,7 +62,8 @@ def machine():
             return "not installed"
     return {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
             "cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
-            "rclpy": ver("ros-jazzy-rclpy"), "numpy": ver("numpy"), "adrc (PyPI)": ver("adrc")}
+            "rclpy": ver("ros-jazzy-rclpy"), "numpy": ver("numpy"), "numba": ver("numba"),
+            "adrc (PyPI)": ver("adrc")}
 
 
 def inputs(n, dt):
@@ -203,7 +204,29 @@ def tune_section(quick=False, trials=40):
     return out
 
 
-SECTIONS = ("batch", "tune")
+def kernel_section():
+    """The control-law kernels' compile time: a fresh process on an empty numba cache
+    (cold), then a second process on the cache the first left (warm), each the wall time
+    from the interpreter's start to every kernel ready."""
+    import subprocess
+    import tempfile
+    code = ("import time; t0 = time.perf_counter(); from adrc_attitude.core import kernel; "
+            "w = kernel.warm(); print(time.perf_counter() - t0, w, kernel.HAVE_NUMBA)")
+    out = {}
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d)
+        for name in ("cold", "warm"):
+            t0 = time.perf_counter()
+            r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                               text=True, check=True)
+            total, warm, have = r.stdout.split()
+            out[name] = {"process_s": time.perf_counter() - t0, "import_and_warm_s": float(total),
+                         "warm_s": float(warm)}
+        out["numba"] = have == "True"
+    return out
+
+
+SECTIONS = ("batch", "tune", "kernel")
 
 
 def only(section, args):
@@ -215,6 +238,9 @@ def only(section, args):
         figs = {"phase": phase.name, "simulated_s": short.schedule.duration_s,
                 "runs": 20 if args.quick else args.batch,
                 "rows": batch_section(short, 20 if args.quick else args.batch)}
+    elif section == "kernel":
+        k = kernel_section()
+        figs = {"numba": k.pop("numba"), "rows": [{"cache": n, **v} for n, v in k.items()]}
     else:
         figs = {"rows": tune_section(args.quick)}
     figs["machine"] = machine()
@@ -279,6 +305,10 @@ def main(argv=None):
     for kind, s_rate, b_rate, ratio in per_kind:
         print(f"batch {kind:<10} {B} runs: {b_rate:,.0f} axis-steps/s, scalar {s_rate:,.0f}: "
               f"x{ratio:.0f}", flush=True)
+    kern = kernel_section()
+    for name in ("cold", "warm"):
+        print(f"kernels {name}: ready {kern[name]['import_and_warm_s']:.2f} s after the "
+              f"interpreter started", flush=True)
     tune_rows = tune_section(quick)
     for r in tune_rows:
         print(f"tune {r['trials']} trials, {r['workers']} worker(s): {r['wall_s']:.1f} s",
@@ -352,6 +382,19 @@ def main(argv=None):
            f"Enhanced: {enh_b[1]:,.0f} axis-steps/s ({enh_b[1] / 1e7:.2f} of the target) and "
            f"{enh_b[2]:.0f}x scalar ({'met' if enh_b[2] >= 100 else 'missed'}); best variant "
            f"{best:.0f}x. The batch and scalar simulators agree bit for bit (test/test_batch.py)."]
+    md += ["", "## Control-law kernels (numba, `adrc_attitude/core/kernel.py`)", "",
+           "A fresh process imports the kernels and compiles every one (`kernel.warm()`, "
+           "which the controller node calls before its timer starts), first on an empty "
+           "numba cache, then on the cache the first left:", "",
+           "| cache | import + compile or load [s] | of which compile or load [s] | "
+           "whole process [s] |", "|---|---|---|---|"]
+    md += [f"| {n} | {kern[n]['import_and_warm_s']:.2f} | {kern[n]['warm_s']:.2f} | "
+           f"{kern[n]['process_s']:.2f} |" for n in ("cold", "warm")]
+    md += ["", f"Target: the node starts within 2 s from a warm cache: kernels ready "
+           f"{kern['warm']['import_and_warm_s']:.2f} s after the interpreter started "
+           f"({'met' if kern['warm']['import_and_warm_s'] <= 2.0 else 'missed'}; rclpy's "
+           "own start comes on top)." + ("" if kern["numba"] else
+                                         " numba is not installed: the kernels ran as Python.")]
     one = tune_rows[0]
     md += ["", f"## tune (phase 1, enhanced, {one['trials']} trials, the default design: 8 "
            "nominal + 16 mild-joint runs per trial, NSGA-II population 10; a fresh SQLite "

@@ -20,7 +20,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Int8MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool, Trigger
 
-from .core import STATE_FIELDS, make_axis_controller
+from .core import STATE_FIELDS, kernel, make_axis_controller
 from .core.config import ControllerConfig
 from .core.errors import ParameterError
 from .core.loop import ControlLoop
@@ -102,6 +102,8 @@ class ControllerNode(Node):
         self._names = node_names + core_names
         self.section = controller_section(values_of(self, self._names))   # raises if bad
         self.axes = self.section.axes
+        # the control-law kernels compiled or loaded now, not in the first control period
+        self.kernel_ready_s = kernel.warm()
         self._build(self.section)
         self.counts = {"not_finite": 0, "unknown_axis": 0, "wrong_length": 0,
                        "missing_axis": 0, "out_of_order": 0, "setpoint_clamped": 0,
@@ -150,7 +152,8 @@ class ControllerNode(Node):
         self._relay_listened = True         # until the first diagnostics look
         self.get_logger().info(
             f"controlling {list(self.axes)} with '{self.section.core.controller_type}' at "
-            f"{self.section.core.rate_hz:.0f} Hz")
+            f"{self.section.core.rate_hz:.0f} Hz (kernels ready in {self.kernel_ready_s:.2f} s"
+            f"{'' if kernel.HAVE_NUMBA else ', numba absent: running them as Python'})")
 
     @property
     def feedback_at(self):

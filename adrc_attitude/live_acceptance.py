@@ -59,9 +59,13 @@ def bench_once(phase_file, runs_dir):
     """One run as a user starts it (its own process); the bench's JSON."""
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.bench", str(phase_file), "--json",
                         "--runs", str(runs_dir)], capture_output=True, text=True, timeout=300)
-    if r.returncode not in (0, 1):
-        return {"passed": False, "error": r.stderr.strip()[-500:]}
-    return json.loads(r.stdout)
+    if r.returncode in (0, 1):
+        try:
+            return json.loads(r.stdout)
+        except ValueError:                 # exit 1 from a crash, not from a failing run
+            pass
+    return {"passed": False, "error": f"bench exited {r.returncode}: " +
+            (r.stderr.strip()[-500:] or "no output")}
 
 
 def main(argv=None):

@@ -58,7 +58,7 @@ def rerun(bag, phase, overrides=None):
             sp, y = r[ix["setpoint_deg"]], r[ix["measured_deg"]]
             if k == 0:
                 # the recorder joins a running controller: resume from its recorded state
-                if not hasattr(c, "restore"):
+                if not c.restorable:
                     raise BagError(f"{bag}: the recording starts mid-run and a "
                                    f"'{phase.controller.core.controller_type}' controller "
                                    "cannot be resumed from its recorded state")

@@ -187,13 +187,11 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             if cmd_at is not None:  # the held command runs until it times out
                 held = max(0, int((cmd_at + command_timeout_s - t0) / h + 1e-9) - plant.k)
                 if held < due:
-                    for _ in range(held):
-                        plant.substep()
+                    plant.run(held)
                     due -= held
                     plant.command([0.0] * plant.n)
                     cmd_at = None
-            for _ in range(max(0, due)):
-                plant.substep()
+            plant.run(due)
             last_plant = t
             if deferred is not None:   # the plant node takes them after its timer
                 plant.command(deferred[1])

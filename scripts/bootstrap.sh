@@ -23,3 +23,9 @@ fi
 colcon --log-base log build --base-paths . --build-base build --install-base install \
   > log/colcon-build.txt 2>&1 || {
   cat log/colcon-build.txt >&2; echo "colcon build failed" >&2; exit 1; }
+# Compile the control-law kernels once, for the source tree (tests, tools) and for the
+# installed package (the nodes): later processes load the cached machine code.
+warm='from adrc_attitude.core import kernel as c; from sim_plant import kernel as p
+print(f"kernels compiled or loaded: control laws {c.warm():.2f} s, plant {p.warm():.2f} s")'
+python -c "$warm"
+(set +u; . install/setup.bash; cd /; python -c "$warm")

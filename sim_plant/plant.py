@@ -8,12 +8,21 @@ axis. Coupled: Euler's equation ``I w_dot + w x (I w) = T`` with principal inert
 angles as the integrals of the body rates (small angles), to test the paper's decoupling.
 Coulomb friction opposes the rate, and holds the axis at rest while the other torques are
 below it (stiction). Deterministic for a given seed.
-"""
 
-from .actuator import Actuator
+The equations are written once, in :mod:`sim_plant.kernel`. :class:`Rows` holds the kernel's
+arrays for a list of configs; :class:`Plant` is one run of it (lists of floats, what the
+node and the scalar simulator read), :class:`sim_plant.batch.BatchPlant` many (arrays of
+shape ``(runs, axes)``).
+"""
+import math
+
+import numpy as np
+
+from . import kernel as K
 from .config import AXES, PlantConfig
-from .disturbance import DEG, DisturbanceProfile
-from .sensor import Sensor
+from .noise import key_hash
+
+DEG = math.pi / 180.0
 
 # After a stall of its process the live plant (plant_node) integrates the time it missed,
 # as the real mock-up would have moved on meanwhile: with the command it holds, and with
@@ -30,6 +39,10 @@ MAX_CATCH_UP_S = 1.0
 # ``simulate --timing BAG --plant-command-timeout 0.1``).
 COMMAND_TIMEOUT_S = 0.02
 
+# what every run of one set of rows must share: it shapes the arrays and the clock
+SHARED = ("axes", "dynamics", "plant_rate_hz", "sensor_rate_hz", "actuator_mode",
+          "disturbance_axes")
+
 
 def stream_keys(seed: int, i: int):
     """Noise stream keys of axis ``i``: disturbance, sensor angle, sensor rate."""
@@ -37,112 +50,128 @@ def stream_keys(seed: int, i: int):
     return b + 1, b + 2, b + 3
 
 
-class Plant:
-    def __init__(self, cfg: PlantConfig):
-        self.cfg = cfg
-        self.axes = tuple(cfg.axes)
-        self.n = len(self.axes)
-        h = cfg.substep_s
-        self.h = h
-        self.inertia = tuple(cfg.inertia_kgm2)
-        self.coulomb = tuple((cfg.coulomb_deg_s2 * DEG if a in cfg.disturbance_axes else 0.0)
-                             for a in self.axes)
-        delay_steps = int(round(cfg.sensor_delay_s / h))
-        self.sensor_every = max(1, int(round(cfg.plant_rate_hz / cfg.sensor_rate_hz)))
-        self.dist = [DisturbanceProfile(cfg, h, stream_keys(cfg.seed, i)[0],
-                                        a in cfg.disturbance_axes)
-                     for i, a in enumerate(self.axes)]
-        self.sensors = [Sensor(cfg.sensor_noise_deg * DEG, cfg.sensor_quantisation_deg * DEG,
-                               cfg.rate_noise_deg_s * DEG, delay_steps,
-                               *stream_keys(cfg.seed, i)[1:])
-                        for i in range(self.n)]
-        self.act = [Actuator(cfg.actuator_mode, cfg.torque_limit_nm[i], cfg.actuator_lag_s,
-                             cfg.relay_torque_nm[i], cfg.min_on_time_s, h, cfg.torque_gain)
-                    for i in range(self.n)]
-        if cfg.dynamics == "coupled":
-            self.body = [self.axes.index(a) for a in AXES]   # index of body x, y, z
+class Rows:
+    """The kernel's arrays for the runs ``cfgs`` (one row each), advanced in lockstep."""
+
+    def __init__(self, cfgs, what="plant"):
+        cfgs = list(cfgs)
+        if not cfgs or not all(isinstance(c, PlantConfig) for c in cfgs):
+            raise ValueError(f"{what}: needs a non-empty list of PlantConfig")
+        c0 = cfgs[0]
+        for name in SHARED:
+            for i, c in enumerate(cfgs):
+                if getattr(c, name) != getattr(c0, name):
+                    raise ValueError(f"{what}: run {i} has {name}={getattr(c, name)!r}, run 0 "
+                                     f"{getattr(c0, name)!r}; every run of a batch must share "
+                                     f"{', '.join(SHARED)}")
+        ne = len(c0.event_times_s)
+        if any(len(c.event_times_s) != ne for c in cfgs):
+            raise ValueError(f"{what}: every run must have the same number of events")
+        self.cfgs = cfgs
+        self.axes = tuple(c0.axes)
+        self.B, self.n = len(cfgs), len(self.axes)
+        self.h = h = c0.substep_s
+        self.coupled = c0.dynamics == "coupled"
+        self.relay_mode = c0.actuator_mode == "relay"
+        self.sensor_every = max(1, int(round(c0.plant_rate_hz / c0.sensor_rate_hz)))
+        self.body = np.array([self.axes.index(a) for a in AXES] if self.coupled else [0, 0, 0],
+                             dtype=np.int64)
+        B, n = self.B, self.n
+        PP = np.zeros((B, n, K.NQ))
+        EV = np.zeros((B, n, ne, 3))
+        bases = np.zeros((B, n, 3), dtype=np.uint64)
+        for b, c in enumerate(cfgs):
+            lag = c.actuator_lag_s
+            for i, a in enumerate(self.axes):
+                k = DEG if a in c.disturbance_axes else 0.0
+                q = PP[b, i]
+                q[K.Q_INERTIA] = c.inertia_kgm2[i]
+                q[K.Q_LIMIT] = c.torque_limit_nm[i]
+                q[K.Q_RELAY_T] = c.relay_torque_nm[i]
+                q[K.Q_GAIN] = c.torque_gain
+                q[K.Q_BIAS] = c.bias_deg_s2 * k
+                q[K.Q_AMP] = c.sine_amp_deg_s2 * k
+                q[K.Q_W] = 2.0 * math.pi * c.sine_freq_hz
+                q[K.Q_NRMS] = c.noise_rms_deg_s2 * k
+                q[K.Q_NA] = math.exp(-2.0 * math.pi * c.noise_bandwidth_hz * h)
+                q[K.Q_NB] = math.sqrt(1.0 - q[K.Q_NA] * q[K.Q_NA])
+                q[K.Q_COUL] = c.coulomb_deg_s2 * k
+                q[K.Q_S_NOISE] = c.sensor_noise_deg * DEG
+                q[K.Q_S_QUANT] = c.sensor_quantisation_deg * DEG
+                q[K.Q_R_NOISE] = c.rate_noise_deg_s * DEG
+                q[K.Q_ALPHA] = 1.0 - math.exp(-h / lag) if lag > 0.0 else 1.0
+                q[K.Q_MIN_ON] = c.min_on_time_s
+                q[K.Q_DELAY] = int(round(c.sensor_delay_s / h))
+                for e in range(ne):
+                    EV[b, i, e] = (c.event_times_s[e], c.event_durations_s[e],
+                                   c.event_magnitudes_deg_s2[e] * k)
+                bases[b, i] = [key_hash(s) for s in stream_keys(c.seed, i)]
+        self.PP, self.EV, self.BASES = PP, EV, bases
+        self.slots = int(PP[:, :, K.Q_DELAY].max()) + 1
+        self.initial = np.array([[d * DEG for d in c.initial_deg] for c in cfgs])
         self.reset()
 
     def reset(self):
-        self.t = 0.0
         self.k = 0
-        self.angle = [d * DEG for d in self.cfg.initial_deg]
-        self.rate = [0.0] * self.n
-        self.dist_acc = [0.0] * self.n      # true disturbance, incl. friction [rad/s^2]
-        self.torque = [0.0] * self.n        # delivered torque [N m]
-        self.injected_nm = [0.0] * self.n   # operator-injected disturbance torque [N m]
-        for a in self.act:
-            a.reset()
-        for i, s in enumerate(self.sensors):
-            s.reset(self.angle[i], 0.0)
-        self._sample()
+        self.SS = np.zeros((self.B, self.n, K.NX))
+        self.SS[:, :, K.X_ANGLE] = self.initial
+        self.HIST = np.zeros((self.B, self.slots, self.n, 2))
+        K.start_rows(self.PP, self.SS, self.BASES, self.HIST)
 
-    def inject(self, torques_nm):
-        """Extra disturbance torque per axis [N m] on top of the profile, until changed."""
-        self.injected_nm = [float(x) for x in torques_nm]
+    @property
+    def t(self) -> float:
+        """Simulated time [s]: substep ``k`` starts at ``k h``."""
+        return self.k * self.h
 
-    def command(self, values):
-        """Torque per axis [N m] (torque mode) or relay state per axis (relay mode)."""
-        for a, v in zip(self.act, values):
-            a.command = float(v)
+    def run(self, steps: int) -> None:
+        """Integrate ``steps`` whole substeps of every run."""
+        if steps > 0:
+            K.run_rows(self.PP, self.SS, self.EV, self.BASES, self.HIST, self.k, int(steps),
+                       self.h, self.coupled, self.relay_mode, self.body, self.sensor_every)
+            self.k += int(steps)
 
-    def _sample(self):
-        self.measured = [s.read() for s in self.sensors]
+    def substep(self) -> None:
+        """Integrate one substep of ``1/plant_rate_hz``."""
+        self.run(1)
 
     def advance(self, duration_s: float) -> None:
         """Integrate whole substeps until ``duration_s`` more has elapsed."""
-        steps = int(round(duration_s / self.h))
-        for _ in range(steps):
-            self.substep()
+        self.run(int(round(duration_s / self.h)))
 
-    def substep(self):
-        """Integrate one substep of ``1/plant_rate_hz``."""
-        h, t, n = self.h, self.t, self.n
-        ext = [d.step(t) + j / i for d, j, i in zip(self.dist, self.injected_nm, self.inertia)]
-        tq = [a.step() for a in self.act]
-        acc = [0.0] * n
-        extra = [0.0] * n                       # gyroscopic acceleration (coupled only)
-        if self.cfg.dynamics == "coupled":
-            ix, iy, iz = self.body
-            I, w = self.inertia, self.rate
-            gyro = [(I[iy] - I[iz]) * w[iy] * w[iz],     # -(w x Iw)_x
-                    (I[iz] - I[ix]) * w[iz] * w[ix],
-                    (I[ix] - I[iy]) * w[ix] * w[iy]]
-            for j, i in enumerate((ix, iy, iz)):
-                extra[i] = gyro[j] / I[i]
-                acc[i] = tq[i] / I[i] + extra[i] + ext[i]
-        else:
-            for i in range(n):
-                acc[i] = tq[i] / self.inertia[i] + ext[i]
-        for i in range(n):
-            c = self.coulomb[i]
-            w0 = self.rate[i]
-            a = acc[i]
-            if c:
-                if w0 == 0.0 and abs(a) <= c:
-                    fr = -a                      # stiction holds the axis
-                else:
-                    fr = -c if (w0 > 0.0 or (w0 == 0.0 and a > 0.0)) else c
-                a_tot = a + fr
-                w1 = w0 + a_tot * h
-                if w0 != 0.0 and (w1 > 0.0) != (w0 > 0.0):
-                    # the rate crosses zero inside the substep: friction stops it there
-                    tstop = -w0 / a_tot
-                    self.angle[i] += w0 * tstop + 0.5 * a_tot * tstop * tstop
-                    self.rate[i] = 0.0
-                    self.dist_acc[i] = ext[i] + extra[i] + fr
-                    continue
-            else:
-                fr = 0.0
-                a_tot = a
-                w1 = w0 + a_tot * h
-            self.angle[i] += w0 * h + 0.5 * a_tot * h * h
-            self.rate[i] = w1
-            self.dist_acc[i] = ext[i] + extra[i] + fr
-        self.torque = tq
-        self.t = t + h
-        self.k += 1
-        for i, s in enumerate(self.sensors):
-            s.push(self.angle[i], self.rate[i])
-        if self.k % self.sensor_every == 0:
-            self._sample()
+
+class Plant(Rows):
+    """One run: the state as lists of floats, one entry per axis (SI units)."""
+
+    def __init__(self, cfg: PlantConfig):
+        super().__init__([cfg])
+        self.cfg = cfg
+        self.inertia = tuple(cfg.inertia_kgm2)
+
+    def _col(self, j):
+        return self.SS[0, :, j].tolist()
+
+    def _set(self, j, values):
+        self.SS[0, :, j] = [float(v) for v in values]
+
+    angle = property(lambda self: self._col(K.X_ANGLE),
+                     lambda self, v: self._set(K.X_ANGLE, v), doc="true angle [rad]")
+    rate = property(lambda self: self._col(K.X_RATE),
+                    lambda self, v: self._set(K.X_RATE, v), doc="true rate [rad/s]")
+    dist_acc = property(lambda self: self._col(K.X_DACC),
+                        doc="true disturbance, friction included [rad/s^2]")
+    torque = property(lambda self: self._col(K.X_TORQUE), doc="delivered torque [N m]")
+    injected_nm = property(lambda self: self._col(K.X_INJ),
+                           doc="operator-injected disturbance torque [N m]")
+
+    @property
+    def measured(self):
+        """``(angle, rate)`` per axis as the sensor reports them now."""
+        return list(zip(self._col(K.X_MANGLE), self._col(K.X_MRATE)))
+
+    def inject(self, torques_nm):
+        """Extra disturbance torque per axis [N m] on top of the profile, until changed."""
+        self.SS[0, :, K.X_INJ] = [float(x) for x in torques_nm]
+
+    def command(self, values):
+        """Torque per axis [N m] (torque mode) or relay state per axis (relay mode)."""
+        self.SS[0, :, K.X_CMD] = [float(v) for v in values]

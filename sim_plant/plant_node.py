@@ -23,6 +23,7 @@ from std_msgs.msg import Float64MultiArray, Int8MultiArray
 from .ros import declare, declare_from, spin_node, values_of
 from .typed import require
 from .config import PlantConfig
+from . import kernel
 from .plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S, Plant
 
 # An injected disturbance beyond this [N m] is refused as not physical (and so that no
@@ -51,6 +52,7 @@ class PlantNode(Node):
                 extra["truth_rate_hz"])
         self.cmd_idx = [self.cfg.axes.index(a) for a in cmd_axes]
         self.cmd_timeout = extra["command_timeout_s"]
+        kernel.warm()                       # compiled or loaded now, not on the first tick
         self.plant = Plant(self.cfg)
         self.rejected = 0
         self.paused_s = 0.0                 # simulated time dropped after long stalls
@@ -126,14 +128,12 @@ class PlantNode(Node):
             # the held command runs until it times out, then the torque is zero
             held = max(0, int((self.cmd_at + self.cmd_timeout - self.t0) / p.h) - p.k)
             if held < due:
-                for _ in range(held):
-                    p.substep()
+                p.run(held)
                 due -= held
                 self.get_logger().warn("commands stopped: zero torque")
                 self.timed_out = True
                 p.command([0.0] * p.n)
-        for _ in range(max(0, due)):
-            p.substep()
+        p.run(due)
 
     def on_tick(self):
         self.advance_to(time.monotonic())

@@ -19,7 +19,8 @@ from adrc_attitude.phase import load_phase
 from adrc_attitude.simulation import run_phase, score_run, with_controller
 from sim_plant import PlantConfig
 from sim_plant.batch import BatchPlant
-from sim_plant.noise import NormalStream, key_hash, normal
+from sim_plant import kernel as PK
+from sim_plant.noise import key_hash, normal
 
 from conftest import CONFIG
 
@@ -99,10 +100,10 @@ def test_per_run_controller_gains():
 
 
 def test_noise_streams_agree_with_the_plain_python_formula():
-    s = NormalStream(1234)
-    got = [s.next() for _ in range(700)]             # crosses two block refills
+    base = np.uint64(key_hash(1234))
+    got = [PK.normal(base, k) for k in range(700)]   # the plant kernel's (compiled) draws
     ref = [normal(key_hash(1234), k) for k in range(700)]
-    assert max(abs(a - b) for a, b in zip(got, ref)) < 1e-6   # float32 cosine
+    assert max(abs(a - b) for a, b in zip(got, ref)) < 1e-12
     x = np.array([normal(key_hash(7), k) for k in range(50000)])
     assert abs(x.mean()) < 0.02 and abs(x.std() - 1.0) < 0.02   # 4.5 sigma of the estimate
 

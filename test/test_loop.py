@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from adrc_attitude.core import ControllerConfig, make_axis_controller
+from adrc_attitude.core import kernel as K
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core.loop import ControlLoop, StepClock, sample_step, step_axis
 from adrc_attitude.timing import (TimingModel, _grid_ticks, _lateness, draw_timeline,
@@ -47,11 +48,11 @@ def test_a_prediction_step_leaves_the_observer_uncorrected():
     cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
     c = make_axis_controller(cfg)
     c.reset(0.0)
-    c.neso.z2 = 1.0                    # the estimate says the axis moves at 1 deg/s
-    z3 = c.neso.z3
+    c.s[K.S_Z2] = 1.0                  # the estimate says the axis moves at 1 deg/s
+    z3 = c.s[K.S_Z3]
     c.step(0.0, None)
-    assert c.neso.z3 == z3             # no innovation: z3 unchanged
-    assert c.neso.z1 == pytest.approx(DT * 1.0)
+    assert c.s[K.S_Z3] == z3           # no innovation: z3 unchanged
+    assert c.s[K.S_Z1] == pytest.approx(DT * 1.0)
 
 
 def test_step_axis_predicts_on_all_but_the_sample_step():
@@ -77,7 +78,7 @@ def test_control_loop_goes_stale_and_resumes_keeping_the_rate_after_a_short_loss
         t = k * DT
         loop.feedback([2.0 * t], t, t)
         assert loop.tick(t, [10.0]) is not None
-    rate = c.neso.z2
+    rate = c.s[K.S_Z2]
     assert rate == pytest.approx(2.0, abs=0.3)
     t_lost = t
     while t < t_lost + 0.2:                                # the loop ticks on, no feedback
@@ -90,7 +91,7 @@ def test_control_loop_goes_stale_and_resumes_keeping_the_rate_after_a_short_loss
     assert loop.epoch == epoch + 1
     # the profile restarts moving, at the rate the observer predicted through the loss
     # (zero torque applied: the rate it had, plus what the disturbance estimate adds)
-    assert c.ntd.x2 == pytest.approx(rate, abs=0.3) and c.ntd.x2 > 1.0
+    assert c.s[K.S_X2] == pytest.approx(rate, abs=0.3) and c.s[K.S_X2] > 1.0
 
 
 def test_a_stall_of_the_loop_itself_is_no_feedback_loss():

@@ -9,6 +9,7 @@ The clamp on theta_D is this project's: unclamped, a separation impulse (|z3| ~ 
 would widen the deadband past the +-0.01 deg the test procedure holds.
 """
 from .errors import require
+from .kernel import shape
 
 
 class AdaptiveRelayShape:
@@ -31,10 +32,5 @@ class AdaptiveRelayShape:
         pass
 
     def step(self, z3: float, e: float):
-        th = self.theta_d0 + self.k_d * abs(z3)
-        if th > self.theta_d_max:
-            th = self.theta_d_max
-        h = self.h0 * (1.0 - abs(e) / self.e_max)
-        if h < 0.0:
-            h = 0.0
-        return th, h
+        return shape(float(z3), float(e), self.theta_d0, self.k_d, self.theta_d_max, self.h0,
+                     self.e_max)

@@ -2,11 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 """The per-axis controllers: the paper's enhanced ADRC and the comparators of docs/SCENARIOS.md.
 
-Each has ``step(setpoint_deg, measured_deg) -> u`` (normalised command in [-u_max, u_max],
-the one actually applied and fed back to its own observer) and ``reset(measured_deg)``
-(bumpless: references and observers start on the measurement). After a step, ``state()``
-gives the internal signals in the order of :data:`STATE_FIELDS`; a signal a controller
-does not have reads 0.0.
+Each law is written once, in :mod:`adrc_attitude.core.kernel`; this module turns a
+:class:`ControllerConfig` into the kernel's parameter vector (:func:`params`) and wraps one
+axis as an :class:`AxisController` with ``step(setpoint_deg, measured_deg) -> u``
+(normalised command in [-u_max, u_max], the one actually applied and fed back to its own
+observer) and ``reset(measured_deg)`` (bumpless: references and observers start on the
+measurement). After a step, ``state()`` gives the internal signals in the order of
+:data:`STATE_FIELDS`; a signal a controller does not have reads 0.0.
 
 - ``enhanced``: NTD -> NESO -> adaptive deadband/hysteresis relay on ``s = e + tau*e_dot``,
   ``e = x1 - z1``, ``e_dot = x2 - z2``, plus compensation ``-z3/a_c`` (docs/MATH.md section 5).
@@ -20,54 +22,90 @@ does not have reads 0.0.
 """
 import math
 
-from .adaptive import AdaptiveRelayShape
+import numpy as np
+
+from . import kernel as K
 from .config import CONTROLLER_TYPES, ControllerConfig
-from .neso import NESO
-from .ntd import TrackingDifferentiator
-from .relay import SchmittRelay
+from .kernel import STATE_FIELDS
 
-STATE_FIELDS = ("x1_deg", "x2_deg_s", "z1_deg", "z2_deg_s", "z3_deg_s2", "theta_d_deg", "h",
-                "s_deg", "relay", "u")
+assert K.KINDS == CONTROLLER_TYPES, (K.KINDS, CONTROLLER_TYPES)
 
 
-def _clip(x: float, lim: float) -> float:
-    return lim if x > lim else (-lim if x < -lim else x)
+def params(cfg: ControllerConfig) -> np.ndarray:
+    """The kernel's parameter vector of one axis (``kernel.P_*``) for ``cfg``."""
+    p = np.zeros(K.NP)
+    kind = cfg.controller_type
+    dt = cfg.dt_s
+    p[K.P_KIND] = K.KINDS.index(kind)
+    p[K.P_DT] = dt
+    p[K.P_UMAX] = cfg.u_max
+    p[K.P_AC] = cfg.a_c_deg_s2
+    p[K.P_INVAC] = 1.0 / cfg.a_c_deg_s2
+    p[K.P_R] = cfg.r_deg_s2
+    p[K.P_SIGN] = cfg.ntd_mode == "sign"
+    if kind in ("enhanced", "literal"):
+        p[K.P_B1], p[K.P_B2], p[K.P_B3] = cfg.neso_gains
+        d = cfg.delta_deg
+        p[K.P_DELTA] = d
+        alphas = (cfg.fal_alpha1, cfg.fal_alpha2, cfg.fal_alpha3)
+        p[K.P_A1], p[K.P_A2], p[K.P_A3] = alphas
+        p[K.P_K1], p[K.P_K2], p[K.P_K3] = (d ** (a - 1.0) for a in alphas)
+        p[K.P_TH0] = cfg.theta_d0_deg
+        p[K.P_KTH] = cfg.k_d_deg_per_deg_s2
+        p[K.P_THMAX] = cfg.theta_d_max_deg
+        p[K.P_H0] = cfg.h0
+        p[K.P_EMAX] = cfg.e_max_deg
+        p[K.P_TAU] = 0.0 if kind == "literal" else cfg.switching_tau_s
+        p[K.P_RELOUT] = cfg.output_mode == "relay"
+        p[K.P_COMP] = bool(cfg.compensate)
+    if kind in ("relay", "relay_rate", "pid"):
+        p[K.P_RFA] = math.exp(-2.0 * math.pi * cfg.rate_filter_hz * dt)
+    if kind in ("relay", "relay_rate"):
+        p[K.P_TAU] = cfg.relay_tau_s if kind == "relay_rate" else 0.0
+        p[K.P_RTH] = cfg.relay_theta_d_deg
+        p[K.P_RH] = cfg.relay_h
+    if kind == "ladrc":
+        p[K.P_KP] = cfg.ladrc_omega_c_rad_s ** 2
+        p[K.P_KD] = 2.0 * cfg.ladrc_omega_c_rad_s
+        p[K.P_L1], p[K.P_L2], p[K.P_L3] = _current_estimator_gain(
+            dt, math.exp(-cfg.ladrc_omega_o_rad_s * dt))
+    if kind == "pid":
+        w = cfg.pid_omega_rad_s
+        p[K.P_KP], p[K.P_KI], p[K.P_KD] = 3.0 * w * w, w ** 3, 3.0 * w
+    return p
 
 
-class _RateFilter:
-    """Derivative of a sampled signal through a first-order low-pass at ``f_hz``."""
+class AxisController:
+    """One axis of the controller ``cfg.controller_type`` names: its parameter and state
+    vectors, stepped by the kernel. The first step resets on the measurement."""
 
-    __slots__ = ("a", "dt_s", "prev", "rate")
-
-    def __init__(self, f_hz: float, dt_s: float):
-        self.a = math.exp(-2.0 * math.pi * f_hz * dt_s)
-        self.dt_s = dt_s
-        self.prev = 0.0
-        self.rate = 0.0
-
-    def reset(self, y: float) -> None:
-        self.prev = y
-        self.rate = 0.0
-
-    def predict(self) -> float:
-        """The signal one step on at the filtered rate (a step with no new sample)."""
-        return self.prev + self.rate * self.dt_s
-
-    def step(self, y: float) -> float:
-        raw = (y - self.prev) / self.dt_s
-        self.prev = y
-        self.rate = self.a * self.rate + (1.0 - self.a) * raw
-        return self.rate
-
-
-class _AxisController:
-    """Shared shape: the first step resets on the measurement (bumpless start)."""
+    __slots__ = ("cfg", "kind", "p", "s", "_out")
 
     def __init__(self, cfg: ControllerConfig):
         self.cfg = cfg
-        self.started = False
-        self.u = 0.0
-        self.relay_state = 0
+        self.kind = cfg.controller_type
+        self.p = params(cfg)
+        self.s = np.zeros(K.NS)
+        self._out = np.zeros(len(STATE_FIELDS))
+
+    @property
+    def started(self) -> bool:
+        return self.s[K.S_STARTED] != 0.0
+
+    @property
+    def u(self) -> float:
+        """The command of the last step (or the one :meth:`hold` set)."""
+        return float(self.s[K.S_U])
+
+    @property
+    def relay_state(self) -> int:
+        return int(self.s[K.S_REL])
+
+    @property
+    def restorable(self) -> bool:
+        """Whether :meth:`restore` can resume it from recorded :meth:`state` rows (the
+        enhanced and literal controllers record their whole state)."""
+        return self.kind in ("enhanced", "literal")
 
     def reset(self, measured_deg: float, keep_disturbance: bool = False,
               keep_rate: bool = False) -> None:
@@ -76,229 +114,33 @@ class _AxisController:
         and relearning it through the slow z3 pole takes seconds). With ``keep_rate`` the
         rate estimate is kept too and the reference profile restarts from it, not from
         rest: after a short loss mid-manoeuvre the axis is still moving."""
-        z3 = self._disturbance() if keep_disturbance and self.started else None
-        rate = self._rate() if keep_rate and self.started else None
-        self.started = True
-        self.u = 0.0
-        self.relay_state = 0
-        self._reset(float(measured_deg))
-        if z3 is not None:
-            self._set_disturbance(z3)
-        if rate is not None:
-            self._set_rate(rate)
+        K.reset(self.p, self.s, float(measured_deg), bool(keep_disturbance), bool(keep_rate))
 
-    def _disturbance(self):
-        return None                         # no disturbance estimate to keep
-
-    def _set_disturbance(self, z3):
-        pass
-
-    def _rate(self):
-        return None                         # no rate estimate to keep
+    def step(self, setpoint_deg: float, measured_deg) -> float:
+        """One step; ``measured_deg`` None: no new sample, the step predicts."""
+        if measured_deg is None:
+            if not self.started:
+                raise ValueError("controller: the first step needs a measurement")
+            return K.step(self.p, self.s, float(setpoint_deg), 0.0, False)
+        return K.step(self.p, self.s, float(setpoint_deg), float(measured_deg), True)
 
     def hold(self, u: float) -> None:
         """The actuator holds ``u`` through the next step instead of the command this step
         computed (a catch-up step whose command is never sent, a stall): the observer,
         where there is one, integrates what was applied."""
-        self.u = float(u)
-
-    def _set_rate(self, rate):
-        pass
+        K.hold(self.p, self.s, float(u))
 
     def state(self):
-        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, float(self.relay_state), self.u)
-
-
-class EnhancedADRC(_AxisController):
-    """The paper's controller (``literal=False``: this project's switching function)."""
-
-    def __init__(self, cfg: ControllerConfig, literal: bool = False):
-        super().__init__(cfg)
-        self.literal = literal
-        dt = cfg.dt_s
-        self.ntd = TrackingDifferentiator(cfg.r_deg_s2, dt, cfg.ntd_mode)
-        self.neso = NESO(*cfg.neso_gains, cfg.delta_deg, cfg.a_c_deg_s2, dt,
-                         cfg.fal_alpha1, cfg.fal_alpha2, cfg.fal_alpha3)
-        self.shape = AdaptiveRelayShape(cfg.theta_d0_deg, cfg.k_d_deg_per_deg_s2,
-                                        cfg.theta_d_max_deg, cfg.h0, cfg.e_max_deg)
-        self.relay = SchmittRelay()
-        self.tau = 0.0 if literal else cfg.switching_tau_s
-        self.inv_ac = 1.0 / cfg.a_c_deg_s2
-        self.u_max = cfg.u_max
-        self.relay_out = cfg.output_mode == "relay"
-        self.compensate = cfg.compensate
-        self.theta_d = cfg.theta_d0_deg
-        self.h = cfg.h0
-        self.s = 0.0
-
-    def _disturbance(self):
-        return self.neso.z3
-
-    def _set_disturbance(self, z3):
-        self.neso.z3 = z3
-
-    def _rate(self):
-        return self.neso.z2
-
-    def _set_rate(self, rate):
-        self.neso.z2 = rate
-        self.ntd.x2 = rate
-
-    def _reset(self, y: float) -> None:
-        self.ntd.reset(y, 0.0)
-        self.neso.reset(y)
-        self.relay.reset()
-        self.theta_d = self.cfg.theta_d0_deg
-        self.h = self.cfg.h0
-        self.s = 0.0
-
-    def step(self, setpoint_deg: float, measured_deg) -> float:
-        if not self.started:
-            self.reset(measured_deg)
-        x1, x2 = self.ntd.step(setpoint_deg)
-        # no new sample: the observer predicts (innovation zero)
-        y = self.neso.z1 if measured_deg is None else measured_deg
-        z1, z2, z3 = self.neso.step(y, self.u)
-        e = x1 - z1
-        th, h = self.shape.step(z3, e)
-        s = e + self.tau * (x2 - z2)
-        rel = self.relay.step(s, th, h)
-        if self.relay_out:
-            u = rel * self.u_max
-        else:
-            u = rel - z3 * self.inv_ac if self.compensate else float(rel)
-            u = _clip(u, self.u_max)
-        self.theta_d, self.h, self.s, self.relay_state, self.u = th, h, s, rel, u
-        return u
-
-    def state(self):
-        n = self.ntd
-        o = self.neso
-        return (n.x1, n.x2, o.z1, o.z2, o.z3, self.theta_d, self.h, self.s,
-                float(self.relay_state), self.u)
+        K.state_fields(self.p, self.s, self._out)
+        return tuple(self._out.tolist())
 
     def restore(self, state) -> None:
-        """Resume from a tuple that :meth:`state` returned: it holds the whole internal
-        state of this controller, so the next step is the one that would have followed."""
-        x1, x2, z1, z2, z3, th, h, s, rel, u = state
-        self.ntd.reset(x1, x2)
-        self.neso.reset(z1, z2, z3)
-        self.relay.reset(int(rel))
-        self.theta_d, self.h, self.s, self.relay_state, self.u = th, h, s, int(rel), u
-        self.started = True
-
-
-class BaselineRelay(_AxisController):
-    """Deadband-hysteresis relay of paper section 3 on ``e = v - y`` (``rate=True`` adds
-    ``-tau * y_dot`` from a filtered derivative: the stronger classical baseline)."""
-
-    def __init__(self, cfg: ControllerConfig, rate: bool = False):
-        super().__init__(cfg)
-        self.relay = SchmittRelay()
-        self.tau = cfg.relay_tau_s if rate else 0.0
-        self.rate = _RateFilter(cfg.rate_filter_hz, cfg.dt_s)
-        self.theta_d = cfg.relay_theta_d_deg
-        self.h = cfg.relay_h
-        self.u_max = cfg.u_max
-        self.s = 0.0
-
-    def _reset(self, y: float) -> None:
-        self.relay.reset()
-        self.rate.reset(y)
-        self.s = 0.0
-
-    def _rate(self):
-        return self.rate.rate
-
-    def _set_rate(self, rate):
-        self.rate.rate = rate
-
-    def step(self, setpoint_deg: float, measured_deg) -> float:
-        if not self.started:
-            self.reset(measured_deg)
-        if measured_deg is None:                  # no new sample: extrapolate
-            measured_deg = self.rate.predict()
-        yd = self.rate.step(measured_deg)
-        s = (setpoint_deg - measured_deg) - self.tau * yd
-        rel = self.relay.step(s, self.theta_d, self.h)
-        self.s, self.relay_state, self.u = s, rel, rel * self.u_max
-        return self.u
-
-    def state(self):
-        return (0.0, 0.0, 0.0, self.rate.rate, 0.0, self.theta_d, self.h, self.s,
-                float(self.relay_state), self.u)
-
-
-class LinearADRC(_AxisController):
-    """Linear ADRC: ``u = (w_c^2 (x1 - z1) + 2 w_c (x2 - z2) - z3) / b0``, ``b0 = a_c``,
-    on the NTD profile. The ESO is the ZOH discretisation of the extended double
-    integrator in current-estimator form with its three poles at ``exp(-w_o dt)``."""
-
-    def __init__(self, cfg: ControllerConfig):
-        super().__init__(cfg)
-        self.ntd = TrackingDifferentiator(cfg.r_deg_s2, cfg.dt_s, cfg.ntd_mode)
-        T = cfg.dt_s
-        b0 = cfg.a_c_deg_s2
-        self.b0 = b0
-        self.T = T
-        self.kp = cfg.ladrc_omega_c_rad_s ** 2
-        self.kd = 2.0 * cfg.ladrc_omega_c_rad_s
-        self.u_max = cfg.u_max
-        self.lc = _current_estimator_gain(T, math.exp(-cfg.ladrc_omega_o_rad_s * T))
-        self.z1 = self.z2 = self.z3 = 0.0   # predicted estimate x(k|k-1)
-        self.c = (0.0, 0.0, 0.0)            # corrected estimate x(k|k)
-
-    def _reset(self, y: float) -> None:
-        self.ntd.reset(y, 0.0)
-        self.z1, self.z2, self.z3 = y, 0.0, 0.0
-        self.c = (y, 0.0, 0.0)
-
-    def _disturbance(self):
-        return self.z3
-
-    def _set_disturbance(self, z3):
-        self.z3 = z3
-        self.c = (self.c[0], self.c[1], z3)
-
-    def _rate(self):
-        return self.z2
-
-    def _set_rate(self, rate):
-        self.z2 = rate
-        self.c = (self.c[0], rate, self.c[2])
-        self.ntd.x2 = rate
-
-    def hold(self, u: float) -> None:
-        # the prediction x(k+1|k) made with the computed command, made again with the held
-        u = float(u)
-        c1, c2, c3 = self.c
-        T, bu = self.T, self.b0 * u
-        self.z1 = c1 + T * c2 + 0.5 * T * T * (c3 + bu)
-        self.z2 = c2 + T * (c3 + bu)
-        self.u = u
-
-    def step(self, setpoint_deg: float, measured_deg) -> float:
-        if not self.started:
-            self.reset(measured_deg)
-        x1, x2 = self.ntd.step(setpoint_deg)
-        l1, l2, l3 = self.lc
-        # no new sample: the prediction stands (innovation zero)
-        r = 0.0 if measured_deg is None else measured_deg - self.z1
-        c1, c2, c3 = self.z1 + l1 * r, self.z2 + l2 * r, self.z3 + l3 * r
-        u = (self.kp * (x1 - c1) + self.kd * (x2 - c2) - c3) / self.b0
-        u = _clip(u, self.u_max)
-        T, bu = self.T, self.b0 * u
-        self.z1 = c1 + T * c2 + 0.5 * T * T * (c3 + bu)
-        self.z2 = c2 + T * (c3 + bu)
-        self.z3 = c3
-        self.c = (c1, c2, c3)
-        self.u = u
-        return u
-
-    def state(self):
-        n = self.ntd
-        c1, c2, c3 = self.c
-        return (n.x1, n.x2, c1, c2, c3, 0.0, 0.0, 0.0, 0.0, self.u)
+        """Resume from a tuple that :meth:`state` returned (enhanced and literal: it holds
+        their whole internal state, so the next step is the one that would have followed)."""
+        if not self.restorable:
+            raise ValueError(f"controller: a '{self.kind}' controller cannot be resumed from "
+                             "its recorded state")
+        K.restore(self.p, self.s, np.asarray(state, dtype=float))
 
 
 def _current_estimator_gain(T: float, p: float):
@@ -321,75 +163,12 @@ def _current_estimator_gain(T: float, p: float):
     return (l1 - T * l2 + 0.5 * T * T * l3, l2 - T * l3, l3)
 
 
-class PIDController(_AxisController):
-    """PID on the NTD profile with the measured rate from a filtered derivative.
-
-    ``u = (3w^2 e + w^3 int(e) + 3w (x2 - y_dot)) / a_c`` places the nominal closed loop's
-    poles at a triple ``-w``. The integrator only runs while the output is not saturated
-    in the direction the error pushes (conditional integration)."""
-
-    def __init__(self, cfg: ControllerConfig):
-        super().__init__(cfg)
-        w = cfg.pid_omega_rad_s
-        self.kp, self.ki, self.kd = 3.0 * w * w, w ** 3, 3.0 * w
-        self.ntd = TrackingDifferentiator(cfg.r_deg_s2, cfg.dt_s, cfg.ntd_mode)
-        self.rate = _RateFilter(cfg.rate_filter_hz, cfg.dt_s)
-        self.inv_ac = 1.0 / cfg.a_c_deg_s2
-        self.u_max = cfg.u_max
-        self.dt = cfg.dt_s
-        self.integral = 0.0
-
-    def _reset(self, y: float) -> None:
-        self.ntd.reset(y, 0.0)
-        self.rate.reset(y)
-        self.integral = 0.0
-
-    def _rate(self):
-        return self.rate.rate
-
-    def _set_rate(self, rate):
-        self.rate.rate = rate
-        self.ntd.x2 = rate
-
-    def step(self, setpoint_deg: float, measured_deg) -> float:
-        if not self.started:
-            self.reset(measured_deg)
-        x1, x2 = self.ntd.step(setpoint_deg)
-        if measured_deg is None:                  # no new sample: extrapolate
-            measured_deg = self.rate.predict()
-        yd = self.rate.step(measured_deg)
-        e = x1 - measured_deg
-        raw = (self.kp * e + self.ki * (self.integral + e * self.dt) + self.kd * (x2 - yd))
-        u = raw * self.inv_ac
-        if abs(u) < self.u_max or (u > 0.0) != (e > 0.0):
-            self.integral += e * self.dt
-        u = _clip((self.kp * e + self.ki * self.integral + self.kd * (x2 - yd)) * self.inv_ac,
-                  self.u_max)
-        self.u = u
-        return u
-
-    def state(self):
-        n = self.ntd
-        return (n.x1, n.x2, 0.0, self.rate.rate, 0.0, 0.0, 0.0, 0.0, 0.0, self.u)
-
-
-def make_axis_controller(cfg: ControllerConfig):
+def make_axis_controller(cfg: ControllerConfig) -> AxisController:
     """The controller ``cfg.controller_type`` names, built from ``cfg``."""
-    t = cfg.controller_type
-    if t == "enhanced":
-        return EnhancedADRC(cfg)
-    if t == "literal":
-        return EnhancedADRC(cfg, literal=True)
-    if t == "relay":
-        return BaselineRelay(cfg)
-    if t == "relay_rate":
-        return BaselineRelay(cfg, rate=True)
-    if t == "ladrc":
-        return LinearADRC(cfg)
-    if t == "pid":
-        return PIDController(cfg)
-    raise AssertionError(f"unreachable: {t} passed validation")  # pragma: no cover
+    if not isinstance(cfg, ControllerConfig):
+        raise TypeError(f"make_axis_controller: needs a ControllerConfig, got {type(cfg)}")
+    return AxisController(cfg)
 
 
-__all__ = ["EnhancedADRC", "BaselineRelay", "LinearADRC", "PIDController",
-           "make_axis_controller", "STATE_FIELDS", "CONTROLLER_TYPES"]
+__all__ = ["AxisController", "params", "make_axis_controller", "STATE_FIELDS",
+           "CONTROLLER_TYPES"]

@@ -17,18 +17,9 @@ import cmath
 import math
 
 from .errors import require
+from .kernel import fal, neso
 
-
-def fal(e: float, alpha: float, delta: float) -> float:
-    """Han's ``fal``: linear with slope ``delta**(alpha-1)`` inside ``|e| <= delta``,
-    ``|e|**alpha * sign(e)`` outside; continuous at ``|e| = delta``.
-
-    >>> fal(0.04, 0.5, 0.01), fal(0.005, 0.5, 0.01)
-    (0.2, 0.05)
-    """
-    if abs(e) <= delta:
-        return e * delta ** (alpha - 1.0)
-    return math.copysign(abs(e) ** alpha, e)
+__all__ = ["fal", "NESO", "linear_error_poly", "hurwitz", "euler_stable"]
 
 
 def linear_error_poly(beta01, beta02, beta03, delta, alpha1=1.0, alpha2=0.5, alpha3=0.25):
@@ -108,19 +99,9 @@ class NESO:
         self.z1, self.z2, self.z3 = float(y), float(z2), float(z3)
 
     def step(self, y: float, u_applied: float):
-        h, d = self.dt_s, self.delta
-        z1, z2, z3 = self.z1, self.z2, self.z3
-        e = z1 - y
-        ae = abs(e)
-        if ae <= d:
-            f1 = e * d ** (self.a1 - 1.0)
-            f2 = e * d ** (self.a2 - 1.0)
-            f3 = e * d ** (self.a3 - 1.0)
-        else:
-            f1 = math.copysign(ae ** self.a1, e)
-            f2 = math.copysign(ae ** self.a2, e)
-            f3 = math.copysign(ae ** self.a3, e)
-        self.z1 = z1 + h * (z2 + self.b01 * f1)
-        self.z2 = z2 + h * (z3 + self.b02 * f2 + self.a_c * u_applied)
-        self.z3 = z3 + h * (self.b03 * f3)
+        d = self.delta
+        self.z1, self.z2, self.z3 = neso(
+            self.z1, self.z2, self.z3, float(y), float(u_applied), self.b01, self.b02, self.b03,
+            d, self.a1, self.a2, self.a3, d ** (self.a1 - 1.0), d ** (self.a2 - 1.0),
+            d ** (self.a3 - 1.0), self.a_c, self.dt_s)
         return self.z1, self.z2, self.z3

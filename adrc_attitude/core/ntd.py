@@ -7,33 +7,10 @@ is its rate. Han's discrete ``fhan`` is the default: no chattering and no oversh
 paper's continuous law ``-r sign(x1 - v + x2|x2|/(2r))`` integrated with Euler steps is kept
 as the ``"sign"`` variant to show why it is not used: it chatters at the target.
 """
-import math
-
 from .errors import require
+from .kernel import fhan, ntd
 
-
-def fhan(x1: float, x2: float, r: float, h: float) -> float:
-    """Han's discrete time-optimal synthesis function.
-
-    ``x1`` is the position error (profile minus target), ``x2`` the rate, ``r`` the
-    acceleration limit and ``h`` the step. Returns the acceleration to apply.
-
-    >>> fhan(0.0, 0.0, 5.0, 0.001)
-    0.0
-    >>> fhan(1.0, 0.0, 5.0, 0.001) == -5.0
-    True
-    """
-    d = r * h
-    d0 = h * d
-    y = x1 + h * x2
-    if abs(y) > d0:
-        a0 = math.sqrt(d * d + 8.0 * r * abs(y))
-        a = x2 + 0.5 * (a0 - d) * (1.0 if y > 0.0 else -1.0)
-    else:
-        a = x2 + y / h
-    if abs(a) > d:
-        return -r if a > 0.0 else r
-    return -r * a / d
+__all__ = ["fhan", "TrackingDifferentiator"]
 
 
 class TrackingDifferentiator:
@@ -60,12 +37,6 @@ class TrackingDifferentiator:
         self.x2 = float(x2)
 
     def step(self, v: float):
-        x1, x2, r, h = self.x1, self.x2, self.r, self.dt_s
-        if self.mode == "fhan":
-            acc = fhan(x1 - v, x2, r, h)
-        else:
-            sw = (x1 - v) + x2 * abs(x2) / (2.0 * r)
-            acc = -r if sw > 0.0 else (r if sw < 0.0 else 0.0)
-        self.x1 = x1 + h * x2
-        self.x2 = x2 + h * acc
+        self.x1, self.x2 = ntd(self.x1, self.x2, float(v), self.r, self.dt_s,
+                               self.mode == "sign")
         return self.x1, self.x2

@@ -13,6 +13,7 @@ keeps the memory in its own state instead, so no noisy signal is differentiated.
 >>> [r.step(e, 1.0, 0.2) for e in (0.5, 1.0, 0.9, 0.8, 0.79, -1.0)]
 [0, 1, 1, 0, 0, -1]
 """
+from .kernel import relay
 
 
 class SchmittRelay:
@@ -31,15 +32,5 @@ class SchmittRelay:
         self.state = state
 
     def step(self, e: float, theta_d: float, h: float) -> int:
-        off = (1.0 - h) * theta_d
-        s = self.state
-        if e >= theta_d:
-            s = 1
-        elif e <= -theta_d:
-            s = -1
-        elif s == 1 and e <= off:
-            s = 0
-        elif s == -1 and e >= -off:
-            s = 0
-        self.state = s
-        return s
+        self.state = int(relay(float(self.state), float(e), float(theta_d), float(h)))
+        return self.state

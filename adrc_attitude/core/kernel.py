@@ -1,0 +1,348 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Every control law, written once: compiled kernels over a flat per-axis state.
+
+One axis of any controller is two float64 vectors: its parameters ``p`` (``P_*`` indices,
+built once from a :class:`ControllerConfig` by :func:`adrc_attitude.core.controllers.params`)
+and its state ``s`` (``S_*`` indices). The law is :func:`step`; :func:`reset` and
+:func:`hold` are the bumpless start and the held command of docs/MATH.md section 7. The
+node and the scalar simulator call them for one axis (:class:`AxisController`); the batch
+simulator calls :func:`step_rows` over a ``(rows, P)`` and a ``(rows, S)`` array, one row
+per run and axis, in parallel. The blocks (``fhan``, ``ntd``, ``neso``, ``relay``,
+``shape``, ``rate_filter``) are plain functions of numbers, tested one by one.
+
+numba compiles the kernels (``cache=True``: the machine code is kept beside this file, so
+a process after the first loads it in well under a second). Without numba the same
+functions run as Python, slower and identical in result.
+"""
+import math
+
+from sim_plant.compiled import HAVE_NUMBA, jit as _jit, prange  # noqa: F401 (HAVE_NUMBA: said)
+
+# --- the controller kinds, as the kernel's numbers ---------------------------------------
+KINDS = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
+ENHANCED, LITERAL, RELAY, RELAY_RATE, LADRC, PID = range(6)
+
+# --- parameters ---------------------------------------------------------------------------
+(P_KIND, P_DT, P_UMAX, P_AC, P_INVAC, P_R, P_SIGN,
+ P_B1, P_B2, P_B3, P_DELTA, P_A1, P_A2, P_A3, P_K1, P_K2, P_K3,
+ P_TH0, P_KTH, P_THMAX, P_H0, P_EMAX, P_TAU, P_RELOUT, P_COMP,
+ P_RFA, P_RTH, P_RH, P_KP, P_KD, P_KI, P_L1, P_L2, P_L3) = range(34)
+NP = 34
+
+# --- state --------------------------------------------------------------------------------
+(S_STARTED, S_U, S_REL, S_X1, S_X2, S_Z1, S_Z2, S_Z3, S_TH, S_H, S_S,
+ S_PREV, S_RATE, S_INT, S_C1, S_C2, S_C3) = range(17)
+NS = 17
+
+STATE_FIELDS = ("x1_deg", "x2_deg_s", "z1_deg", "z2_deg_s", "z3_deg_s2", "theta_d_deg", "h",
+                "s_deg", "relay", "u")
+
+
+# --- blocks -------------------------------------------------------------------------------
+@_jit()
+def fhan(x1, x2, r, h):
+    """Han's discrete time-optimal synthesis function (docs/MATH.md section 3).
+
+    ``x1`` is the position error (profile minus target), ``x2`` the rate, ``r`` the
+    acceleration limit and ``h`` the step. Returns the acceleration to apply.
+    """
+    d = r * h
+    d0 = h * d
+    y = x1 + h * x2
+    if abs(y) > d0:
+        a0 = math.sqrt(d * d + 8.0 * r * abs(y))
+        a = x2 + 0.5 * (a0 - d) * (1.0 if y > 0.0 else -1.0)
+    else:
+        a = x2 + y / h
+    if abs(a) > d:
+        return -r if a > 0.0 else r
+    return -r * a / d
+
+
+@_jit()
+def ntd(x1, x2, v, r, h, sign_mode):
+    """One step of the tracking differentiator towards ``v``: ``(x1, x2)`` after it.
+    ``sign_mode``: the paper's continuous law ``-r sign(x1 - v + x2|x2|/(2r))``, Euler."""
+    if sign_mode:
+        sw = (x1 - v) + x2 * abs(x2) / (2.0 * r)
+        acc = -r if sw > 0.0 else (r if sw < 0.0 else 0.0)
+    else:
+        acc = fhan(x1 - v, x2, r, h)
+    return x1 + h * x2, x2 + h * acc
+
+
+@_jit()
+def fal(e, alpha, delta):
+    """Han's ``fal``: slope ``delta**(alpha-1)`` inside ``|e| <= delta``, ``|e|**alpha
+    sign(e)`` outside (docs/MATH.md section 4)."""
+    if abs(e) <= delta:
+        return e * delta ** (alpha - 1.0)
+    return math.copysign(abs(e) ** alpha, e)
+
+
+@_jit()
+def neso(z1, z2, z3, y, u, b1, b2, b3, delta, a1, a2, a3, k1, k2, k3, a_c, h):
+    """One forward-Euler step of the third-order NESO (docs/MATH.md section 4); ``k_i`` is
+    ``delta**(a_i - 1)``, the slope of ``fal`` in its linear zone. Returns ``(z1, z2, z3)``."""
+    e = z1 - y
+    ae = abs(e)
+    if ae <= delta:
+        f1 = e * k1
+        f2 = e * k2
+        f3 = e * k3
+    else:
+        f1 = math.copysign(ae ** a1, e)
+        f2 = math.copysign(ae ** a2, e)
+        f3 = math.copysign(ae ** a3, e)
+    return (z1 + h * (z2 + b1 * f1), z2 + h * (z3 + b2 * f2 + a_c * u), z3 + h * (b3 * f3))
+
+
+@_jit()
+def relay(state, e, theta_d, hyst):
+    """The next state (-1, 0, +1) of the three-level Schmitt trigger of docs/MATH.md
+    section 2, on ``e`` with deadband ``theta_d`` and hysteresis ``hyst``."""
+    off = (1.0 - hyst) * theta_d
+    if e >= theta_d:
+        return 1.0
+    if e <= -theta_d:
+        return -1.0
+    if state == 1.0 and e <= off:
+        return 0.0
+    if state == -1.0 and e >= -off:
+        return 0.0
+    return state
+
+
+@_jit()
+def shape(z3, e, theta_d0, k_d, theta_d_max, h0, e_max):
+    """The adaptive deadband and hysteresis (docs/MATH.md section 5): ``(theta_D, h)``."""
+    th = theta_d0 + k_d * abs(z3)
+    if th > theta_d_max:
+        th = theta_d_max
+    hy = h0 * (1.0 - abs(e) / e_max)
+    if hy < 0.0:
+        hy = 0.0
+    return th, hy
+
+
+@_jit()
+def rate_filter(prev, rate, y, a, dt):
+    """Derivative of a sampled signal through a first-order low-pass (pole ``a``):
+    ``(prev, rate)`` after the sample ``y``."""
+    raw = (y - prev) / dt
+    return y, a * rate + (1.0 - a) * raw
+
+
+@_jit()
+def clip(x, lim):
+    return lim if x > lim else (-lim if x < -lim else x)
+
+
+# --- the laws -------------------------------------------------------------------------------
+@_jit()
+def step(p, s, sp, y, fresh):
+    """One control step of one axis towards setpoint ``sp`` [deg] on the measurement ``y``
+    [deg]; where ``fresh`` is false no sample came and the step only predicts. Returns the
+    normalised command ``u``. The first step resets on the measurement (bumpless)."""
+    kind = int(p[P_KIND])
+    if s[S_STARTED] == 0.0:
+        reset(p, s, y, False, False)
+    h = p[P_DT]
+    if kind == ENHANCED or kind == LITERAL:
+        x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_SIGN] != 0.0)
+        if not fresh:
+            y = s[S_Z1]                            # innovation zero
+        z1, z2, z3 = neso(s[S_Z1], s[S_Z2], s[S_Z3], y, s[S_U], p[P_B1], p[P_B2], p[P_B3],
+                          p[P_DELTA], p[P_A1], p[P_A2], p[P_A3], p[P_K1], p[P_K2], p[P_K3],
+                          p[P_AC], h)
+        e = x1 - z1
+        th, hy = shape(z3, e, p[P_TH0], p[P_KTH], p[P_THMAX], p[P_H0], p[P_EMAX])
+        sw = e + p[P_TAU] * (x2 - z2)
+        rel = relay(s[S_REL], sw, th, hy)
+        if p[P_RELOUT] != 0.0:
+            u = rel * p[P_UMAX]
+        else:
+            u = rel - z3 * p[P_INVAC] if p[P_COMP] != 0.0 else rel
+            u = clip(u, p[P_UMAX])
+        s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3] = x1, x2, z1, z2, z3
+        s[S_TH], s[S_H], s[S_S], s[S_REL], s[S_U] = th, hy, sw, rel, u
+        return u
+    if kind == RELAY or kind == RELAY_RATE:
+        if not fresh:
+            y = s[S_PREV] + s[S_RATE] * h          # extrapolate
+        prev, yd = rate_filter(s[S_PREV], s[S_RATE], y, p[P_RFA], h)
+        sw = (sp - y) - p[P_TAU] * yd
+        rel = relay(s[S_REL], sw, p[P_RTH], p[P_RH])
+        u = rel * p[P_UMAX]
+        s[S_PREV], s[S_RATE], s[S_S], s[S_REL], s[S_U] = prev, yd, sw, rel, u
+        return u
+    if kind == LADRC:
+        x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_SIGN] != 0.0)
+        r = y - s[S_Z1] if fresh else 0.0         # no sample: the prediction stands
+        c1 = s[S_Z1] + p[P_L1] * r
+        c2 = s[S_Z2] + p[P_L2] * r
+        c3 = s[S_Z3] + p[P_L3] * r
+        u = clip((p[P_KP] * (x1 - c1) + p[P_KD] * (x2 - c2) - c3) / p[P_AC], p[P_UMAX])
+        bu = p[P_AC] * u
+        s[S_Z1] = c1 + h * c2 + 0.5 * h * h * (c3 + bu)
+        s[S_Z2] = c2 + h * (c3 + bu)
+        s[S_Z3] = c3
+        s[S_C1], s[S_C2], s[S_C3] = c1, c2, c3
+        s[S_X1], s[S_X2], s[S_U] = x1, x2, u
+        return u
+    # PID on the NTD profile, conditional integration
+    x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_SIGN] != 0.0)
+    if not fresh:
+        y = s[S_PREV] + s[S_RATE] * h
+    prev, yd = rate_filter(s[S_PREV], s[S_RATE], y, p[P_RFA], h)
+    e = x1 - y
+    kp, ki, kd = p[P_KP], p[P_KI], p[P_KD]
+    u = (kp * e + ki * (s[S_INT] + e * h) + kd * (x2 - yd)) * p[P_INVAC]
+    if abs(u) < p[P_UMAX] or (u > 0.0) != (e > 0.0):
+        s[S_INT] += e * h
+    u = clip((kp * e + ki * s[S_INT] + kd * (x2 - yd)) * p[P_INVAC], p[P_UMAX])
+    s[S_X1], s[S_X2], s[S_PREV], s[S_RATE], s[S_U] = x1, x2, prev, yd, u
+    return u
+
+
+@_jit()
+def reset(p, s, y, keep_disturbance, keep_rate):
+    """Restart on the measurement ``y``. ``keep_disturbance``: the observer keeps its
+    disturbance estimate (a short feedback loss: the disturbance did not go away);
+    ``keep_rate``: the rate estimate is kept too and the profile restarts from it."""
+    kind = int(p[P_KIND])
+    adrc = kind == ENHANCED or kind == LITERAL
+    filt = kind == RELAY or kind == RELAY_RATE or kind == PID
+    started = s[S_STARTED] != 0.0
+    has_z3 = adrc or kind == LADRC
+    z3 = s[S_Z3] if keep_disturbance and started and has_z3 else 0.0
+    rate = 0.0
+    keep_r = keep_rate and started
+    if keep_r:
+        rate = s[S_RATE] if filt else s[S_Z2]
+    for i in range(NS):
+        s[i] = 0.0
+    s[S_STARTED] = 1.0
+    s[S_X1] = y
+    s[S_Z1] = y
+    s[S_PREV] = y
+    s[S_C1] = y
+    if adrc:
+        s[S_TH], s[S_H] = p[P_TH0], p[P_H0]
+    s[S_Z3] = z3
+    s[S_C3] = z3
+    if keep_r:
+        if filt:
+            s[S_RATE] = rate
+        else:
+            s[S_Z2] = rate
+            s[S_C2] = rate
+        if kind != RELAY and kind != RELAY_RATE:
+            s[S_X2] = rate
+
+
+@_jit()
+def hold(p, s, u):
+    """The actuator holds ``u`` through the next step instead of the command the last step
+    computed (a catch-up step whose command is never sent): the observer integrates what was
+    applied. LADRC's prediction ``x(k+1|k)`` is made again with it."""
+    if int(p[P_KIND]) == LADRC:
+        h = p[P_DT]
+        bu = p[P_AC] * u
+        s[S_Z1] = s[S_C1] + h * s[S_C2] + 0.5 * h * h * (s[S_C3] + bu)
+        s[S_Z2] = s[S_C2] + h * (s[S_C3] + bu)
+    s[S_U] = u
+
+
+@_jit()
+def state_fields(p, s, out):
+    """The internal signals in the order of :data:`STATE_FIELDS` (0.0 where a controller
+    does not have one) into ``out``."""
+    kind = int(p[P_KIND])
+    for i in range(10):
+        out[i] = 0.0
+    out[9] = s[S_U]
+    if kind == ENHANCED or kind == LITERAL:
+        out[0], out[1], out[2], out[3], out[4] = s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3]
+        out[5], out[6], out[7], out[8] = s[S_TH], s[S_H], s[S_S], s[S_REL]
+    elif kind == RELAY or kind == RELAY_RATE:
+        out[3], out[5], out[6], out[7], out[8] = s[S_RATE], p[P_RTH], p[P_RH], s[S_S], s[S_REL]
+    elif kind == LADRC:
+        out[0], out[1], out[2], out[3], out[4] = s[S_X1], s[S_X2], s[S_C1], s[S_C2], s[S_C3]
+    else:
+        out[0], out[1], out[3] = s[S_X1], s[S_X2], s[S_RATE]
+
+
+@_jit()
+def restore(p, s, f):
+    """The inverse of :func:`state_fields` for the enhanced and literal controllers, whose
+    recorded signals are their whole state: the next step is the one that would have
+    followed."""
+    s[S_STARTED] = 1.0
+    s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3] = f[0], f[1], f[2], f[3], f[4]
+    s[S_TH], s[S_H], s[S_S], s[S_REL], s[S_U] = f[5], f[6], f[7], float(int(f[8])), f[9]
+
+
+@_jit()
+def step_axes(P, S, sp, y, fresh, out):
+    """:func:`step` of every row (an axis each) in turn: one call for a whole node."""
+    for i in range(P.shape[0]):
+        out[i] = step(P[i], S[i], sp[i], y[i], fresh[i])
+
+
+@_jit(parallel=True)
+def step_rows(P, S, sp, y, active, fresh, out):
+    """:func:`step` of every row where ``active``, in parallel; the others keep their
+    state. ``out`` receives every row's ``u``."""
+    for i in prange(P.shape[0]):
+        if active[i]:
+            step(P[i], S[i], sp[i], y[i], fresh[i])
+        out[i] = S[i, S_U]
+
+
+@_jit()
+def reset_rows(P, S, y):
+    """:func:`reset` of every row on its measurement (a batch's bumpless start)."""
+    for i in range(P.shape[0]):
+        S[i, S_STARTED] = 0.0
+        reset(P[i], S[i], y[i], False, False)
+
+
+@_jit()
+def hold_rows(P, S, mask, held):
+    """:func:`hold` of every row where ``mask``."""
+    for i in range(P.shape[0]):
+        if mask[i]:
+            hold(P[i], S[i], held[i])
+
+
+def warm():
+    """Compile (or load from the cache) every kernel now, with the types the drivers pass,
+    so a process pays for it at start and not on its first control period. Returns the
+    seconds it took."""
+    import time
+
+    import numpy as np
+    t0 = time.perf_counter()
+    P = np.zeros((1, NP))
+    P[0, P_DT], P[0, P_R], P[0, P_AC], P[0, P_INVAC], P[0, P_EMAX] = 0.002, 1.0, 1.0, 1.0, 1.0
+    S = np.zeros((1, NS))
+    one, flag = np.zeros(1), np.ones(1, dtype=np.bool_)
+    out = np.zeros(len(STATE_FIELDS))
+    step(P[0], S[0], 0.0, 0.0, True)
+    reset(P[0], S[0], 0.0, False, False)
+    hold(P[0], S[0], 0.0)
+    state_fields(P[0], S[0], out)
+    restore(P[0], S[0], out)
+    step_axes(P, S, one, one, flag, one)
+    step_rows(P, S, one, one, flag, flag, one)
+    reset_rows(P, S, one)
+    hold_rows(P, S, flag, one)
+    ntd(0.0, 0.0, 0.0, 1.0, 0.002, False)
+    neso(0.0, 0.0, 0.0, 0.0, 0.0, -1.0, -1.0, -1.0, 0.01, 1.0, 0.5, 0.25, 1.0, 1.0, 1.0, 1.0,
+         0.002)
+    relay(0.0, 0.0, 1.0, 0.1)
+    shape(0.0, 0.0, 1.0, 0.0, 1.0, 0.1, 1.0)
+    fal(0.0, 0.5, 0.01)
+    return time.perf_counter() - t0

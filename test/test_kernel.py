@@ -1,0 +1,198 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""The one kernel (``adrc_attitude.core.kernel``) and the three ways it is driven.
+
+- One axis (``AxisController``, the node's and the scalar simulator's) against a batch of
+  rows (``BatchController``, the campaign's and the tuner's), for every controller and every
+  variant of it (NTD sign mode, relay output, no compensation), with steps that predict,
+  runs that sit a step out and held commands: bit for bit, since both drive the same code.
+- The compiled kernel against its own Python source (numba's ``py_func``): compiling changes
+  nothing.
+- One step of each law from a known state against the step computed by hand from the
+  equations of docs/MATH.md (sections 2-5, 7).
+"""
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from adrc_attitude.core import CONTROLLER_TYPES, ControllerConfig, make_axis_controller
+from adrc_attitude.core import kernel as K
+from adrc_attitude.core.batch import BatchController
+from adrc_attitude.core.controllers import params
+
+VARIANTS = {"plain": {}, "sign_ntd": {"ntd_mode": "sign"}, "relay_out": {"output_mode": "relay"},
+            "no_compensation": {"compensate": False}}
+
+
+def configs(kind, variant, n):
+    """``n`` configs of one kind that differ in their gains (as a tuner's batch does)."""
+    base = ControllerConfig(controller_type=kind, rate_hz=500.0, **VARIANTS[variant])
+    out = []
+    for i in range(n):
+        f = 1.0 + 0.1 * i
+        out.append(replace(base, r_deg_s2=base.r_deg_s2 * min(f, 1.2),
+                           theta_d0_deg=base.theta_d0_deg * f, relay_h=0.1 + 0.05 * i,
+                           ladrc_omega_c_rad_s=base.ladrc_omega_c_rad_s * f,
+                           pid_omega_rad_s=base.pid_omega_rad_s * f))
+    return out
+
+
+@pytest.mark.parametrize("variant", sorted(VARIANTS))
+@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
+def test_a_batch_is_its_axes_bit_for_bit(kind, variant):
+    runs, axes, steps = 3, 2, 600
+    cfgs = configs(kind, variant, runs)
+    rng = np.random.default_rng(7)
+    scalar = [[make_axis_controller(c) for _ in range(axes)] for c in cfgs]
+    batch = BatchController(cfgs)
+    y = rng.normal(0.0, 0.05, (runs, axes))
+    for r in range(runs):
+        for a in range(axes):
+            scalar[r][a].reset(y[r, a])
+    batch.reset(y)
+    sp = np.zeros((runs, axes))
+    for k in range(steps):
+        if k % 150 == 0:
+            sp = rng.uniform(-1.0, 1.0, (runs, axes))
+        y = y + rng.normal(0.0, 0.01, (runs, axes))
+        active = rng.random((runs, 1)) > 0.1
+        fresh = rng.random((runs, 1)) > 0.2
+        held = rng.uniform(-1.0, 1.0, (runs, axes))
+        hold = rng.random((runs, 1)) > 0.9
+        batch.step_masked(sp, y, active, fresh)
+        batch.hold_masked(hold, held)
+        for r in range(runs):
+            for a in range(axes):
+                c = scalar[r][a]
+                if active[r, 0]:
+                    c.step(sp[r, a], y[r, a] if fresh[r, 0] else None)
+                if hold[r, 0]:
+                    c.hold(held[r, a])
+        u = np.array([[c.u for c in row] for row in scalar])
+        rel = np.array([[c.relay_state for c in row] for row in scalar])
+        assert np.array_equal(batch.u, u), (k, batch.u, u)
+        assert np.array_equal(batch.relay_state, rel)
+    st = np.array([[c.s for c in row] for row in scalar]).reshape(runs * axes, K.NS)
+    assert np.array_equal(batch.S, st)
+
+
+@pytest.mark.skipif(not K.HAVE_NUMBA, reason="numba is not installed: the kernel runs as Python")
+@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
+def test_the_compiled_kernel_computes_what_its_source_says(kind):
+    rng = np.random.default_rng(3)
+    p = params(ControllerConfig(controller_type=kind, rate_hz=500.0))
+    s1, s2 = np.zeros(K.NS), np.zeros(K.NS)
+    for k in range(3000):
+        sp = 0.5 if k < 1500 else -0.2
+        y = rng.normal(0.0, 0.02)
+        fresh = bool(rng.random() > 0.1)
+        a = K.step(p, s1, sp, y, fresh)
+        b = K.step.py_func(p, s2, sp, y, fresh)
+        assert a == b, (k, a, b)
+    assert np.array_equal(s1, s2)
+
+
+def fal(e, alpha, delta):
+    """docs/MATH.md section 4, from the formula."""
+    return e * delta ** (alpha - 1) if abs(e) <= delta else abs(e) ** alpha * math.copysign(1, e)
+
+
+def test_one_enhanced_step_is_the_equations():
+    cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
+    c = make_axis_controller(cfg)
+    c.reset(0.1)
+    # a state inside the run: the observer off the measurement, the relay on
+    x1, x2, z1, z2, z3, rel, u = 0.12, 0.3, 0.105, 0.2, 0.15, 1.0, 0.4
+    c.s[[K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3, K.S_REL, K.S_U]] = [x1, x2, z1, z2, z3, rel, u]
+    v, y, h = 0.5, 0.1, cfg.dt_s
+    out = c.step(v, y)
+    # section 3: x1 += h x2; x2 += h fhan(x1 - v, x2, r, h)
+    r = cfg.r_deg_s2
+    d, yy = r * h, (x1 - v) + h * x2
+    a0 = math.sqrt(d * d + 8 * r * abs(yy))
+    a = x2 + 0.5 * (a0 - d) * math.copysign(1, yy) if abs(yy) > h * d else x2 + yy / h
+    acc = -r * math.copysign(1, a) if abs(a) > d else -r * a / d
+    X1, X2 = x1 + h * x2, x2 + h * acc
+    # section 4: forward Euler of the NESO with e1 = z1 - y and the applied u
+    b1, b2, b3 = cfg.neso_gains
+    e1 = z1 - y
+    Z1 = z1 + h * (z2 + b1 * fal(e1, cfg.fal_alpha1, cfg.delta_deg))
+    Z2 = z2 + h * (z3 + b2 * fal(e1, cfg.fal_alpha2, cfg.delta_deg) + cfg.a_c_deg_s2 * u)
+    Z3 = z3 + h * b3 * fal(e1, cfg.fal_alpha3, cfg.delta_deg)
+    # section 5: the adaptive shape, the switching function, the relay and compensation
+    e = X1 - Z1
+    th = min(cfg.theta_d0_deg + cfg.k_d_deg_per_deg_s2 * abs(Z3), cfg.theta_d_max_deg)
+    hy = max(cfg.h0 * (1 - abs(e) / cfg.e_max_deg), 0.0)
+    sw = e + cfg.switching_tau_s * (X2 - Z2)
+    on = 1.0 if sw >= th else (-1.0 if sw <= -th else (0.0 if sw <= (1 - hy) * th else 1.0))
+    U = max(-cfg.u_max, min(cfg.u_max, on - Z3 / cfg.a_c_deg_s2))
+    assert c.state() == pytest.approx((X1, X2, Z1, Z2, Z3, th, hy, sw, on, U), rel=1e-12)
+    assert out == pytest.approx(U, rel=1e-12)
+
+
+def test_one_ladrc_step_is_the_current_estimator():
+    cfg = ControllerConfig(controller_type="ladrc", rate_hz=500.0)
+    c = make_axis_controller(cfg)
+    c.reset(0.0)
+    z1, z2, z3 = 0.01, 0.1, 0.2
+    c.s[[K.S_Z1, K.S_Z2, K.S_Z3]] = [z1, z2, z3]
+    y, T, b0 = 0.02, cfg.dt_s, cfg.a_c_deg_s2
+    c.step(0.0, y)
+    l1, l2, l3 = c.p[[K.P_L1, K.P_L2, K.P_L3]]
+    c1, c2, c3 = z1 + l1 * (y - z1), z2 + l2 * (y - z1), z3 + l3 * (y - z1)
+    x1, x2 = c.s[K.S_X1], c.s[K.S_X2]
+    wc = cfg.ladrc_omega_c_rad_s
+    u = max(-cfg.u_max, min(cfg.u_max, (wc * wc * (x1 - c1) + 2 * wc * (x2 - c2) - c3) / b0))
+    assert c.u == pytest.approx(u, rel=1e-12)
+    # the prediction x(k+1|k) = Ad x(k|k) + Bd b0 u (ZOH of the extended double integrator)
+    assert c.s[K.S_Z1] == pytest.approx(c1 + T * c2 + 0.5 * T * T * (c3 + b0 * u), rel=1e-12)
+    assert c.s[K.S_Z2] == pytest.approx(c2 + T * (c3 + b0 * u), rel=1e-12)
+
+
+def test_pid_integrates_only_while_unsaturated_or_unwinding():
+    """Conditional integration (docs/MATH.md section 6): saturated and pushing the way the
+    error points, the integral stands still; unsaturated, it grows by e*dt."""
+    cfg = ControllerConfig(controller_type="pid", rate_hz=500.0)
+    c = make_axis_controller(cfg)
+    c.reset(0.0)
+    for _ in range(500):                 # a far target: the profile runs away from y = 0
+        c.step(50.0, 0.0)
+    assert c.u == cfg.u_max
+    frozen = c.s[K.S_INT]
+    for _ in range(100):
+        c.step(50.0, 0.0)
+    assert c.u == cfg.u_max and c.s[K.S_INT] == frozen
+    c.reset(0.0)
+    c.step(0.0, -0.001)                  # small error: unsaturated
+    e = c.s[K.S_X1] - (-0.001)
+    assert abs(c.u) < cfg.u_max
+    assert c.s[K.S_INT] == pytest.approx(e * cfg.dt_s, rel=1e-12)
+
+
+def test_a_relay_step_is_the_schmitt_trigger_on_the_rate_corrected_error():
+    cfg = ControllerConfig(controller_type="relay_rate", rate_hz=500.0)
+    c = make_axis_controller(cfg)
+    c.reset(0.0)
+    c.step(0.0, -0.02)
+    a = math.exp(-2 * math.pi * cfg.rate_filter_hz * cfg.dt_s)
+    yd = (1 - a) * (-0.02 - 0.0) / cfg.dt_s
+    sw = (0.0 + 0.02) - cfg.relay_tau_s * yd
+    assert c.state()[7] == pytest.approx(sw, rel=1e-12)
+    th = cfg.relay_theta_d_deg
+    assert c.relay_state == (1 if sw >= th else (-1 if sw <= -th else 0))
+
+
+def test_restore_is_refused_where_the_record_is_not_the_whole_state():
+    for kind in CONTROLLER_TYPES:
+        c = make_axis_controller(ControllerConfig(controller_type=kind, rate_hz=500.0))
+        c.reset(0.0)
+        c.step(0.1, 0.0)
+        if kind in ("enhanced", "literal"):
+            d = make_axis_controller(ControllerConfig(controller_type=kind, rate_hz=500.0))
+            d.restore(c.state())
+            assert d.step(0.1, 0.01) == c.step(0.1, 0.01)
+        else:
+            with pytest.raises(ValueError, match=kind):
+                c.restore(c.state())
