@@ -15,6 +15,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml") + glob("config/*.json")),
+        ("share/" + package_name + "/config/paper", glob("config/paper/*.yaml")),
     ] + [
         ("share/" + package_name + "/" + d, glob(d + "/*.yaml"))
         for d in sorted(glob("config/tuned/*"))

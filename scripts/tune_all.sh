@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The shipped tuned files: every controller on every phase, tuned by the same study
 # (trials, population, design, seed) under the live timing model config/timing_live_2core.json
-# (pooled by live-acceptance from 30 recorded runs of the phase files), from
-# the phase files (never changed), written to config/tuned/<controller>/<phase file>. Two
+# (pooled by live-acceptance from 30 recorded runs of the phase files), from the paper's
+# phase files (config/paper/, never changed), written to config/tuned/<controller>/<phase
+# file>. The shipped config/<phase file> carries the enhanced controller's tuned gains. Two
 # studies run at a time; the studies stay in runs/tune/ (running it again resumes them).
 #   scripts/tune_all.sh [--trials N] [--controllers a,b]   (default 200, all six)
 set -euo pipefail
@@ -19,8 +20,8 @@ done
 mkdir -p runs/tune
 jobs=()
 for c in ${controllers//,/ }; do
-  for f in config/phase1_attitude_setting.yaml config/phase2_separation_hold.yaml \
-           config/phase3_docking_initial.yaml; do
+  for f in config/paper/phase1_attitude_setting.yaml config/paper/phase2_separation_hold.yaml \
+           config/paper/phase3_docking_initial.yaml; do
     jobs+=("$c $f")
   done
 done

@@ -162,19 +162,27 @@ def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scr
         HIST[j, i, 1] = x[X_RATE]
 
 
+@_jit()
+def advance_row(pp, ss, ev, bases, hist, k0, steps, h, coupled, relay_mode, body, every):
+    """Advance one row from substep ``k0`` by ``steps`` substeps, sampling the sensor after
+    each ``every``-th."""
+    slots = hist.shape[0]
+    scratch = np.empty((3, pp.shape[0]))
+    for j in range(steps):
+        k = k0 + j
+        substep(pp, ss, ev, bases, hist, k, h, coupled, relay_mode, body, slots, scratch)
+        if (k + 1) % every == 0:
+            sample(pp, ss, bases, hist, k + 1, slots, (k + 1) // every)
+
+
 @_jit(parallel=True)
 def run_rows(PP, SS, EV, BASES, HIST, k0, steps, h, coupled, relay_mode, body, every):
-    """Advance every row from substep ``k0`` by ``steps`` substeps, sampling the sensor
-    after each ``every``-th."""
-    slots = HIST.shape[1]
+    """:func:`advance_row` for every row, in parallel (a batch). One run goes through
+    :func:`advance_row` directly: waking the thread pool for one row costs more than the
+    row (the live plant at 500 ticks a second spent a core on it)."""
     for b in prange(PP.shape[0]):
-        scratch = np.empty((3, PP.shape[1]))
-        for j in range(steps):
-            k = k0 + j
-            substep(PP[b], SS[b], EV[b], BASES[b], HIST[b], k, h, coupled, relay_mode, body,
-                    slots, scratch)
-            if (k + 1) % every == 0:
-                sample(PP[b], SS[b], BASES[b], HIST[b], k + 1, slots, (k + 1) // every)
+        advance_row(PP[b], SS[b], EV[b], BASES[b], HIST[b], k0, steps, h, coupled, relay_mode,
+                    body, every)
 
 
 @_jit()
@@ -206,4 +214,5 @@ def warm():
     body = np.zeros(3, dtype=np.int64)
     start_rows(PP, SS, BASES, HIST)
     run_rows(PP, SS, EV, BASES, HIST, 0, 1, 0.001, False, False, body, 1)
+    advance_row(PP[0], SS[0], EV[0], BASES[0], HIST[0], 1, 1, 0.001, False, False, body, 1)
     return time.perf_counter() - t0

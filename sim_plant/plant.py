@@ -125,10 +125,15 @@ class Rows:
 
     def run(self, steps: int) -> None:
         """Integrate ``steps`` whole substeps of every run."""
-        if steps > 0:
-            K.run_rows(self.PP, self.SS, self.EV, self.BASES, self.HIST, self.k, int(steps),
-                       self.h, self.coupled, self.relay_mode, self.body, self.sensor_every)
-            self.k += int(steps)
+        if steps <= 0:
+            return
+        args = (self.k, int(steps), self.h, self.coupled, self.relay_mode, self.body,
+                self.sensor_every)
+        if self.B == 1:
+            K.advance_row(self.PP[0], self.SS[0], self.EV[0], self.BASES[0], self.HIST[0], *args)
+        else:
+            K.run_rows(self.PP, self.SS, self.EV, self.BASES, self.HIST, *args)
+        self.k += int(steps)
 
     def substep(self) -> None:
         """Integrate one substep of ``1/plant_rate_hz``."""

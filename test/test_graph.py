@@ -57,12 +57,14 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     share = get_package_share_directory("adrc_attitude")
     assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(
         [p.name for p in PHASE_FILES]
-        + ["foxglove_layout.json", "timing_live_2core.json", "tuned"])
+        + ["foxglove_layout.json", "timing_live_2core.json", "tuned", "paper"])
     shipped = sorted(p.relative_to(ROOT / "config").as_posix()
                      for p in (ROOT / "config" / "tuned").glob("*/*.yaml"))
     installed = sorted(f"tuned/{c}/{f}" for c in os.listdir(os.path.join(share, "config", "tuned"))
                        for f in os.listdir(os.path.join(share, "config", "tuned", c)))
     assert installed == shipped and shipped
+    paper = sorted(p.name for p in (ROOT / "config" / "paper").glob("*.yaml"))
+    assert sorted(os.listdir(os.path.join(share, "config", "paper"))) == paper and paper
 
 
 def test_installed_controller_started_like_ros2_run_publishes_torque(install, monkeypatch,
@@ -220,8 +222,8 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
     same = json.loads(r.stdout)
     assert same["identical"] and all(a["ticks"] > 1000 for a in same["axes"].values())
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.rerun", bagdir, "--json",
-                        "--set", "h0=0.05"], capture_output=True, text=True, timeout=120,
-                       cwd=str(ROOT))
+                        "--set", "neso_omega_o_rad_s=25"], capture_output=True, text=True,
+                       timeout=120, cwd=str(ROOT))
     assert r.returncode == 0 and not json.loads(r.stdout)["identical"]
 
 

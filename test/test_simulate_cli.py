@@ -52,10 +52,15 @@ def test_unusable_timing_exits_2_naming_it(tmp_path, capsys):
 def test_repeat_draws_a_timing_model_and_counts_the_passes(tmp_path, capsys):
     from adrc_attitude.timing import TimingModel
     TimingModel(late_share=0.05, lead_s=(0.5, 1.5)).to_json(tmp_path / "t.json")
-    assert simulate.main([PHASE3, "--timing", str(tmp_path / "t.json"), "--repeat", "2",
-                          "--json"]) == 0
+    rc = simulate.main([PHASE3, "--timing", str(tmp_path / "t.json"), "--repeat", "3",
+                        "--json"])
     out = json.loads(capsys.readouterr().out)
-    assert out["passed"] == 2 and [r["timing_seed"] for r in out["runs"]] == [0, 1]
+    assert [r["timing_seed"] for r in out["runs"]] == [0, 1, 2]
+    # the count is the runs that passed, and the exit status says whether all did (5 % late
+    # ticks is 2.5 times what the live runs show: a draw may fail; measured 19 of 20 pass
+    # with the shipped phase 3 file, 20 of 20 with the paper's)
+    assert out["passed"] == sum(bool(r["passed"]) for r in out["runs"]) >= 1
+    assert rc == (0 if out["passed"] == 3 else 1)
 
 
 def test_relay_actuator_sets_the_plant_and_the_controller_together(capsys):

@@ -283,7 +283,9 @@ def test_every_shipped_tuned_file_loads_and_names_its_study():
         kind = p.parent.name
         assert ph.controller.core.controller_type == kind
         head = p.read_text().splitlines()[:6]
-        assert head[0].startswith(f"# Tuned by: tune config/{p.name} --controller {kind}")
+        # tuned from the paper's files (config/paper/); the shipped phase files carry the
+        # enhanced controller's result
+        assert head[0].startswith(f"# Tuned by: tune config/paper/{p.name} --controller {kind}")
         assert "held-out design" in "\n".join(head)
         head = p.read_text().splitlines()[:6]
         assert head[0].startswith("# Tuned by: tune ") and "held-out design" in "\n".join(head)

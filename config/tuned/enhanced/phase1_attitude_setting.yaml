@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase1_attitude_setting-enhanced-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #132
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 3.47 /s (1.14x floor), effort 7.999, settle 2.267 s
 # held-out design (48 runs, other seeds and draws): pass 1.000, switching 3.55 /s, settle 2.268 s

@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase2_separation_hold.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase2_separation_hold-enhanced-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #143
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 7.45 /s (1.72x floor), effort 1.410, settle 0.000 s
 # held-out design (48 runs, other seeds and draws): pass 1.000, switching 7.76 /s, settle 0.000 s

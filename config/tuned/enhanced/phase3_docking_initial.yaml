@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase3_docking_initial.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase3_docking_initial-enhanced-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #148
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 0.68 /s (0.43x floor), effort 1.504, settle 1.066 s
 # held-out design (48 runs, other seeds and draws): pass 1.000, switching 0.40 /s, settle 1.066 s

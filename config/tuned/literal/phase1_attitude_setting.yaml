@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase1_attitude_setting.yaml --controller literal --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller literal --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase1_attitude_setting-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #194
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 0.375, switching 12.39 /s (4.09x floor), effort 16.590, settle 4.536 s
 # held-out design (48 runs, other seeds and draws): pass 0.417, switching 11.91 /s, settle 4.167 s

@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase2_separation_hold.yaml --controller literal --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller literal --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase2_separation_hold-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #122
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 0.542, switching 19.81 /s (4.56x floor), effort 10.636, settle 0.000 s
 # held-out design (48 runs, other seeds and draws): pass 0.646, switching 24.28 /s, settle 0.000 s

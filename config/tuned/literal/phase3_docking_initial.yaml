@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase3_docking_initial.yaml --controller literal --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller literal --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase3_docking_initial-literal-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #103
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 0.542, switching 15.77 /s (10.02x floor), effort 9.575, settle 3.047 s
 # held-out design (48 runs, other seeds and draws): pass 0.667, switching 16.27 /s, settle 2.297 s

@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase1_attitude_setting.yaml --controller pid --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller pid --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase1_attitude_setting-pid-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #151
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 0.00 /s (0.00x floor), effort 6.265, settle 2.922 s
 # held-out design (48 runs, other seeds and draws): pass 1.000, switching 0.00 /s, settle 2.922 s

@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase2_separation_hold.yaml --controller relay --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller relay --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase2_separation_hold-relay-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #108
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 0.000, switching 4.07 /s (0.94x floor), effort 19.516, settle 0.000 s
 # held-out design (48 runs, other seeds and draws): pass 0.000, switching 4.29 /s, settle 0.000 s

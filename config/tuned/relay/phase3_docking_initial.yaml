@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase3_docking_initial.yaml --controller relay --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller relay --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase3_docking_initial-relay-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #92
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 0.000, switching 1.65 /s (1.05x floor), effort 17.978, settle 6.000 s
 # held-out design (48 runs, other seeds and draws): pass 0.000, switching 1.73 /s, settle 6.000 s

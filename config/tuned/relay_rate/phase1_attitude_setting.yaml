@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase1_attitude_setting.yaml --controller relay_rate --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller relay_rate --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase1_attitude_setting-relay_rate-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #178
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 0.000, switching 0.91 /s (0.30x floor), effort 27.985, settle 6.000 s
 # held-out design (48 runs, other seeds and draws): pass 0.000, switching 0.88 /s, settle 6.000 s

@@ -1,4 +1,4 @@
-# Tuned by: tune config/phase3_docking_initial.yaml --controller relay_rate --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller relay_rate --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase3_docking_initial-relay_rate-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #188
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 74.84 /s (47.57x floor), effort 13.946, settle 1.958 s
 # held-out design (48 runs, other seeds and draws): pass 0.958, switching 71.81 /s, settle 2.071 s

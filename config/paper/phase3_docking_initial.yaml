@@ -1,0 +1,50 @@
+# Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
+# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+controller:
+  ros__parameters:
+    axes: [rx, rz]
+    inertia_kgm2: [50.0, 50.0]
+    rate_hz: 500.0                      # what the Python graph holds on 2 cores (README)
+    feedback_timeout_s: 0.05
+    setpoint_min_deg: -30.0
+    setpoint_max_deg: 30.0
+    controller_type: enhanced
+    a_c_deg_s2: 10.0                    # Table 4
+    r_deg_s2: 0.5                       # Table 4
+    h0: 0.1                             # Table 4
+    e_max_deg: 0.01                     # Table 4
+    theta_d0_deg: 0.001                 # Table 4
+    k_d_deg_per_deg_s2: 0.01            # Table 4
+    theta_d_max_deg: 0.004              # project's clamp
+    beta01: -40.0                       # Table 4
+    beta02: -1000.0                     # Table 4
+    beta03: -40.0                       # Table 4
+    delta_deg: 0.005                    # not in the paper: 10x the sensor noise RMS
+    switching_tau_s: 0.12
+plant:
+  ros__parameters:
+    axes: [rx, rz]
+    inertia_kgm2: [50.0, 50.0]
+    torque_limit_nm: [8.7267, 8.7267]   # I * a_c = 50 * 10 deg/s^2
+    relay_torque_nm: [8.7267, 8.7267]
+    plant_rate_hz: 2500.0
+    seed: 3
+    disturbance_axes: [rx, rz]
+    bias_deg_s2: 0.1
+    coulomb_deg_s2: 0.02
+    sensor_rate_hz: 500.0
+    sensor_noise_deg: 0.0005
+    sensor_quantisation_deg: 0.0001
+sequencer:
+  ros__parameters:
+    axes: [rx, rz]
+    duration_s: 10.0
+    times_s: [1.0]
+    targets_deg:
+      rx: [1.0]
+      rz: [-0.8]
+scoring:
+  ros__parameters:
+    tolerance_deg: 0.01
+    settle_limit_s: 3.0
+    overshoot_limit_deg: 0.01
