@@ -204,6 +204,15 @@ def tune_section(quick=False, trials=40):
     return out
 
 
+def _warm():
+    """Every kernel compiled or loaded before anything is timed (the cold and warm start
+    are measured on their own: :func:`kernel_section`)."""
+    from sim_plant import kernel as plant_kernel
+    from .core import kernel
+    kernel.warm()
+    plant_kernel.warm()
+
+
 def kernel_section():
     """The control-law kernels' compile time: a fresh process on an empty numba cache
     (cold), then a second process on the cache the first left (warm), each the wall time
@@ -232,6 +241,7 @@ SECTIONS = ("batch", "tune", "kernel")
 def only(section, args):
     """``--only SECTION``: that section's figures alone, printed (JSON with ``--json``)."""
     import json
+    _warm()
     phase = load_phase(CONFIG / "phase1_attitude_setting.yaml")
     if section == "batch":
         short = _shorter(phase, 0.5 if args.quick else 3.0)
@@ -274,6 +284,7 @@ def main(argv=None):
     if args.json:
         p.error("--json needs --only SECTION")
     quick = args.quick
+    _warm()
     phase = load_phase(CONFIG / "phase1_attitude_setting.yaml")
     cfg = phase.controller.core
     sp, y = inputs(args.steps, cfg.dt_s)

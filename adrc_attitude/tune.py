@@ -37,6 +37,7 @@ from .core.errors import ParameterError
 from .phase import PhaseFileError, load_phase
 from .simulation import with_actuator, with_controller
 from . import tuning
+from sim_plant.compiled import set_threads
 
 HEARTBEAT_S = 10
 GRACE_S = 60
@@ -170,10 +171,13 @@ def _phase(phase_file, controller, actuator):
 
 
 def work(url, name, settings, phase_file, controller, target, population, seed, nominal,
-         mild, timing=None, actuator=None, quiet=True, worker=0):
+         mild, timing=None, actuator=None, quiet=True, worker=0, threads=None):
     """One worker: ask up to a population of trials, evaluate them in one batch, tell,
-    until the study holds ``target`` complete trials. Returns the trials it evaluated."""
+    until the study holds ``target`` complete trials. Returns the trials it evaluated.
+    ``threads``: the batch kernels' threads in this worker (default: every core)."""
     import optuna
+    if threads is not None:
+        set_threads(threads)
     from optuna.trial import TrialState
     study = _open_study(url, name, settings, population, seed + worker)
     storage = study._storage
@@ -323,7 +327,8 @@ def main(argv=None):
     kw = dict(url=url, name=name, settings=settings, phase_file=str(phase_path),
               controller=args.controller, target=args.trials, population=args.population,
               seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
-              actuator=args.actuator)
+              actuator=args.actuator,
+              threads=max(1, (os.cpu_count() or 1) // args.workers))   # the cores, shared
     t0 = time.monotonic()
     signal.signal(signal.SIGINT, _on_interrupt)
     ctx = multiprocessing.get_context("spawn")

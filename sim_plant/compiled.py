@@ -20,3 +20,11 @@ def jit(parallel=False):
             return f
         return numba.njit(cache=True, nogil=True, parallel=parallel)(f)
     return wrap
+
+
+def set_threads(n: int) -> None:
+    """Use ``n`` threads for the parallel kernels of this process (at most the machine's).
+    Processes that share the cores each take their share: two processes spinning a thread
+    per core each made ``tune --workers 2`` five times slower than one worker."""
+    if numba is not None:
+        numba.set_num_threads(max(1, min(int(n), numba.config.NUMBA_NUM_THREADS)))
