@@ -34,6 +34,9 @@ NODE_DOCS = {
     "axes": "controlled axes, names from rx, ry, rz (read-only)",
     "inertia_kgm2": "[kg m^2] model inertia per axis: torque = I * a_c * u",
     "feedback_timeout_s": "[s] feedback older than this gives zero torque and ERROR",
+    "actuator_hold_s": "[s] how long the actuator holds a command when no new one comes, "
+                       "then gives zero (the plant node's command_timeout_s); a late tick's "
+                       "catch-up steps assume it",
     "setpoint_min_deg": "[deg] setpoints below are clamped to it (counted, WARN)",
     "setpoint_max_deg": "[deg] setpoints above are clamped to it (counted, WARN)",
 }
@@ -174,7 +177,8 @@ class ControllerNode(Node):
         loop that already ran restarts its controllers bumplessly on it."""
         old = getattr(self, "loop", None)
         self.controllers = [make_axis_controller(section.core) for _ in section.axes]
-        self.loop = ControlLoop(self.controllers, section.core.dt_s, section.feedback_timeout_s)
+        self.loop = ControlLoop(self.controllers, section.core.dt_s, section.feedback_timeout_s,
+                                hold_s=section.actuator_hold_s)
         if old is not None:
             self.loop.measured, self.loop.feedback_at = old.measured, old.feedback_at
             self.loop.stale, self.loop.epoch = old.stale, old.epoch

@@ -23,6 +23,7 @@ CONTROLLER_NODE_PARAMS = {
     "axes": ("rx", "rz"),                # controlled axes, names from sim_plant.AXES
     "inertia_kgm2": (50.0, 50.0),        # [kg m^2] model inertia per axis: T = I a_c u
     "feedback_timeout_s": 0.05,          # [s] feedback older than this: zero torque
+    "actuator_hold_s": 0.02,             # [s] the actuator holds a command this long, then 0
     "setpoint_min_deg": -30.0,           # [deg] setpoints below are clamped (and reported)
     "setpoint_max_deg": 30.0,            # [deg] setpoints above are clamped (and reported)
 }
@@ -73,6 +74,7 @@ class ControllerSection:
     setpoint_min_deg: float
     setpoint_max_deg: float
     core: ControllerConfig
+    actuator_hold_s: float = 0.02
 
     def torque_per_u_nm(self):
         """[N m] torque for u = 1 on each axis: ``I * a_c`` with ``a_c`` in rad/s^2."""
@@ -143,18 +145,21 @@ def controller_section(values: dict) -> ControllerSection:
             f"needs one value per axis ({len(axes)})", inertia)
     require(all(isinstance(x, (int, float)) and not isinstance(x, bool) and finite(x) and x > 0
                 for x in inertia), "inertia_kgm2", "must be numbers > 0", inertia)
-    for k in ("feedback_timeout_s", "setpoint_min_deg", "setpoint_max_deg"):
+    for k in ("feedback_timeout_s", "setpoint_min_deg", "setpoint_max_deg", "actuator_hold_s"):
         v = node[k]
         require(isinstance(v, (int, float)) and not isinstance(v, bool) and finite(v), k,
                 "must be a finite number", v)
     require(node["feedback_timeout_s"] > 0, "feedback_timeout_s", "must be > 0",
             node["feedback_timeout_s"])
+    require(node["actuator_hold_s"] > 0, "actuator_hold_s", "must be > 0",
+            node["actuator_hold_s"])
     require(node["setpoint_min_deg"] < node["setpoint_max_deg"], "setpoint_max_deg",
             "must be > setpoint_min_deg", node["setpoint_max_deg"])
     core = ControllerConfig.from_mapping(values)
     return ControllerSection(tuple(axes), tuple(float(x) for x in inertia),
                              float(node["feedback_timeout_s"]), float(node["setpoint_min_deg"]),
-                             float(node["setpoint_max_deg"]), core)
+                             float(node["setpoint_max_deg"]), core,
+                             float(node["actuator_hold_s"]))
 
 
 def schedule_section(values: dict) -> Schedule:

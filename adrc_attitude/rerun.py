@@ -51,6 +51,9 @@ def rerun(bag, phase, overrides=None):
     state_cols = [fields.index(n) for n in STATE_FIELDS]
     for j, a in enumerate(axes):
         c = make_axis_controller(phase.controller.core)
+        # what the node's loop assumes the actuator held through a late tick (ControlLoop)
+        hold_steps = max(1, int(round(phase.controller.actuator_hold_s
+                                      / phase.controller.core.dt_s)))
         epoch, same, worst, n = None, 0, 0.0, 0
         sent = 0.0                  # the command of the previous tick: what the plant held
         for k, row in enumerate(rows):
@@ -73,7 +76,8 @@ def rerun(bag, phase, overrides=None):
                 c.restore(tuple(r[i] for i in state_cols))
                 sent = r[ix["u"]]
                 continue
-            u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]), sent)
+            u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]), sent,
+                          hold_steps)
             sent = r[ix["u"]]
             du = abs(u - r[ix["u"]])
             same += du == 0.0

@@ -150,7 +150,7 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     h = plant.h
     idx = [plant.axes.index(a) for a in ctrl.axes]
     controllers = [make_axis_controller(cfg) for _ in ctrl.axes]
-    loop = ControlLoop(controllers, cfg.dt_s, ctrl.feedback_timeout_s)
+    loop = ControlLoop(controllers, cfg.dt_s, ctrl.feedback_timeout_s, hold_s=ctrl.actuator_hold_s)
     per_u = ctrl.torque_per_u_nm()
     relay_mode = plant.cfg.actuator_mode == "relay"
     initial = [plant.angle[i] * RAD2DEG for i in idx]

@@ -4,7 +4,7 @@
 
 Runs the plant core in real time on its own substep (the timer fires at the sensor rate and
 integrates as many substeps as wall time has advanced; held still until the first
-command), applies the latest command (torque,
+command, and silent until then), applies the latest command (torque,
 or relay state for the on/off actuator; zero if commands stop for ``command_timeout_s``),
 publishes the measured joint states, and its true state and disturbance for scoring only.
 """
@@ -67,11 +67,13 @@ class PlantNode(Node):
         self.pub_diag = self.create_publisher(
             DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         if self.cfg.actuator_mode == "relay":
-            self.create_subscription(Int8MultiArray, "turntable/relay_command", self.on_command,
-                                     qos_profile_sensor_data)
+            self.cmd_sub = self.create_subscription(
+                Int8MultiArray, "turntable/relay_command", self.on_command,
+                qos_profile_sensor_data)
         else:
-            self.create_subscription(Float64MultiArray, "turntable/effort_command",
-                                     self.on_command, qos_profile_sensor_data)
+            self.cmd_sub = self.create_subscription(
+                Float64MultiArray, "turntable/effort_command", self.on_command,
+                qos_profile_sensor_data)
         self.create_subscription(Vector3Stamped, "plant/disturbance", self.on_disturbance,
                                  QoSProfile(depth=10))
         self.truth_every = max(1, int(round(self.cfg.sensor_rate_hz / extra["truth_rate_hz"])))
@@ -137,6 +139,15 @@ class PlantNode(Node):
 
     def on_tick(self):
         self.advance_to(time.monotonic())
+        if self.cmd_at is None:
+            # Held still and silent until the first command (a controller publishes zero
+            # torque while it has no feedback): a controller that took a measurement before
+            # its commands reach the plant closes a loop that is open, and its observer winds
+            # up. A plant restarted in a fault test had its first command 0.5-0.7 s after its
+            # first feedback (discovery runs each way on its own time; the subscription
+            # counted the publisher before its data came); the disturbance estimate ran away
+            # and the step back overshot by 0.17-0.25 deg.
+            return
         p = self.plant
         stamp = self.get_clock().now().to_msg()
         self.js.header.stamp = stamp

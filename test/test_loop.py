@@ -168,3 +168,19 @@ def test_a_timing_file_round_trips_and_a_bad_one_is_refused(tmp_path):
     (tmp_path / "junk.json").write_text("[1, 2")
     with pytest.raises(ParameterError, match="junk.json"):
         TimingModel.from_json(tmp_path / "junk.json")
+
+
+def test_a_catch_up_holds_the_last_command_only_as_long_as_the_actuator_does():
+    """The plant drops a command after ``command_timeout_s`` (0.02 s: 10 periods at 500 Hz).
+    With no innovation (every step predicts) and no disturbance estimate, the observer's
+    rate after the catch-up is ``dt * a_c * sum(u applied)`` (docs/MATH.md section 4): the
+    held command for 10 periods and zero after, not for all 30."""
+    cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
+    for hold_steps, periods in ((10, 10), (None, 30)):
+        c = make_axis_controller(cfg)
+        c.reset(0.0)
+        c.hold(1.0)                                 # the command the last tick sent
+        step_axis(c, 0.0, None, 30, -1, 1.0, hold_steps)
+        assert c.s[K.S_Z2] == pytest.approx(periods * DT * cfg.a_c_deg_s2, rel=1e-12)
+    loop = ControlLoop([make_axis_controller(cfg)], DT, 0.05, hold_s=0.02)
+    assert loop.hold_steps == 10

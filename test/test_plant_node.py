@@ -71,3 +71,29 @@ def test_a_disturbance_injected_after_a_stall_acts_from_when_it_arrives(plant_no
     # the injection acts on the substeps after it arrived, not on the 50 before
     assert node.plant.rate[0] == pytest.approx(5.0 / INERTIA * (node.plant.k - 50) * H)
     assert math.isfinite(node.plant.angle[0])
+
+
+def test_held_still_the_plant_is_silent_until_its_first_command(plant_node):
+    """Before any command no measurement is published, matched publisher or not: only a
+    command that arrived shows that the controller's commands reach the plant (a
+    controller publishes zero torque while it has no feedback)."""
+    import time as _time
+    from std_msgs.msg import Float64MultiArray
+    from rclpy.qos import qos_profile_sensor_data
+    node, clock, command = plant_node
+    sent = []
+    node.pub_js.publish = sent.append
+    pub = node.create_publisher(Float64MultiArray, "turntable/effort_command",
+                                qos_profile_sensor_data)
+    for _ in range(100):                       # discovery within this process
+        if node.cmd_sub.get_publisher_count():
+            break
+        _time.sleep(0.05)
+    clock[0] += 0.0105
+    node.on_tick()
+    assert sent == [] and node.plant.k == 0
+    command(0.0)
+    clock[0] += 0.0105
+    node.on_tick()
+    assert len(sent) == 1 and node.plant.k == 10          # the world runs from the command
+    node.destroy_publisher(pub)

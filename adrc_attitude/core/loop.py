@@ -56,19 +56,20 @@ def sample_step(n: int, t_prev: float, dt_s: float, sample_t) -> int:
 
 
 def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
-              held=None) -> float:
+              held=None, hold_steps=None) -> float:
     """Step ``controller`` ``n`` times; step ``j`` takes ``measured_deg``, the others only
     predict (``None``). The commands of all but the last step are never sent: with
     ``held`` (the command the actuator holds meanwhile) the observer integrates that one
-    instead. A controller not started yet starts on ``measured_deg``. Returns the last
-    command."""
+    instead, for the first ``hold_steps`` periods (None: all of them), then zero, as an
+    actuator that times out a command does. A controller not started yet starts on
+    ``measured_deg``. Returns the last command."""
     if not controller.started:
         controller.reset(measured_deg)
     u = 0.0
     for i in range(n):
         u = controller.step(setpoint_deg, measured_deg if i == j else None)
         if held is not None and i < n - 1:
-            controller.hold(held)
+            controller.hold(held if hold_steps is None or i + 1 < hold_steps else 0.0)
     return u
 
 
@@ -84,12 +85,18 @@ class ControlLoop:
 
     Times are on one steady clock [s]. ``feedback(measured, arrival_t, sample_t)`` takes a
     good sample (per-axis degrees, in the order of ``controllers``); ``tick(now,
-    setpoints)`` returns the per-axis commands, or None while feedback is stale."""
+    setpoints)`` returns the per-axis commands, or None while feedback is stale.
+    ``hold_s``: how long the actuator holds the last command sent before it gives zero
+    (the plant node's ``command_timeout_s``); the steps a late tick catches up integrate
+    that, not the command held for the whole stall (None: held throughout). A 74 ms stall
+    with a relay pulse held in the observer for all of it, where the plant had dropped it
+    after 20 ms, put 0.7 deg/s of rate into the estimate and the axis out of the band."""
 
-    def __init__(self, controllers, dt_s, feedback_timeout_s):
+    def __init__(self, controllers, dt_s, feedback_timeout_s, hold_s=None):
         self.controllers = list(controllers)
         self.clock = StepClock(dt_s, MAX_CATCH_UP)
         self.timeout = float(feedback_timeout_s)
+        self.hold_steps = None if hold_s is None else max(1, int(round(hold_s / dt_s)))
         self.measured = None        # the last good sample, degrees per axis
         self.feedback_at = None     # when it arrived
         self.sample_t = None        # when the sample not yet used was taken
@@ -147,7 +154,7 @@ class ControlLoop:
         self.sample_t = None
         self.missed += n - 1
         self.steps, self.sample_step = n, j
-        us = [step_axis(c, sp, y, n, j, held)
+        us = [step_axis(c, sp, y, n, j, held, self.hold_steps)
               for c, sp, y, held in zip(self.controllers, setpoints, self.measured, self.sent)]
         self.sent = us
         return us
