@@ -4,9 +4,9 @@
 
 Runs the plant core in real time on its own substep (the timer fires at the sensor rate and
 integrates as many substeps as wall time has advanced; held still until the first
-command, and silent until then), applies the latest command (torque,
-or relay state for the on/off actuator; zero if commands stop for ``command_timeout_s``),
-publishes the measured joint states, and its true state and disturbance for scoring only.
+command), applies the latest command (torque, or relay state for the on/off actuator; zero
+if commands stop for ``command_timeout_s``), publishes the measured joint states while a
+command holds, and its true state and disturbance for scoring only.
 """
 import math
 import sys
@@ -78,6 +78,7 @@ class PlantNode(Node):
                                  QoSProfile(depth=10))
         self.truth_every = max(1, int(round(self.cfg.sensor_rate_hz / extra["truth_rate_hz"])))
         self.ticks = 0
+        self.truth_ticks = 0
         self.truths = 0
         self.js = JointState(name=list(self.cfg.axes))
         self.truth = JointState(name=list(self.cfg.axes))
@@ -139,14 +140,17 @@ class PlantNode(Node):
 
     def on_tick(self):
         self.advance_to(time.monotonic())
-        if self.cmd_at is None:
-            # Held still and silent until the first command (a controller publishes zero
-            # torque while it has no feedback): a controller that took a measurement before
-            # its commands reach the plant closes a loop that is open, and its observer winds
-            # up. A plant restarted in a fault test had its first command 0.5-0.7 s after its
-            # first feedback (discovery runs each way on its own time; the subscription
-            # counted the publisher before its data came); the disturbance estimate ran away
-            # and the step back overshot by 0.17-0.25 deg.
+        if self.timed_out:
+            # Silent while no command holds (before the first, and once commands stop for
+            # command_timeout_s; the world moves on, plant/truth goes on): a controller that
+            # took a measurement before its commands reach the plant closes a loop that is
+            # open, and its observer winds up. A controller publishes zero torque while it
+            # has no feedback, so its first command that arrives opens the feedback: a
+            # handshake. Discovery runs each way on its own time: a restarted plant's first
+            # feedback came 0.5-0.7 s before the first command reached it (the step back
+            # overshot by 0.17-0.25 deg), and a restarted controller's commands reached the
+            # running plant 1.8 s after its feedback started (an oscillation of 1.7 deg).
+            self._publish_truth()
             return
         p = self.plant
         stamp = self.get_clock().now().to_msg()
@@ -157,15 +161,23 @@ class PlantNode(Node):
         self.js.velocity = [m[1] for m in p.measured]
         self.pub_js.publish(self.js)
         self.ticks += 1
-        if self.ticks % self.truth_every == 0:
-            self.truth.header.stamp = stamp
-            self.truth.header.frame_id = f"seq:{self.truths}"
-            self.truths += 1
-            self.truth.position = list(p.angle)
-            self.truth.velocity = list(p.rate)
-            # effort carries the true disturbance torque I*a_d [N m] (friction included)
-            self.truth.effort = [a * i for a, i in zip(p.dist_acc, p.inertia)]
-            self.pub_truth.publish(self.truth)
+        self._publish_truth(stamp)
+
+    def _publish_truth(self, stamp=None):
+        """plant/truth at truth_rate_hz of the ticks (scoring only; published whether the
+        measurement is or not)."""
+        self.truth_ticks += 1
+        if self.truth_ticks % self.truth_every:
+            return
+        p = self.plant
+        self.truth.header.stamp = stamp or self.get_clock().now().to_msg()
+        self.truth.header.frame_id = f"seq:{self.truths}"
+        self.truths += 1
+        self.truth.position = list(p.angle)
+        self.truth.velocity = list(p.rate)
+        # effort carries the true disturbance torque I*a_d [N m] (friction included)
+        self.truth.effort = [a * i for a, i in zip(p.dist_acc, p.inertia)]
+        self.pub_truth.publish(self.truth)
 
     def publish_diagnostics(self):
         st = DiagnosticStatus(name="adrc_attitude: plant", hardware_id="sim_plant")

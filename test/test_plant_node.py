@@ -73,10 +73,11 @@ def test_a_disturbance_injected_after_a_stall_acts_from_when_it_arrives(plant_no
     assert math.isfinite(node.plant.angle[0])
 
 
-def test_held_still_the_plant_is_silent_until_its_first_command(plant_node):
-    """Before any command no measurement is published, matched publisher or not: only a
-    command that arrived shows that the controller's commands reach the plant (a
-    controller publishes zero torque while it has no feedback)."""
+def test_the_plant_is_silent_while_no_command_holds(plant_node):
+    """Before any command, and once commands stop for command_timeout_s, no measurement is
+    published, matched publisher or not: only a command that arrived shows that the
+    controller's commands reach the plant (a controller publishes zero torque while it has
+    no feedback)."""
     import time as _time
     from std_msgs.msg import Float64MultiArray
     from rclpy.qos import qos_profile_sensor_data
@@ -96,4 +97,11 @@ def test_held_still_the_plant_is_silent_until_its_first_command(plant_node):
     clock[0] += 0.0105
     node.on_tick()
     assert len(sent) == 1 and node.plant.k == 10          # the world runs from the command
+    clock[0] += 0.030                                     # commands stop: 20 ms timeout
+    node.on_tick()
+    assert len(sent) == 1 and node.timed_out and node.plant.k == 40   # silent, world on
+    command(0.0)
+    clock[0] += 0.002
+    node.on_tick()
+    assert len(sent) == 2                                  # a command opens it again
     node.destroy_publisher(pub)
