@@ -52,9 +52,6 @@ def ros_env(domain_id):
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    # no shared-memory transport: a writer to a killed reader blocks for its 1 s health
-    # check (scripts/env.sh)
-    env.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "UDPv4")
     return env
 
 
