@@ -18,12 +18,13 @@ import yaml
 from .core.config import ControllerConfig
 from .core.errors import ParameterError, finite, require
 from sim_plant.config import AXES, PlantConfig
+from sim_plant.plant import COMMAND_TIMEOUT_S
 
 CONTROLLER_NODE_PARAMS = {
     "axes": ("rx", "rz"),                # controlled axes, names from sim_plant.AXES
     "inertia_kgm2": (50.0, 50.0),        # [kg m^2] model inertia per axis: T = I a_c u
     "feedback_timeout_s": 0.05,          # [s] feedback older than this: zero torque
-    "actuator_hold_s": 0.02,             # [s] the actuator holds a command this long, then 0
+    "actuator_hold_s": COMMAND_TIMEOUT_S,  # [s] the plant holds a command this long, then 0
     "setpoint_min_deg": -30.0,           # [deg] setpoints below are clamped (and reported)
     "setpoint_max_deg": 30.0,            # [deg] setpoints above are clamped (and reported)
 }
@@ -74,7 +75,7 @@ class ControllerSection:
     setpoint_min_deg: float
     setpoint_max_deg: float
     core: ControllerConfig
-    actuator_hold_s: float = 0.02
+    actuator_hold_s: float = COMMAND_TIMEOUT_S
 
     def torque_per_u_nm(self):
         """[N m] torque for u = 1 on each axis: ``I * a_c`` with ``a_c`` in rad/s^2."""

@@ -21,7 +21,7 @@ import sys
 
 from .cli import parse_overrides, run_main
 from .core import STATE_FIELDS, make_axis_controller
-from .core.loop import step_axis
+from .core.loop import hold_periods, step_axis
 from .recording.bag import BagError
 from .report import phase_for, read_bag
 from .simulation import with_controller
@@ -52,8 +52,7 @@ def rerun(bag, phase, overrides=None):
     for j, a in enumerate(axes):
         c = make_axis_controller(phase.controller.core)
         # what the node's loop assumes the actuator held through a late tick (ControlLoop)
-        hold_steps = max(1, int(round(phase.controller.actuator_hold_s
-                                      / phase.controller.core.dt_s)))
+        hold_steps = hold_periods(phase.controller.actuator_hold_s, phase.controller.core.dt_s)
         epoch, same, worst, n = None, 0, 0.0, 0
         sent = 0.0                  # the command of the previous tick: what the plant held
         for k, row in enumerate(rows):

@@ -55,6 +55,11 @@ def sample_step(n: int, t_prev: float, dt_s: float, sample_t) -> int:
     return min(n - 1, max(0, j))
 
 
+def hold_periods(hold_s, dt_s):
+    """Control periods an actuator holding a command for ``hold_s`` covers (None: for ever)."""
+    return None if hold_s is None else max(1, int(round(hold_s / dt_s)))
+
+
 def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
               held=None, hold_steps=None) -> float:
     """Step ``controller`` ``n`` times; step ``j`` takes ``measured_deg``, the others only
@@ -96,7 +101,7 @@ class ControlLoop:
         self.controllers = list(controllers)
         self.clock = StepClock(dt_s, MAX_CATCH_UP)
         self.timeout = float(feedback_timeout_s)
-        self.hold_steps = None if hold_s is None else max(1, int(round(hold_s / dt_s)))
+        self.hold_steps = hold_periods(hold_s, dt_s)
         self.measured = None        # the last good sample, degrees per axis
         self.feedback_at = None     # when it arrived
         self.sample_t = None        # when the sample not yet used was taken
