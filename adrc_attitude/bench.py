@@ -178,7 +178,7 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
               f"{phase.name} ({phase.schedule.duration_s} s)", file=log, flush=True)
         cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
         own0, wall0 = time.process_time(), time.monotonic()
-        seq_args = args + ["-p", "wait_for_nodes:=[controller, recorder]"]
+        seq_args = args + ["-p", "wait_for_nodes:=[controller, recorder_reader]"]
         procs["sequencer"] = seq = subprocess.Popen(
             command_for("sequencer") + seq_args, env=env, stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE, text=True)

@@ -235,7 +235,7 @@ def kernel_section():
     return out
 
 
-SECTIONS = ("batch", "tune", "kernel")
+SECTIONS = ("batch", "tune", "kernel", "recorder")
 
 
 def only(section, args):
@@ -248,6 +248,9 @@ def only(section, args):
         figs = {"phase": phase.name, "simulated_s": short.schedule.duration_s,
                 "runs": 20 if args.quick else args.batch,
                 "rows": batch_section(short, 20 if args.quick else args.batch)}
+    elif section == "recorder":
+        from .recorder_bench import cpu_at_bench_rate
+        figs = {"rows": cpu_at_bench_rate(3.0 if args.quick else 10.0)}
     elif section == "kernel":
         k = kernel_section()
         figs = {"numba": k.pop("numba"), "rows": [{"cache": n, **v} for n, v in k.items()]}
@@ -344,7 +347,7 @@ def main(argv=None):
               f"{10 if quick else 500} {b_el:.2f} s, peak {peak:.0f} MB", flush=True)
     prof = None if quick else profile_batch(_shorter(phase, 1.0), B)
     # --- ROS --------------------------------------------------------------------------
-    loop_rows, rec_rows, ctrl_prof = [], [], None
+    loop_rows, rec_rows, rec_cpu, ctrl_prof = [], [], [], None
     if not args.no_ros:
         from .loop_bench import run_loop
         domain = 20 + os.getpid() % 60
@@ -353,7 +356,8 @@ def main(argv=None):
         from .loop_bench import SLOW_RATE_OVERRIDES, profile_controller
         ctrl_prof = profile_controller(max(float(x) for x in args.loop_rates.split(",")),
                                        10.0, domain)
-        from .recorder_bench import main as recorder_bench
+        from .recorder_bench import cpu_at_bench_rate, main as recorder_bench
+        rec_cpu = cpu_at_bench_rate()
         rec_rows = recorder_bench()
     m = machine()
     md = ["# Benchmarks", "",
@@ -477,6 +481,17 @@ def main(argv=None):
         md += [f"| {r['asked_hz']} | {r['sent_hz']:.0f} | {r['recorded_hz']:.0f} | "
                f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} | {_mb(r['peak_rss_mb'])} |"
                for r in rec_rows]
+    if rec_cpu:
+        from .recorder_bench import BENCH_RATE_HZ
+        md += ["", f"## Recorder CPU at a bench run's rate ({BENCH_RATE_HZ} msg/s on 4 reliable "
+               "JointState topics, 10 s each, one after the other)", "",
+               "| recorder takes | CPU [% of a core] | recorded [msg/s] | lost [%] |",
+               "|---|---|---|---|"]
+        md += [f"| {r['mode']} | {r['cpu_pct']:.1f} | {r['recorded_hz']:.0f} | "
+               f"{r['lost_pct']:.2f} |" for r in rec_cpu]
+        if rec_cpu[0]["cpu_pct"]:
+            md += ["", f"Target: at most 10 % of a core. Timer / callback: "
+                   f"{rec_cpu[1]['cpu_pct'] / rec_cpu[0]['cpu_pct']:.2f}."]
     if ctrl_prof:
         lines = [ln for ln in ctrl_prof.splitlines() if ln.strip()]
         md += ["", "## Profile of the controller process at the highest rate (pyinstrument, "

@@ -44,7 +44,7 @@ RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
           "relay_h": (0.0, 1.0)}
 SETPOINT_FLOOD_HZ = 200    # setpoints/s above which diagnostics warn of a flood
 DIAG_WINDOW_S = 2.0        # levels come from rates over this recent window
-RECORDERS = ("recorder", "rosbag2_recorder")   # node names that only record
+RECORDERS = ("recorder", "recorder_reader", "rosbag2_recorder")   # nodes that only record
 STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stalled reader
 # One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
 # was stepped on, steps how many times (a late tick catches up), sample_step which of those

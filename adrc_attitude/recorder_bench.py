@@ -13,12 +13,12 @@ import subprocess
 import tempfile
 import time
 
-from .bench import command_for, ros_env
+from .bench import command_for, cpu_seconds, ros_env
 
 TOPICS = [f"/load/t{i}" for i in range(4)]
 
 
-def run_rate(total_hz, seconds, domain):
+def run_rate(total_hz, seconds, domain, take_period_s=None):
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node
@@ -29,7 +29,9 @@ def run_rate(total_hz, seconds, domain):
     env = ros_env(domain)
     rec = subprocess.Popen(command_for("recorder") + [
         "--ros-args", "-p", f"output_dir:={out}", "-p",
-        "topics:=[" + ", ".join(TOPICS) + "]"], env=env, stdout=subprocess.DEVNULL,
+        "topics:=[" + ", ".join(TOPICS) + "]"] + (
+        [] if take_period_s is None else ["-p", f"take_period_s:={float(take_period_s)}"]),
+        env=env, stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL)
     ctx = Context()
     rclpy.init(context=ctx, domain_id=domain)
@@ -42,6 +44,7 @@ def run_rate(total_hz, seconds, domain):
     msg = JointState(name=["rx", "ry", "rz"], position=[0.1] * 3, velocity=[0.0] * 3)
     period = len(pubs) / total_hz
     sent = 0
+    cpu0 = cpu_seconds(rec.pid)
     t0 = time.monotonic()
     nxt = t0
     while time.monotonic() - t0 < seconds:
@@ -53,6 +56,7 @@ def run_rate(total_hz, seconds, domain):
         if delay > 0:
             time.sleep(delay)
     wall = time.monotonic() - t0
+    cpu1 = cpu_seconds(rec.pid)
     for p in pubs:
         from rclpy.duration import Duration
         p.wait_for_all_acked(Duration(seconds=2.0))
@@ -68,7 +72,28 @@ def run_rate(total_hz, seconds, domain):
     size = os.path.getsize(os.path.join(out, "bag_0.mcap"))
     return {"asked_hz": total_hz, "sent_hz": sent / wall, "recorded_hz": got / wall,
             "mb_s": size / wall / 1e6, "lost_pct": 100.0 * (sent - got) / sent if sent else 0.0,
-            "peak_rss_mb": mem}
+            "peak_rss_mb": mem,
+            "cpu_pct": None if cpu0 is None or cpu1 is None else 100.0 * (cpu1 - cpu0) / wall}
+
+
+BENCH_RATE_HZ = 2200      # a bench run's message rate: 4 topics at 500 Hz, truth at 250
+
+
+def cpu_at_bench_rate(seconds=10.0, domain=None):
+    """The recorder's CPU at a bench run's rate, taking on a timer (the default) and with
+    a callback per message (``take_period_s: 0``), measured one after the other."""
+    domain = domain if domain is not None else 20 + os.getpid() % 60
+    rows = []
+    for mode, period in (("callback per message", 0.0), ("timer (default)", None)):
+        r = run_rate(BENCH_RATE_HZ, seconds, domain, take_period_s=period)
+        r["mode"] = mode
+        rows.append(r)
+        print(f"recorder at {BENCH_RATE_HZ} msg/s, {mode}: {r['cpu_pct']:.1f} % of a core, "
+              f"recorded {r['recorded_hz']:.0f}/s of {r['sent_hz']:.0f}/s, lost "
+              f"{r['lost_pct']:.2f} %", flush=True)
+    if rows[0]["cpu_pct"] and rows[1]["cpu_pct"] is not None:
+        print(f"timer / callback CPU: {rows[1]['cpu_pct'] / rows[0]['cpu_pct']:.2f}", flush=True)
+    return rows
 
 
 def main(rates=(1000, 2000, 5000, 10000, 20000, 40000), seconds=3.0):
@@ -85,4 +110,5 @@ def main(rates=(1000, 2000, 5000, 10000, 20000, 40000), seconds=3.0):
 
 
 if __name__ == "__main__":
+    cpu_at_bench_rate()
     main()

@@ -5,7 +5,16 @@
 Subscribes with serialized (raw) subscriptions to every topic it discovers (or those in
 ``topics``), each with the reliability and durability its publishers offer, and hands the
 CDR bytes to :class:`adrc_attitude.recording.bag.BagWriter`. On SIGINT/SIGTERM the bag is
-finished (summary, indexes, ``metadata.yaml``). Log time is the receive time [ns].
+finished (summary, indexes, ``metadata.yaml``). Log time is the receive time [ns] the
+middleware stamped on arrival.
+
+The subscriptions live on a second node, ``<name>_reader``, that no executor spins: a
+timer (``take_period_s``) takes what DDS has queued for them, so the process wakes 50
+times a second rather than once per message (a bench run sends ~2,200 a second). DDS
+keeps the messages meanwhile in each reader's history (4000 deep). Each take writes, in
+receive order, what arrived before it began; later arrivals wait for the next take, so the
+bag's log times never run backwards across topics. ``take_period_s: 0`` takes each
+message in its own callback instead (the recorder bench compares the two).
 """
 import importlib
 import os
@@ -50,13 +59,24 @@ class RecorderNode(Node):
         declare(self, "chunk_size_bytes", 16384,
                 "MCAP chunk size: the most a kill can lose (16 KiB ~ 57 ms of a bench run)")
         declare(self, "discovery_period_s", 0.5, "[s] how often new topics are looked for")
-        v = values_of(self, ["topics", "output_dir", "chunk_size_bytes", "discovery_period_s"])
+        declare(self, "take_period_s", 0.02,
+                "[s] how often queued messages are taken and written (0: a callback per "
+                "message)", float_range=(0.0, 0.5))
+        v = values_of(self, ["topics", "output_dir", "chunk_size_bytes", "discovery_period_s",
+                             "take_period_s"])
         self.wanted = set(v["topics"])
         out = v["output_dir"] or os.path.join("runs", time.strftime("bag-%Y%m%d-%H%M%S"))
         self.bag = BagWriter(out, chunk_size=v["chunk_size_bytes"])
         self.subs = {}
+        self.pending = []         # (receive time, topic, data) that arrived after a take began
+        self.per_message = v["take_period_s"] == 0.0
+        self.reader = None if self.per_message else Node(
+            f"{self.get_name()}_reader", context=self.context, start_parameter_services=False,
+            enable_rosout=False)
         self.discover()
         self.create_timer(v["discovery_period_s"], self.discover)
+        if not self.per_message:
+            self.create_timer(v["take_period_s"], self.take)
         self.get_logger().info(f"recording to {out}")
 
     def discover(self):
@@ -84,12 +104,43 @@ class RecorderNode(Node):
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                              else DurabilityPolicy.VOLATILE)
             self.bag.add_topic(topic, type_name, definition, qos_yaml(infos))
-            self.subs[topic] = self.create_subscription(
-                cls, topic, lambda data, t=topic: self.bag.write(t, data, time.time_ns()), qos,
-                raw=True)
+            if self.per_message:
+                # the EventsExecutor passes no message info: the callback's clock stamps it
+                self.subs[topic] = self.create_subscription(
+                    cls, topic, lambda m, t=topic: self.bag.write(t, m, time.time_ns()), qos,
+                    raw=True)
+            else:
+                self.subs[topic] = self.reader.create_subscription(cls, topic, _unused, qos,
+                                                                   raw=True)
+
+    def take(self, cut_ns=None):
+        """Write what arrived before now (or ``cut_ns``), oldest first."""
+        cut = time.time_ns() if cut_ns is None else cut_ns
+        got, later = [], []
+        for topic, sub in self.subs.items():
+            with sub.handle:
+                while True:
+                    m = sub.handle.take_message(sub.msg_type, True)
+                    if m is None:
+                        break
+                    t = m[1].get("received_timestamp") or time.time_ns()
+                    (got if t <= cut else later).append((t, topic, m[0]))
+        if self.pending:
+            got += [p for p in self.pending if p[0] <= cut]
+            later += [p for p in self.pending if p[0] > cut]
+        self.pending = later
+        got.sort(key=lambda x: x[0])
+        for t, topic, data in got:
+            self.bag.write(topic, data, t)
 
     def destroy_node(self):
-        self.bag.close()
+        try:
+            if not self.per_message:
+                self.take(cut_ns=2 ** 63 - 1)     # everything still queued
+        finally:
+            self.bag.close()
+            if self.reader is not None:
+                self.reader.destroy_node()
         for t, g in self.bag.gaps().items():
             q = g.get("sequence")
             lost = f"; numbered: {q['published']} published, {q['lost']} lost" if q else ""
@@ -101,6 +152,10 @@ class RecorderNode(Node):
             else:
                 self.get_logger().info(line)
         return super().destroy_node()
+
+
+def _unused(_msg):
+    raise AssertionError("the reader node is never spun: its messages are taken by a timer")
 
 
 def main(args=None):

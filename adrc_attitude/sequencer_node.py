@@ -72,9 +72,16 @@ class SequencerNode(Node):
     def on_tick(self):
         now = time.monotonic()
         if self.start is None:
-            if self._subscriber_ready() or now - self.created > self.wait_s:
+            ready = self._subscriber_ready()
+            if ready or now - self.created > self.wait_s:
                 self.start = now
-                self.get_logger().info("schedule started")
+                if ready:
+                    self.get_logger().info("schedule started")
+                else:
+                    self.get_logger().warn(
+                        f"schedule started after {self.wait_s} s without "
+                        f"{sorted(self.wait_for - self._subscribers()) or 'a subscriber'} "
+                        "subscribed to attitude/setpoint")
             return
         t = now - self.start
         sch = self.schedule
@@ -92,8 +99,10 @@ class SequencerNode(Node):
         # one that matters, not for any listener (a recorder, the bench)
         if not self.wait_for:
             return self.pub.get_subscription_count() > 0
-        subs = {i.node_name for i in self.get_subscriptions_info_by_topic(self.pub.topic_name)}
-        return self.wait_for <= subs
+        return self.wait_for <= self._subscribers()
+
+    def _subscribers(self):
+        return {i.node_name for i in self.get_subscriptions_info_by_topic(self.pub.topic_name)}
 
     def republish(self):
         if self.current is not None:

@@ -263,7 +263,7 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
         bench.wait_until_controlling(domain, procs, 30.0)
         seq = procs["sequencer"] = subprocess.Popen(
             bench.command_for("sequencer") + args
-            + ["-p", "wait_for_nodes:=[controller, recorder]"],
+            + ["-p", "wait_for_nodes:=[controller, recorder_reader]"],
             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         time.sleep(4.0)
         os.kill(procs["recorder"].pid, sig.SIGSTOP)

@@ -86,6 +86,68 @@ def test_recorded_messages_decode_without_rclpy_and_counts_match(ros_context, tm
     assert meta["message_count"] == len(msgs)
 
 
+@pytest.mark.parametrize("period", [0.02, 0.0])
+def test_log_times_are_arrival_times_in_order_across_topics(ros_context, tmp_path, period):
+    """Taken on a timer (the default) or per message: the bag's log times never run
+    backwards across topics, and each lies between the publish and the take."""
+    ctx = ros_context()
+    out = tmp_path / "bag"
+    src = Node("source", context=ctx)
+    topics = ["/a", "/b", "/c"]
+    pubs = [src.create_publisher(Float64MultiArray, t, QoSProfile(depth=100)) for t in topics]
+    rec = RecorderNode(context=ctx, parameter_overrides=[
+        Parameter("output_dir", value=str(out)), Parameter("topics", value=topics),
+        Parameter("take_period_s", value=period)])
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(src)
+    ex.add_node(rec)
+    t_end = time.monotonic() + 20
+    while len(rec.subs) < 3 and time.monotonic() < t_end:
+        rec.discover()
+        ex.spin_once(timeout_sec=0.05)
+    assert len(rec.subs) == 3
+    time.sleep(0.5)
+    sent = []
+    for k in range(60):
+        p = pubs[k % 3]
+        sent.append(time.time_ns())
+        p.publish(Float64MultiArray(data=[float(k)]))
+        if k % 7 == 0:
+            ex.spin_once(timeout_sec=0.003)
+    t_end = time.monotonic() + 10
+    while sum(rec.bag.counts.values()) < 60 and time.monotonic() < t_end:
+        ex.spin_once(timeout_sec=0.05)
+    done = time.time_ns()
+    rec.destroy_node()
+    src.destroy_node()
+    msgs = read_all(out / "bag_0.mcap")
+    assert len(msgs) == 60
+    times = [t for _, t, _ in msgs]
+    assert times == sorted(times)                      # in file order, across topics
+    for _, t, dec in msgs:
+        k = int(dec.data[0])
+        assert sent[k] <= t <= done, (k, sent[k], t)
+
+
+def test_a_take_holds_back_what_arrived_after_it_began(ros_context, tmp_path):
+    """A message stamped after the take's cut waits for the next take, so a topic taken
+    first cannot put a later message before an earlier one of a topic taken after it."""
+    ctx = ros_context()
+    rec = RecorderNode(context=ctx, parameter_overrides=[
+        Parameter("output_dir", value=str(tmp_path / "bag")), Parameter("topics", value=["/x"])])
+    rec.bag.add_topic("/x", "std_msgs/msg/Float64MultiArray",
+                      message_definition("std_msgs/msg/Float64MultiArray"))
+    written = []
+    rec.bag.write = lambda topic, data, t: written.append(t)
+    rec.pending = [(300, "/x", b""), (100, "/x", b""), (200, "/x", b"")]
+    rec.take(cut_ns=250)
+    assert written == [100, 200] and [p[0] for p in rec.pending] == [300]
+    rec.take(cut_ns=400)
+    assert written == [100, 200, 300] and rec.pending == []
+    rec.bag.write = BagWriter.write.__get__(rec.bag)
+    rec.destroy_node()
+
+
 def test_a_killed_writer_leaves_every_finished_chunk_readable(tmp_path):
     definition = message_definition("std_msgs/msg/Float64MultiArray")
     w = BagWriter(tmp_path / "killed", chunk_size=4096)
