@@ -16,6 +16,7 @@ setup(
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml") + glob("config/*.json")),
         ("share/" + package_name + "/config/paper", glob("config/paper/*.yaml")),
+        ("share/" + package_name + "/config/dds", glob("config/dds/*.xml")),
     ] + [
         ("share/" + package_name + "/" + d, glob(d + "/*.yaml"))
         for d in sorted(glob("config/tuned/*"))

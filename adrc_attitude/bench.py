@@ -52,7 +52,8 @@ def ros_env(domain_id):
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    return env
+    from sim_plant.dds import use_dds_profile
+    return use_dds_profile(env)
 
 
 def cpu_seconds(pid):

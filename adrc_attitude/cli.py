@@ -9,7 +9,11 @@ from .recording.bag import BagError
 
 
 def run_main(main, argv=None):
-    """Call ``main(argv)``; a known input error prints one line to stderr and exits 2."""
+    """Call ``main(argv)``; a known input error prints one line to stderr and exits 2.
+    A tool that joins the DDS graph (bench, replay, the benchmarks) does so with the
+    project's Fast DDS profile (:func:`sim_plant.dds.use_dds_profile`)."""
+    from sim_plant.dds import use_dds_profile
+    use_dds_profile()
     try:
         return main(argv)
     except (PhaseFileError, ParameterError, BagError) as exc:

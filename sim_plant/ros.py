@@ -21,6 +21,7 @@ from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterVal
                               ParameterUninitializedException)
 from rclpy.parameter import Parameter
 
+from .dds import use_dds_profile
 from .typed import ParameterError
 
 _TYPES = {float: ParameterType.PARAMETER_DOUBLE, int: ParameterType.PARAMETER_INTEGER,
@@ -153,6 +154,7 @@ def make_executor():
 def spin_node(factory, args=None, until=None):
     """Shared main(): init, build, spin (until ``until(node)`` if given), clean up; a bad
     parameter exits 2 with its name."""
+    use_dds_profile()
     rclpy.init(args=args)
     node = None
     try:

@@ -16,6 +16,10 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+# this process is a DDS participant too (probes, injectors): the project's profile
+# (config/dds/localhost_udp.xml), as every process it starts gets through ros_env
+from sim_plant.dds import use_dds_profile  # noqa: E402
+use_dds_profile()
 
 
 @pytest.fixture
@@ -60,7 +64,8 @@ def params_args(path):
 # loop. The tier follows the module (and one benchmark smoke test that starts processes).
 NODE_MODULES = {"test_controller_node", "test_fuzz", "test_plant_node"}
 LIVE_MODULES = {"test_graph", "test_faults", "test_recorder", "test_replay"}
-LIVE_TESTS = {"test_loop_benchmark_reports_every_figure"}
+LIVE_TESTS = {"test_loop_benchmark_reports_every_figure",
+              "test_with_the_profile_a_participant_opens_no_shared_memory_port"}
 
 
 def pytest_configure(config):

@@ -57,7 +57,7 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     share = get_package_share_directory("adrc_attitude")
     assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(
         [p.name for p in PHASE_FILES]
-        + ["foxglove_layout.json", "timing_live_2core.json", "tuned", "paper"])
+        + ["foxglove_layout.json", "timing_live_2core.json", "tuned", "paper", "dds"])
     shipped = sorted(p.relative_to(ROOT / "config").as_posix()
                      for p in (ROOT / "config" / "tuned").glob("*/*.yaml"))
     installed = sorted(f"tuned/{c}/{f}" for c in os.listdir(os.path.join(share, "config", "tuned"))
@@ -65,6 +65,10 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     assert installed == shipped and shipped
     paper = sorted(p.name for p in (ROOT / "config" / "paper").glob("*.yaml"))
     assert sorted(os.listdir(os.path.join(share, "config", "paper"))) == paper and paper
+    # the Fast DDS profile the nodes pick up when started like ``ros2 run``
+    from sim_plant.dds import DDS_PROFILE, dds_profile
+    assert dds_profile() == os.path.join(share, DDS_PROFILE)
+    assert open(dds_profile()).read() == (ROOT / DDS_PROFILE).read_text()
 
 
 def test_installed_controller_started_like_ros2_run_publishes_torque(install, monkeypatch,

@@ -87,11 +87,41 @@ def test_control_loop_goes_stale_and_resumes_keeping_the_rate_after_a_short_loss
     assert out is None and loop.stale
     loop.feedback([2.0 * t], t, t)                         # back after 0.2 s
     epoch = loop.epoch
+    profile = (c.s[K.S_X1], c.s[K.S_X2])
     assert loop.tick(t + DT, [10.0]) is not None and loop.resumed
     assert loop.epoch == epoch + 1
-    # the profile restarts moving, at the rate the observer predicted through the loss
-    # (zero torque applied: the rate it had, plus what the disturbance estimate adds)
-    assert c.s[K.S_X2] == pytest.approx(rate, abs=0.3) and c.s[K.S_X2] > 1.0
+    # the observer restarts on the sample keeping the rate it predicted through the loss;
+    # the reference profile goes on from where it was (one step on), not from the sample
+    assert c.s[K.S_Z2] == pytest.approx(rate, abs=0.3)
+    assert c.s[K.S_X2] > 1.0
+    assert abs(c.s[K.S_X1] - profile[0]) <= abs(profile[1]) * DT + 1e-9
+
+
+def test_a_plant_stall_while_braking_resumes_on_the_profile_it_had():
+    """Phase 1's return steps, with the plant silent for 126 ms at t = 9.354 s and the
+    controller ticking on: feedback goes stale, the loop coasts, and resumes. rx is then
+    braking at 3.6 deg/s with 1.8 deg to go (the moment of a live failure on the bench:
+    restarting the profile from the sample and the estimated rate asked for more braking
+    than ``r`` allows and the profile itself overshot 0.26 deg; on this timeline offline
+    0.281 deg). Going on with the profile it had, rx stays within the acceptance. rz is
+    0.25 s from its target there: the coast put it 0.4 deg/s ahead of the profile, which
+    ``a_c - r - |a_d|`` (~1 deg/s^2) cannot take back in time; measured 0.100 deg here
+    (0.210 restarting from the rate): bounded, not within the band."""
+    import dataclasses
+    from conftest import PHASE_FILES
+    from adrc_attitude.phase import load_phase
+    from adrc_attitude.simulation import run_phase_timed, score_run
+    from adrc_attitude.timing import Timeline
+    ph = load_phase([p for p in PHASE_FILES if "phase1" in p.name][0])
+    ph = dataclasses.replace(ph, schedule=dataclasses.replace(ph.schedule, duration_s=12.0))
+    dt = ph.controller.core.dt_s
+    ticks = np.arange(0.0, 12.5, dt) + 0.0003
+    plant = np.arange(0.0, 12.5, 1.0 / ph.plant.sensor_rate_hz)
+    plant = plant[~((plant > 9.354) & (plant < 9.480))]
+    tl = Timeline(ticks, plant, np.full(len(plant), 4e-4), np.full(len(ticks), 3e-4))
+    scores = {(s.axis, round(s.t_start_s)): s for s in score_run(ph, run_phase_timed(ph, tl))}
+    assert all(s.passed for (a, _), s in scores.items() if a == "rx"), scores
+    assert scores[("rz", 8)].overshoot_deg <= 0.12
 
 
 def test_a_stall_of_the_loop_itself_is_no_feedback_loss():

@@ -210,7 +210,12 @@ def step(p, s, sp, y, fresh):
 def reset(p, s, y, keep_disturbance, keep_rate):
     """Restart on the measurement ``y``. ``keep_disturbance``: the observer keeps its
     disturbance estimate (a short feedback loss: the disturbance did not go away);
-    ``keep_rate``: the rate estimate is kept too and the profile restarts from it."""
+    ``keep_rate``: the rate estimate is kept too, and the reference profile goes on from
+    where it was (it ran on through the loss). A profile restarted from the measured angle
+    and the estimated rate can ask for more braking than ``r`` allows: live, a 126 ms
+    stall of the machine while braking at 3.4 deg/s left 1.32 deg to go, which ``r`` = 3.6
+    deg/s^2 needs 1.6 deg for, and the restarted profile itself overshot by 0.25 deg. The
+    old profile is one the axis can rejoin with ``a_c`` > ``r``."""
     kind = int(p[P_KIND])
     adrc = kind == ENHANCED or kind == LITERAL
     filt = kind == RELAY or kind == RELAY_RATE or kind == PID
@@ -219,6 +224,7 @@ def reset(p, s, y, keep_disturbance, keep_rate):
     z3 = s[S_Z3] if keep_disturbance and started and has_z3 else 0.0
     rate = 0.0
     keep_r = keep_rate and started
+    x1, x2 = s[S_X1], s[S_X2]
     if keep_r:
         rate = s[S_RATE] if filt else s[S_Z2]
     for i in range(NS):
@@ -239,7 +245,8 @@ def reset(p, s, y, keep_disturbance, keep_rate):
             s[S_Z2] = rate
             s[S_C2] = rate
         if kind != RELAY and kind != RELAY_RATE:
-            s[S_X2] = rate
+            s[S_X1] = x1
+            s[S_X2] = x2
 
 
 @_jit()

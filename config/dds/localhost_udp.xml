@@ -1,0 +1,31 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- The Fast DDS profile of every process the project starts: user data over UDPv4 on the
+     loopback interface (127.0.0.1), never through the shared-memory transport.
+
+     Why: with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, rmw_fastrtps_cpp (Jazzy) always adds
+     Fast DDS's shared-memory transport. A process SIGKILLed while it held the lock of its
+     shared-memory port left every writer to it blocked for 1 s (Fast DDS times such locks
+     out after 1 s): the controller stopped for 1.0 s when the plant was killed, in 1 of 25
+     fault timelines here (2 of 22 before). A reader that announces only a UDP locator
+     cannot block its writers when it dies. The participant still creates its
+     shared-memory segment; it opens no shared-memory port.
+
+     Where it applies: scripts/env.sh, adrc_attitude.bench.ros_env and every node's main()
+     set FASTRTPS_DEFAULT_PROFILES_FILE to this file unless it is already set (set it empty
+     to run on Fast DDS's defaults). Tools outside the project (ros2 bag record, rviz) get
+     it only if you export it. Cost and evidence: docs/ros_contract.md, "Transport". -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="adrc_attitude_user_data_over_udp" is_default_profile="true">
+      <rtps>
+        <defaultUnicastLocatorList>
+          <locator>
+            <udpv4>
+              <address>127.0.0.1</address>
+            </udpv4>
+          </locator>
+        </defaultUnicastLocatorList>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
