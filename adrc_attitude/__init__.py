@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """adrc_attitude: attitude loop of the docking test bench's two-axis turntable.
 
-``adrc_attitude.core`` is the pure controller (no ROS, no clock); the node modules
-(``controller_node``, ``sequencer_node``, ...) are thin ROS 2 shells around it.
+Rooms, each importing only from the ones before it: ``core`` (the control laws, no ROS,
+no clock), ``sim`` (phase files, the offline simulators, scoring, timing, the campaign),
+``recording`` (bags written and read), ``nodes`` (thin ROS 2 shells around the core, and
+how to start them) and ``tools`` (the command-line tools).
 """

@@ -3,9 +3,9 @@
 """Shared command-line plumbing: one way to fail with a clear message."""
 import sys
 
-from .core.errors import ParameterError
-from .phase import PhaseFileError
-from .recording.bag import BagError
+from adrc_attitude.core.errors import ParameterError
+from adrc_attitude.sim.phase import PhaseFileError
+from adrc_attitude.recording.bag import BagError
 
 
 def run_main(main, argv=None):

@@ -4,4 +4,4 @@
 # results/LIVE.md.   scripts/live_acceptance.sh [--runs N] [--seeds M] [--phase FILE]
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/enter.sh"
-exec python -m adrc_attitude.live_acceptance "$@"
+exec python -m adrc_attitude.tools.live_acceptance "$@"

@@ -5,4 +5,4 @@
 #   scripts/robustness.sh --replay PHASE/CONTROLLER/N   (one run, alone, in the scalar simulator)
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/enter.sh"
-exec python -m adrc_attitude.robustness "$@"
+exec python -m adrc_attitude.tools.robustness "$@"

@@ -4,4 +4,4 @@
 #                   [--study NAME] [--workers N] [--out FILE] [--timing FILE.json]
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/enter.sh"
-exec python -m adrc_attitude.tune "$@"
+exec python -m adrc_attitude.tools.tune "$@"

@@ -26,7 +26,7 @@ for c in ${controllers//,/ }; do
   done
 done
 printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
-  'python -m adrc_attitude.tune "$1" --controller "$0" --trials '"$trials"' --population 20 \
+  'python -m adrc_attitude.tools.tune "$1" --controller "$0" --trials '"$trials"' --population 20 \
      --timing config/timing_live_2core.json --quiet --force \
      --out "config/tuned/$0/$(basename "$1")" > "runs/tune/$0-$(basename "$1" .yaml).json"'
 echo "wrote config/tuned/ (summaries in runs/tune/)"

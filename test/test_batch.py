@@ -13,10 +13,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from adrc_attitude.batch_sim import run_batch, scalar_phase, score_batch
+from adrc_attitude.sim.batch_sim import run_batch, scalar_phase, score_batch
 from adrc_attitude.core import CONTROLLER_TYPES
-from adrc_attitude.phase import load_phase
-from adrc_attitude.simulation import run_phase, score_run, with_controller
+from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
 from sim_plant import PlantConfig
 from sim_plant.batch import BatchPlant
 from sim_plant import kernel as PK
@@ -121,7 +121,7 @@ def test_runs_that_cannot_share_a_batch_are_refused_by_name():
 def test_late_ticks_match_the_scalar_simulator(kind):
     """Late ticks (10 % of them, up to 3 periods; the plant holds the command, the next tick
     catches up and predicts on the steps without a sample) in both simulators."""
-    from adrc_attitude.timing import TimingModel, tick_steps
+    from adrc_attitude.sim.timing import TimingModel, tick_steps
     phase = short(with_controller(load_phase(CONFIG / "phase1_attitude_setting.yaml"), kind), 2.5)
     dt = phase.controller.core.dt_s
     n = int(round(phase.schedule.duration_s / dt))

@@ -12,7 +12,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
-from adrc_attitude.controller_node import ControllerNode, RejectedInput, parse_joint_state
+from adrc_attitude.nodes.controller import ControllerNode, RejectedInput, parse_joint_state
 from adrc_attitude.core.errors import ParameterError
 from conftest import PHASE_FILES, params_args
 
@@ -44,8 +44,8 @@ def test_every_phase_file_loads_into_the_node(ros_context, path):
 
 def test_an_integer_for_a_double_is_taken_as_the_phase_reader_takes_it(ros_context,
                                                                        tmp_path):
-    """``rate_hz: 500`` loads in ``simulate`` (phase.py); the node takes it too."""
-    from adrc_attitude.phase import load_phase
+    """``rate_hz: 500`` loads in ``simulate`` (sim/phase.py); the node takes it too."""
+    from adrc_attitude.sim.phase import load_phase
     p = bad_file(tmp_path, rate_hz=500, a_c_deg_s2=10)
     assert load_phase(p).controller.core.rate_hz == 500.0
     node = make_node(ros_context, p)
@@ -79,7 +79,7 @@ def test_bad_file_exits_2_from_the_command_line(tmp_path):
     import subprocess
     import sys
     from conftest import ROOT
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.controller_node",
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.nodes.controller",
                         *params_args(bad_file(tmp_path, beta03=5.0))], cwd=ROOT,
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2

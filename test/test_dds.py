@@ -21,7 +21,7 @@ def test_a_process_gets_the_profile_unless_it_chose_one():
 
 
 def test_the_tools_start_processes_with_it():
-    from adrc_attitude.bench import ros_env
+    from adrc_attitude.nodes.processes import ros_env
     env = ros_env(33)
     assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
     assert env[DDS_PROFILE_ENV] == os.environ.get(DDS_PROFILE_ENV, dds_profile())
@@ -44,7 +44,7 @@ rclpy.shutdown()
 @pytest.mark.parametrize("profile", ["project", "fast-dds defaults"])
 def test_with_the_profile_a_participant_opens_no_shared_memory_port(profile):
     from conftest import next_domain_id
-    from adrc_attitude.bench import ros_env
+    from adrc_attitude.nodes.processes import ros_env
     env = ros_env(next_domain_id())
     if profile != "project":
         env[DDS_PROFILE_ENV] = ""

@@ -35,8 +35,8 @@ import time
 
 import pytest
 
-from adrc_attitude.bench import command_for, ros_env, stop
-from adrc_attitude.controller_node import DIAG_WINDOW_S
+from adrc_attitude.nodes.processes import command_for, ros_env, stop
+from adrc_attitude.nodes.controller import DIAG_WINDOW_S
 from conftest import PHASE_FILES, ROOT, next_domain_id
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
@@ -245,7 +245,7 @@ class Graph:
         """How long the way back into the band may take from where the axis is at ``t``:
         the NTD profile needs 2*sqrt(D/r) from rest for a distance D (docs/MATH.md section 3),
         plus the paper's 3 s settling."""
-        from adrc_attitude.phase import load_phase
+        from adrc_attitude.sim.phase import load_phase
         r = load_phase(PHASE3).controller.core.r_deg_s2
         d = self.error(t - 0.05, t + 0.05)
         return 2.0 * math.sqrt((d if math.isfinite(d) else TOL) / r) + 3.0
@@ -462,7 +462,7 @@ def test_setpoint_flood_at_10_khz_does_not_stop_the_loop(timeline_a):
     assert warned, "no WARN of a setpoint flood while flooded"
     # the flood warning clears once the flood is over (the loop may still be catching up)
     assert 0 in g.levels(t1 + DIAG_WINDOW_S + 1.0, w["end"]), g.levels(t1, w["end"])
-    from adrc_attitude.phase import load_phase
+    from adrc_attitude.sim.phase import load_phase
     limit = max(load_phase(PHASE3).controller.torque_per_u_nm()) * (1 + 1e-9)   # I a_c u_max
     assert all(math.isfinite(x) and abs(x) <= limit for t, v in g.torque
                if t0 <= t <= t1 for x in v)

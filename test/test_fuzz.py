@@ -19,7 +19,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from adrc_attitude.core import CONTROLLER_TYPES, ControllerConfig, make_axis_controller
-from adrc_attitude.phase import PhaseFileError, load_phase
+from adrc_attitude.sim.phase import PhaseFileError, load_phase
 from conftest import PHASE_FILES
 from sim_plant import Plant, PlantConfig
 
@@ -120,7 +120,7 @@ any_float = st.floats(allow_nan=True, allow_infinity=True)
 def fuzz_nodes():
     import rclpy
     from rclpy.context import Context
-    from adrc_attitude.controller_node import ControllerNode
+    from adrc_attitude.nodes.controller import ControllerNode
     from conftest import next_domain_id, params_args
     from sim_plant.plant_node import PlantNode
     path = PHASE_FILES[-1]

@@ -12,9 +12,10 @@ import time
 
 import pytest
 
-from adrc_attitude import bench
-from adrc_attitude.phase import load_phase
-from adrc_attitude.simulation import run_phase, score_run
+from adrc_attitude.nodes import processes
+from adrc_attitude.tools import bench
+from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.simulation import run_phase, score_run
 from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
@@ -81,7 +82,7 @@ def test_installed_controller_started_like_ros2_run_publishes_torque(install, mo
     exe = resolve(install, monkeypatch, "controller")
     ctx = ros_context()
     domain = ctx.get_domain_id()
-    env = bench.ros_env(domain)
+    env = processes.ros_env(domain)
     env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if "site-packages" in p)
     proc = subprocess.Popen([exe, *params_args(PHASE3)], env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, cwd=str(install.parent))
@@ -122,7 +123,8 @@ def test_installed_controller_started_like_ros2_run_publishes_torque(install, mo
 
 def run_live(phase_file, runs_dir):
     # as a user runs it: its own process (not this one, which carries every earlier test)
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.bench", str(phase_file), "--json",
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.bench", str(phase_file),
+                        "--json",
                         "--domain-id", str(next_domain_id()), "--runs", str(runs_dir)],
                        capture_output=True, text=True, timeout=180, cwd=str(ROOT))
     assert r.returncode in (0, 1), r.stderr[-3000:]
@@ -137,8 +139,8 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
     Tolerance on settling time: 0.1 s against the offline run with ideal timing (the NTD
     profile sets settling, 2.8 s for 1 deg at r = 0.5, and both runs share it), and against
     the offline replay of this run's own timing (``simulate --timing BAG``)."""
-    from adrc_attitude.report import read_bag
-    from adrc_attitude.timing import timeline_from_wire
+    from adrc_attitude.recording.read import read_bag
+    from adrc_attitude.sim.timing import timeline_from_wire
     rc, live = run_live(PHASE3, tmp_path / "runs")
     summary = [(s["axis"], s["settling_time_s"], s["overshoot_deg"], s["steady_state_error_deg"])
                for s in live["steps"]]
@@ -157,7 +159,7 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
             assert s["overshoot_deg"] <= 0.01 and s["steady_state_error_deg"] <= 0.01
     # the timing tool on this recording: its statistics, and a model simulate draws from
     model = tmp_path / "timing.json"
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.timing",
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.timing",
                         os.path.join(live["run_dir"], "bag"), "--out", str(model), "--json"],
                        capture_output=True, text=True, timeout=120, cwd=str(ROOT))
     assert r.returncode == 0, r.stderr[-2000:]
@@ -165,13 +167,13 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
     assert stats["controller"]["ticks"] > 0.9 * 500 * phase.schedule.duration_s
     lead = json.loads(model.read_text())["lead_samples_s"]
     assert len(lead) == 1 and 0.0 < lead[0] < 10.0      # the plant started before the schedule
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.simulate", str(PHASE3),
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.simulate", str(PHASE3),
                         "--timing", str(model), "--repeat", "2"], capture_output=True,
                        text=True, timeout=120, cwd=str(ROOT))
     assert r.returncode == 0, r.stdout + r.stderr[-2000:]
 
     # the recording: the report computed from the bag alone equals the live scores
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.report",
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.report",
                         os.path.join(live["run_dir"], "bag"), "--json"], capture_output=True,
                        text=True, timeout=120, cwd=str(ROOT))
     assert r.returncode == 0, r.stderr[-2000:]
@@ -220,12 +222,12 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
     # the recording fed through the core again: identical commands on every tick, and a
     # what-if with other parameters runs and differs
     bagdir = os.path.join(live["run_dir"], "bag")
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.rerun", bagdir, "--json"],
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.rerun", bagdir, "--json"],
                        capture_output=True, text=True, timeout=120, cwd=str(ROOT))
     assert r.returncode == 0, r.stdout + r.stderr[-2000:]
     same = json.loads(r.stdout)
     assert same["identical"] and all(a["ticks"] > 1000 for a in same["axes"].values())
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.rerun", bagdir, "--json",
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.rerun", bagdir, "--json",
                         "--set", "neso_omega_o_rad_s=25"], capture_output=True, text=True,
                        timeout=120, cwd=str(ROOT))
     assert r.returncode == 0 and not json.loads(r.stdout)["identical"]
@@ -252,21 +254,22 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     on the best-effort ones the sequence numbers count exactly what is missing; rosbags
     reads the same number of messages as the report."""
     import signal as sig
-    from adrc_attitude.report import read_bag
+    from adrc_attitude.recording.read import read_bag
     domain = next_domain_id()
-    env = bench.ros_env(domain)
+    env = processes.ros_env(domain)
     args = ["--ros-args", "--params-file", str(PHASE3)]
     procs = {"recorder": subprocess.Popen(
-        bench.command_for("recorder") + ["--ros-args", "-p", f"output_dir:={tmp_path / 'bag'}"],
+        processes.command_for("recorder")
+        + ["--ros-args", "-p", f"output_dir:={tmp_path / 'bag'}"],
         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)}
     try:
         for name in ("plant", "controller"):
-            procs[name] = subprocess.Popen(bench.command_for(name) + args, env=env,
+            procs[name] = subprocess.Popen(processes.command_for(name) + args, env=env,
                                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                            text=True)
         bench.wait_until_controlling(domain, procs, 30.0)
         seq = procs["sequencer"] = subprocess.Popen(
-            bench.command_for("sequencer") + args
+            processes.command_for("sequencer") + args
             + ["-p", "wait_for_nodes:=[controller, recorder_reader]"],
             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         time.sleep(4.0)
@@ -278,7 +281,7 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     finally:
         os.kill(procs["recorder"].pid, sig.SIGCONT)
         for name in sorted(procs, key=lambda n: n == "recorder"):
-            bench.stop(procs[name])
+            processes.stop(procs[name])
     _, counts, gaps = read_bag(tmp_path / "bag")
     seqs = {t: gaps[t]["sequence"] for t in RELIABLE + BEST_EFFORT if t in gaps}
     print("sequence counts with the recorder stopped for 1 s:", seqs)

@@ -1,6 +1,6 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""The live loop's timing rules (core/loop.py) and the timing model (timing.py).
+"""The live loop's timing rules (core/loop.py) and the timing model (sim/timing.py).
 
 References: the rules as the module states them, checked on hand-made cases; the lateness
 estimator against timelines whose lateness is known because the test drew it."""
@@ -13,8 +13,8 @@ from adrc_attitude.core import ControllerConfig, make_axis_controller
 from adrc_attitude.core import kernel as K
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core.loop import ControlLoop, StepClock, sample_step, step_axis
-from adrc_attitude.timing import (TimingModel, _grid_ticks, _lateness, draw_timeline,
-                                  tick_steps)
+from adrc_attitude.sim.timing import (TimingModel, _grid_ticks, _lateness, draw_timeline,
+                                      tick_steps)
 
 DT = 0.002
 
@@ -109,9 +109,9 @@ def test_a_plant_stall_while_braking_resumes_on_the_profile_it_had():
     (0.210 restarting from the rate): bounded, not within the band."""
     import dataclasses
     from conftest import PHASE_FILES
-    from adrc_attitude.phase import load_phase
-    from adrc_attitude.simulation import run_phase_timed, score_run
-    from adrc_attitude.timing import Timeline
+    from adrc_attitude.sim.phase import load_phase
+    from adrc_attitude.sim.simulation import run_phase_timed, score_run
+    from adrc_attitude.sim.timing import Timeline
     ph = load_phase([p for p in PHASE_FILES if "phase1" in p.name][0])
     ph = dataclasses.replace(ph, schedule=dataclasses.replace(ph.schedule, duration_s=12.0))
     dt = ph.controller.core.dt_s

@@ -4,6 +4,7 @@
 a dependency in package.xml, the license of package.xml is the LICENSE file's and every
 source file says so."""
 import ast
+import pathlib
 import sys
 import xml.etree.ElementTree as ET
 
@@ -65,36 +66,59 @@ ROS = {"rclpy", "rcl_interfaces", "std_msgs", "sensor_msgs", "std_srvs", "diagno
 
 def _imports_of(folder):
     """``{module path: set of imported top-level names and adrc_attitude sub-packages}``."""
-    out = {}
-    for path in sorted((ROOT / folder).rglob("*.py")):
-        names = set()
-        for n in ast.walk(ast.parse(path.read_text())):
-            if isinstance(n, ast.Import):
-                names |= {a.name for a in n.names}
-            elif isinstance(n, ast.ImportFrom):
-                if n.level == 0:
-                    names.add(n.module)
-                else:                       # relative: resolve against the module's package
-                    pkg = path.relative_to(ROOT).parent.parts
-                    base = pkg[:len(pkg) - (n.level - 1)]
-                    names.add(".".join(base + ((n.module,) if n.module else ())))
-        out[path.relative_to(ROOT).as_posix()] = names
-    return out
+    return {path.relative_to(ROOT).as_posix(): _imports_of_file(path)
+            for path in sorted((ROOT / folder).rglob("*.py"))}
+
+
+def _imports_of_file(path):
+    """The imported top-level names and adrc_attitude sub-packages of one file."""
+    names = set()
+    for n in ast.walk(ast.parse(path.read_text())):
+        if isinstance(n, ast.Import):
+            names |= {a.name for a in n.names}
+        elif isinstance(n, ast.ImportFrom):
+            if n.level == 0:
+                names.add(n.module)
+            else:                       # relative: resolve against the module's package
+                pkg = pathlib.Path(path).resolve().relative_to(ROOT).parent.parts
+                base = pkg[:len(pkg) - (n.level - 1)]
+                names.add(".".join(base + ((n.module,) if n.module else ())))
+    return names
+
+
+# adrc_attitude's rooms, lowest first: a room imports only from the rooms before it and
+# from itself (``cli`` is the tools' and nodes' shared error plumbing, above recording)
+ROOMS = ("core", "sim", "recording", "cli", "nodes", "tools")
+
+
+def _room(name):
+    parts = name.split(".")
+    return parts[1] if parts[0] == "adrc_attitude" and len(parts) > 1 else None
 
 
 def test_imports_point_one_way():
-    """sim_plant is the lower layer: it imports nothing of adrc_attitude. The control laws
-    (adrc_attitude/core) import no ROS, the recording library no rclpy or message package,
-    and neither anything of adrc_attitude outside its own folder."""
+    """sim_plant is the lower layer: it imports nothing of adrc_attitude. In adrc_attitude
+    the rooms point one way: core (the laws) <- sim (phase files, run loops, scoring,
+    timing, campaign) <- recording <- nodes <- tools. core, sim and recording import no
+    rclpy or message package."""
     wrong = []
     for mod, names in _imports_of("sim_plant").items():
         wrong += [(mod, n) for n in names if n.split(".")[0] == "adrc_attitude"]
-    # the recording library may locate .msg files through the ament index (no rclpy)
-    for room, allowed in (("adrc_attitude/core", set()),
-                          ("adrc_attitude/recording", {"ament_index_python"})):
-        own = room.replace("/", ".")
-        for mod, names in _imports_of(room).items():
-            wrong += [(mod, n) for n in names if n.split(".")[0] in ROS - allowed]
-            wrong += [(mod, n) for n in names if n.startswith("adrc_attitude")
-                      and not n.startswith(own)]
+    # sim and recording may look files up through the ament index (no rclpy): the
+    # installed phase files, the .msg definitions
+    no_ros = {"core": set(), "sim": {"ament_index_python"},
+              "recording": {"ament_index_python"}}
+    for room in ROOMS:
+        path = f"adrc_attitude/{room}" + (".py" if room == "cli" else "")
+        mods = ({path: _imports_of_file(ROOT / path)} if room == "cli"
+                else _imports_of(path))
+        assert mods, f"no room {path}"
+        below = set(ROOMS[:ROOMS.index(room) + 1])
+        for mod, names in mods.items():
+            if room in no_ros:
+                wrong += [(mod, n) for n in names if n.split(".")[0] in ROS - no_ros[room]]
+            wrong += [(mod, n) for n in names
+                      if _room(n) is not None and _room(n) not in below]
+    top = sorted(p.name for p in (ROOT / "adrc_attitude").glob("*.py"))
+    assert top == ["__init__.py", "cli.py"], f"modules outside a room: {top}"
     assert not wrong, f"imports against the layering: {wrong}"

@@ -8,7 +8,7 @@ import sys
 import pytest
 import yaml
 
-from adrc_attitude.phase import PhaseFileError, load_phase
+from adrc_attitude.sim.phase import PhaseFileError, load_phase
 from conftest import PHASE_FILES, ROOT
 
 
@@ -66,11 +66,11 @@ def test_not_yaml_and_missing_file(tmp_path):
 
 def test_command_line_prints_one_line_and_exits_2(tmp_path):
     p = mutate(tmp_path, lambda d: d["controller"]["ros__parameters"].update(r_deg_s2=9.0))
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.simulate", str(p)], cwd=ROOT,
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.simulate", str(p)], cwd=ROOT,
                        capture_output=True, text=True)
     assert r.returncode == 2
     assert "r_deg_s2" in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.simulate", str(PHASE_FILES[0]),
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.simulate", str(PHASE_FILES[0]),
                         "--set", "delta_deg"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 2 and "NAME=VALUE" in r.stderr

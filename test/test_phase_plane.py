@@ -4,12 +4,12 @@
 
 Reference: with no disturbance the relay stays on ``h*theta_D`` longer on the way in than
 on the way out, so each half-cycle's peak exceeds the last by exactly ``h*theta_D``
-(derivation in adrc_attitude/phase_plane.py). For ``|a_d| > a_c`` the error accelerates
+(derivation in adrc_attitude/tools/phase_plane.py). For ``|a_d| > a_c`` the error accelerates
 away at ``|a_d| - a_c`` at least."""
 import numpy as np
 import pytest
 
-from adrc_attitude import phase_plane as pp
+from adrc_attitude.tools import phase_plane as pp
 
 
 @pytest.mark.parametrize("th,h", [(1.0, 0.2), (1.0, 0.5), (1.5, 0.2), (1.5, 0.5)])

@@ -7,8 +7,8 @@ from dataclasses import replace
 
 import pytest
 
-from adrc_attitude.phase import load_phase
-from adrc_attitude.simulation import run_phase, score_run, with_controller
+from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
 from conftest import PHASE_FILES, TUNED_ENHANCED
 
 

@@ -18,7 +18,7 @@ from rclpy.qos import QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from adrc_attitude.recorder_node import RecorderNode
+from adrc_attitude.nodes.recorder import RecorderNode
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
 
@@ -183,11 +183,11 @@ def test_sigkill_at_a_random_moment_loses_at_most_the_open_chunk(ros_context, tm
     import subprocess
     import sys
     import io
-    from adrc_attitude.bench import ros_env
+    from adrc_attitude.nodes.processes import ros_env
     from conftest import ROOT
     ctx = ros_context()
     out = tmp_path / "bag"
-    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.recorder_node", "--ros-args",
+    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.nodes.recorder", "--ros-args",
                              "-p", f"output_dir:={out}", "-p", "topics:=[/seq]"],
                             env=ros_env(ctx.get_domain_id()), cwd=str(ROOT),
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

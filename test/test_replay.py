@@ -18,7 +18,7 @@ from rclpy.qos import QoSProfile
 from rclpy.serialization import serialize_message
 from std_msgs.msg import Float64MultiArray
 
-from adrc_attitude.bench import ros_env
+from adrc_attitude.nodes.processes import ros_env
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
 from conftest import ROOT
@@ -48,7 +48,7 @@ def replay_into(ros_context, bag, *extra):
                              QoSProfile(depth=1000))
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
-    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.replay", str(bag),
+    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.nodes.replay", str(bag),
                              "--wait-s", "2.0", *extra],
                             env=ros_env(ctx.get_domain_id()), cwd=str(ROOT),
                             stderr=subprocess.PIPE, text=True)
@@ -81,7 +81,7 @@ def test_rate_factor_and_start_offset(ros_context, bag):
 def test_bad_bag_exits_2_with_the_file_named(tmp_path):
     junk = tmp_path / "junk.mcap"
     junk.write_bytes(b"nope")
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.replay", str(junk)],
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.nodes.replay", str(junk)],
                        capture_output=True, text=True, cwd=str(ROOT), timeout=60)
     assert r.returncode == 2 and "junk.mcap" in r.stderr
 
@@ -95,7 +95,8 @@ def test_clock_carries_the_bag_time(ros_context, bag):
                              lambda m: stamps.append(m.clock.sec + m.clock.nanosec * 1e-9), 10)
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
-    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.replay", str(bag), "--clock",
+    proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.nodes.replay", str(bag),
+                             "--clock",
                              "--wait-s", "2.0"], env=ros_env(ctx.get_domain_id()),
                             cwd=str(ROOT), stderr=subprocess.PIPE, text=True)
     while proc.poll() is None:

@@ -11,12 +11,13 @@ from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
 
-from adrc_attitude import report as rep
-from adrc_attitude.controller_node import STATE_COLUMNS
-from adrc_attitude.phase import load_phase
+from adrc_attitude.recording.read import read_bag
+from adrc_attitude.tools import report as rep
+from adrc_attitude.nodes.controller import STATE_COLUMNS
+from adrc_attitude.sim.phase import load_phase
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
-from adrc_attitude.simulation import run_phase, score_run
+from adrc_attitude.sim.simulation import run_phase, score_run
 from conftest import PHASE_FILES
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
@@ -84,11 +85,11 @@ def test_report_from_a_bag_equals_the_offline_scores_and_skips_unknown_topics(tm
 
 def test_bad_bags_are_refused_with_the_file_named(tmp_path, capsys):
     with pytest.raises(rep.BagError, match="no .mcap"):
-        rep.read_bag(tmp_path)
+        read_bag(tmp_path)
     junk = tmp_path / "junk.mcap"
     junk.write_bytes(b"not an mcap file at all")
     with pytest.raises(rep.BagError, match="junk.mcap"):
-        rep.read_bag(junk)
+        read_bag(junk)
     empty = tmp_path / "empty"
     w = BagWriter(empty)
     w.add_topic("/operator/notes", "std_msgs/msg/String",
@@ -110,7 +111,7 @@ def test_rerun_refuses_a_bad_bag_with_the_file_named(tmp_path):
     from conftest import ROOT
     junk = tmp_path / "junk.mcap"
     junk.write_bytes(b"nope")
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.rerun", str(junk), "--phase",
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.rerun", str(junk), "--phase",
                         str(PHASE3)], capture_output=True, text=True, cwd=str(ROOT), timeout=60)
     assert r.returncode == 2 and "junk.mcap" in r.stderr and "Traceback" not in r.stderr
 
@@ -133,7 +134,7 @@ def test_a_damaged_bag_is_reported_with_counts_not_refused(tmp_path):
     f = tmp_path / "bag" / "bag_0.mcap"
     data = f.read_bytes()
     f.write_bytes(data[:int(0.6 * len(data))])
-    _, counts, gaps = rep.read_bag(tmp_path / "bag")
+    _, counts, gaps = read_bag(tmp_path / "bag")
     got = counts["/turntable/joint_states"]
     q = gaps["/turntable/joint_states"]["sequence"]
     assert 500 < got < len(written)                           # a prefix, past the gap

@@ -9,7 +9,7 @@ import math
 
 import pytest
 
-from adrc_attitude import robustness
+from adrc_attitude.tools import robustness
 from adrc_attitude.cli import run_main
 from conftest import PHASE_FILES
 

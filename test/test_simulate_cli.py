@@ -3,7 +3,7 @@
 """The offline simulator's command line: table, JSON, comparator choice, figures."""
 import json
 
-from adrc_attitude import simulate
+from adrc_attitude.tools import simulate
 from conftest import PHASE_FILES
 
 PHASE3 = str([p for p in PHASE_FILES if "phase3" in p.name][0])
@@ -50,7 +50,7 @@ def test_unusable_timing_exits_2_naming_it(tmp_path, capsys):
 
 
 def test_repeat_draws_a_timing_model_and_counts_the_passes(tmp_path, capsys):
-    from adrc_attitude.timing import TimingModel
+    from adrc_attitude.sim.timing import TimingModel
     TimingModel(late_share=0.05, lead_s=(0.5, 1.5)).to_json(tmp_path / "t.json")
     rc = simulate.main([PHASE3, "--timing", str(tmp_path / "t.json"), "--repeat", "3",
                         "--json"])
@@ -66,8 +66,8 @@ def test_repeat_draws_a_timing_model_and_counts_the_passes(tmp_path, capsys):
 def test_relay_actuator_sets_the_plant_and_the_controller_together(capsys):
     """``--actuator relay``: the plant's on/off actuator and the controller's relay
     output. The command is then a relay level: u in {-u_max, 0, u_max}."""
-    from adrc_attitude.phase import load_phase
-    from adrc_attitude.simulation import run_phase, with_actuator
+    from adrc_attitude.sim.phase import load_phase
+    from adrc_attitude.sim.simulation import run_phase, with_actuator
     phase = with_actuator(load_phase(PHASE3), "relay")
     assert phase.plant.actuator_mode == "relay" and phase.controller.core.output_mode == "relay"
     logs = run_phase(phase)

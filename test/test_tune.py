@@ -14,13 +14,13 @@ import time
 
 import pytest
 
-from adrc_attitude import tuning
+from adrc_attitude.sim import tuning
 from adrc_attitude.core.config import CONTROLLER_TYPES, ControllerConfig, search_space
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core.neso import linear_error_poly
-from adrc_attitude.phase import load_phase
-from adrc_attitude.scoring import switching_floor_per_s
-from adrc_attitude.simulation import run_phase, score_run, with_controller
+from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.scoring import switching_floor_per_s
+from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
 from conftest import PHASE_FILES, ROOT
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
@@ -135,7 +135,7 @@ def test_tuned_file_sets_the_gains_and_leaves_the_input_alone(tmp_path):
 
 def _run(args, cwd, timeout=300):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, "-m", "adrc_attitude.tune", *args], cwd=cwd,
+    return subprocess.run([sys.executable, "-m", "adrc_attitude.tools.tune", *args], cwd=cwd,
                           env=env, capture_output=True, text=True, timeout=timeout)
 
 
@@ -186,7 +186,7 @@ def test_an_interrupted_study_resumes(tmp_path):
               "--nominal", "1", "--mild", "1", "--held-out", "2", "--quiet",
               "--out", str(tmp_path / "o.yaml")]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    p = subprocess.Popen([sys.executable, "-m", "adrc_attitude.tune", *common, "--trials",
+    p = subprocess.Popen([sys.executable, "-m", "adrc_attitude.tools.tune", *common, "--trials",
                           "500"], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     from optuna.trial import TrialState
@@ -237,7 +237,7 @@ def test_two_workers_share_one_sqlite_study(tmp_path):
 def test_pulses_and_switching_per_segment():
     from dataclasses import replace
     import numpy as np
-    from adrc_attitude.scoring import PULSE_BINS_MS, pulses, switching
+    from adrc_attitude.sim.scoring import PULSE_BINS_MS, pulses, switching
     t = np.arange(0.0, 10.0, 0.002)
     relay = np.zeros_like(t)
     # in the settled window (4 s on): five +1 pulses of 6 ms and one -1 pulse of 40 ms
@@ -262,8 +262,8 @@ def test_pulses_and_switching_per_segment():
 
 
 def test_compare_runs_each_comparator_from_its_tuned_file_and_says_so(capsys):
-    from adrc_attitude import compare
-    from adrc_attitude.phase import comparator_file, tuned_file
+    from adrc_attitude.tools import compare
+    from adrc_attitude.sim.phase import comparator_file, tuned_file
     assert tuned_file(PHASE3, "ladrc") == ROOT / "config/tuned/ladrc/phase3_docking_initial.yaml"
     rows = compare.table([str(PHASE3)], ["ladrc"])
     assert rows[0][2] == "tuned"

@@ -5,12 +5,11 @@
      Why: with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, rmw_fastrtps_cpp (Jazzy) always adds
      Fast DDS's shared-memory transport. A process SIGKILLed while it held the lock of its
      shared-memory port left every writer to it blocked for 1 s (Fast DDS times such locks
-     out after 1 s): the controller stopped for 1.0 s when the plant was killed, in 1 of 25
-     fault timelines here (2 of 22 before). A reader that announces only a UDP locator
-     cannot block its writers when it dies. The participant still creates its
-     shared-memory segment; it opens no shared-memory port.
+     out after 1 s): the controller stopped for 1.0 s when the plant was killed under it. A
+     reader that announces only a UDP locator cannot block its writers when it dies. The
+     participant still creates its shared-memory segment; it opens no shared-memory port.
 
-     Where it applies: scripts/env.sh, adrc_attitude.bench.ros_env and every node's main()
+     Where it applies: scripts/env.sh, adrc_attitude.nodes.processes.ros_env, every node's main()
      set FASTRTPS_DEFAULT_PROFILES_FILE to this file unless it is already set (set it empty
      to run on Fast DDS's defaults). Tools outside the project (ros2 bag record, rviz) get
      it only if you export it. Cost and evidence: docs/ros_contract.md, "Transport". -->

@@ -10,88 +10,20 @@ left alone), and scores them with the same code as the live bench. The phase fil
 one the bench saved beside the bag (``../phase.yaml``) unless ``--phase`` names another.
 """
 import argparse
-import dataclasses
 import json
 import pathlib
-import struct
 import sys
 
 import numpy as np
 
-from .phase import PhaseFileError, load_phase
-from .scoring import format_table
-from .recording.bag import BagError
-from .recording.gaps import gap_report
-from .recording.seq import SeqCounter, seq_of
-from .wire import WireData, score_wire, series
-
-KNOWN = {"/plant/truth": "add_truth", "/controller/state": "add_state",
-         "/attitude/setpoint": "add_setpoint", "/diagnostics": "add_diagnostics"}
-# topics kept with their receive time (the timing model reads them: adrc_attitude.timing)
-TIMED = {"/turntable/joint_states": "add_feedback", "/turntable/effort_command": "add_command"}
-
-
-def mcap_file(bag_dir):
-    bag_dir = pathlib.Path(bag_dir)
-    if bag_dir.is_file() and bag_dir.suffix == ".mcap":
-        return bag_dir
-    files = sorted(bag_dir.glob("*.mcap")) if bag_dir.is_dir() else []
-    if not files:
-        raise BagError(f"{bag_dir}: no .mcap file (expected a bag directory or a .mcap)")
-    return files[0]
-
-
-def read_bag(bag_dir):
-    """``(WireData, {topic: count}, {topic: gap report})`` from a bag; a truncated file (no
-    summary, after a kill) is read as far as it goes. The gap report of a numbered topic
-    holds its sequence count (``sequence``: published, recorded, lost, duplicates, gaps),
-    read from the messages themselves."""
-    from mcap.exceptions import McapError
-    from mcap.reader import NonSeekingReader
-    from mcap_ros2.decoder import DecoderFactory
-    path = mcap_file(bag_dir)
-    data, counts, times, seqs = WireData(), {}, {}, {}
-    try:
-        with open(path, "rb") as f:
-            # front to back, not through the summary: a bag cut short by a kill has none
-            # (its footer is garbage), and everything before the cut is still read
-            reader = NonSeekingReader(f, decoder_factories=[DecoderFactory()])
-            for schema, channel, message, decoded in reader.iter_decoded_messages(
-                    topics=None, log_time_order=False):
-                counts[channel.topic] = counts.get(channel.topic, 0) + 1
-                times.setdefault(channel.topic, []).append(message.log_time)
-                seqs.setdefault(channel.topic, SeqCounter()).add(
-                    seq_of(schema.name if schema else "", message.data))
-                fn = KNOWN.get(channel.topic)
-                if fn:
-                    getattr(data, fn)(decoded)
-                elif channel.topic in TIMED:
-                    getattr(data, TIMED[channel.topic])(decoded, message.log_time * 1e-9)
-    except (McapError, EOFError, ValueError, struct.error) as exc:
-        if not counts:
-            raise BagError(f"{path}: not a readable MCAP file: {exc}") from None
-    gaps = {t: gap_report(v) for t, v in times.items()}
-    for t, c in seqs.items():
-        if c.recorded:
-            gaps[t]["sequence"] = c.report()
-    return data, counts, gaps
-
-
-def phase_for(bag_dir, phase_file=None):
-    if phase_file:
-        return load_phase(phase_file)
-    p = pathlib.Path(bag_dir).resolve()
-    for cand in (p.parent / "phase.yaml", p / "phase.yaml"):
-        if cand.is_file():
-            # the bench's run folder is <phase>-<date>-<time>-<pid>: name the phase after it
-            run = cand.parent.name.rsplit("-", 3)[0] if cand.parent.name.count("-") >= 3 \
-                else cand.parent.name
-            return dataclasses.replace(load_phase(cand), name=run)
-    raise PhaseFileError(f"{bag_dir}: no phase.yaml beside the bag; name one with --phase")
+from adrc_attitude.recording.bag import BagError
+from adrc_attitude.recording.read import phase_for, read_bag
+from adrc_attitude.sim.scoring import format_table
+from adrc_attitude.sim.wire import score_wire, series
 
 
 def write_report(out_dir, phase, scores, ser, counts, gaps):
-    from .plots import plot_axis, plot_error_phase_plane
+    from adrc_attitude.sim.plots import plot_axis, plot_error_phase_plane
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     figs = []
@@ -123,7 +55,7 @@ def write_report(out_dir, phase, scores, ser, counts, gaps):
         pub, lost, dup = (q["published"], q["lost"], q["duplicates"]) if q else ("-",) * 3
         md.append(f"| `{t}` | {n} | {pub} | {lost} | {dup} | {g.get('median_period_ms')} | "
                   f"{g.get('gaps')} | {g.get('longest_gap_ms')} |")
-    from .scoring import PULSE_BINS_MS, switching
+    from adrc_attitude.sim.scoring import PULSE_BINS_MS, switching
     rows = [r for a, d in ser.items()
             for r in switching(phase, a, d["t"], d["relay"], d["dist_deg_s2"], d["times_s"])]
     if rows:
@@ -187,7 +119,7 @@ def main(argv=None):
 
 
 def entry():
-    from .cli import run_main
+    from adrc_attitude.cli import run_main
     sys.exit(run_main(main))
 
 

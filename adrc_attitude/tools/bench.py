@@ -18,63 +18,15 @@ import json
 import os
 import pathlib
 import shutil
-import signal
 import subprocess
 import sys
 import time
 
-
-from .cli import run_main
-from .phase import load_phase
-from .scoring import format_table
-from .wire import score_wire
-
-EXECUTABLES = {"plant": "sim_plant.plant_node", "controller": "adrc_attitude.controller_node",
-               "sequencer": "adrc_attitude.sequencer_node",
-               "recorder": "adrc_attitude.recorder_node"}
-
-
-def command_for(exe):
-    """How ``ros2 run adrc_attitude <exe>`` would start it: ``<prefix>/lib/adrc_attitude/exe``
-    found through the ament index; outside a colcon install, the module itself."""
-    try:
-        from ament_index_python.packages import get_package_prefix
-        path = os.path.join(get_package_prefix("adrc_attitude"), "lib", "adrc_attitude", exe)
-        if os.access(path, os.X_OK):
-            return [path]
-    except (ImportError, LookupError, ValueError, OSError):   # no colcon install in sight
-        pass
-    return [sys.executable, "-m", EXECUTABLES[exe]]
-
-
-def ros_env(domain_id):
-    env = dict(os.environ)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    env["ROS_DOMAIN_ID"] = str(domain_id)
-    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    from sim_plant.dds import use_dds_profile
-    return use_dds_profile(env)
-
-
-def cpu_seconds(pid):
-    """User + system CPU time of a process [s], from /proc (Linux); None elsewhere."""
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-    except (OSError, ValueError, IndexError):
-        return None
-
-
-def stop(proc, timeout=10.0):
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(timeout)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    return proc.returncode
+from adrc_attitude.cli import run_main
+from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.scoring import format_table
+from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, stop
+from adrc_attitude.sim.wire import score_wire
 
 
 def close_graph(procs, ex, node, ctx):
@@ -150,7 +102,7 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
     it they go to a temporary folder that is removed. ``actuator`` ("torque" or "relay")
     runs the phase on that actuator (plant and controller together)."""
     import tempfile
-    from .report import read_bag
+    from adrc_attitude.recording.read import read_bag
     phase = load_phase(phase_file)         # refuse a bad file before starting anything
     env = ros_env(domain_id)
     keep = run_dir is not None
@@ -247,8 +199,8 @@ def main(argv=None):
                                                           actuator=args.actuator)
     md = None
     if run_dir is not None:
-        from .report import write_report
-        from .wire import series
+        from adrc_attitude.tools.report import write_report
+        from adrc_attitude.sim.wire import series
         md = write_report(run_dir, phase, scores, series(phase, data), counts, gaps)
     loop["recorded_messages"] = sum(counts.values())
     ok = all(s.passed for s in scores)

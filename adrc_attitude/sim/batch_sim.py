@@ -1,6 +1,6 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""The offline simulator of :mod:`adrc_attitude.simulation`, for many runs at once.
+"""The offline simulator of :mod:`adrc_attitude.sim.simulation`, for many runs at once.
 
 ``run_batch(phase, plant_cfgs, controller_cfgs)`` runs one phase's schedule on every pair
 ``(plant_cfgs[i], controller_cfgs[i])`` in lockstep, with :class:`BatchPlant` and
@@ -15,9 +15,9 @@ import math
 
 import numpy as np
 
-from .core.batch import BatchController
-from .phase import Phase
-from .scoring import score_axis
+from adrc_attitude.core.batch import BatchController
+from adrc_attitude.sim.phase import Phase
+from adrc_attitude.sim.scoring import score_axis
 from sim_plant.batch import BatchPlant
 
 RAD2DEG = 180.0 / math.pi
@@ -44,7 +44,7 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     """Simulate every run; the lists default to the phase's own configs (one run) and a
     list of length 1 is used for every run. ``dtype`` is the storage type of the logged
     angle (float32 halves a campaign's memory; the simulation itself is float64).
-    ``tick_steps`` (shape ``(steps, runs)``, :func:`adrc_attitude.timing.tick_steps` per
+    ``tick_steps`` (shape ``(steps, runs)``, :func:`adrc_attitude.sim.timing.tick_steps` per
     run) gives the runs late ticks: a period without a tick holds the last command, a
     late tick catches up, the sample on its last step (``run_phase`` takes the same)."""
     plant_cfgs = list(plant_cfgs or [phase.plant])

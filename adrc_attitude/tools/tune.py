@@ -7,9 +7,9 @@
     tune PHASE --controller enhanced --storage postgresql://user@db/tuning --study bench-a
 
 The study is multi-objective, NSGA-II (Optuna's ``NSGAIISampler``): the objectives of
-:mod:`adrc_attitude.tuning` (fail share, switching over the floor, effort, settling) are
+:mod:`adrc_attitude.sim.tuning` (fail share, switching over the floor, effort, settling) are
 of different kinds and pull against each other, NSGA-II keeps the whole Pareto front so
-the final ordered choice (:func:`adrc_attitude.tuning.choose`) is made on evidence, and it
+the final ordered choice (:func:`adrc_attitude.sim.tuning.choose`) is made on evidence, and it
 works in generations: a worker asks a population's worth of trials and the batch simulator
 runs all their candidates together in one lockstep batch, which is where its speed comes
 from. (CMA-ES optimises one scalar and asks one trial at a time.) Candidates that break a
@@ -32,11 +32,11 @@ import sys
 import time
 import warnings
 
-from .core.config import CONTROLLER_TYPES
-from .core.errors import ParameterError
-from .phase import PhaseFileError, load_phase
-from .simulation import with_actuator, with_controller
-from . import tuning
+from adrc_attitude.core.config import CONTROLLER_TYPES
+from adrc_attitude.core.errors import ParameterError
+from adrc_attitude.sim.phase import PhaseFileError, load_phase
+from adrc_attitude.sim.simulation import with_actuator, with_controller
+from adrc_attitude.sim import tuning
 from sim_plant.compiled import set_threads
 
 HEARTBEAT_S = 10
@@ -280,7 +280,7 @@ def _progress(study, target, elapsed):
 def _timing_model(path):
     if path is None:
         return None
-    from .timing import TimingModel
+    from adrc_attitude.sim.timing import TimingModel
     try:
         return TimingModel.from_json(path)
     except (OSError, ValueError, TypeError, KeyError) as exc:
@@ -388,7 +388,7 @@ def main(argv=None):
 
 
 def entry():
-    from .cli import run_main
+    from adrc_attitude.cli import run_main
 
     def guarded(argv):
         try:

@@ -22,7 +22,7 @@ import sys
 
 import numpy as np
 
-from .core.relay import SchmittRelay
+from adrc_attitude.core.relay import SchmittRelay
 
 # the paper's cases (section 3.3-3.4, Figs 5-11): a_c = 0.5
 CASES = [(th, h, ad) for th in (1.0, 1.5) for h in (0.2, 0.5) for ad in (0.0, 0.1, 1.0)]

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from .scoring import score_axis
+from adrc_attitude.sim.scoring import score_axis
 
 
 def stamp_s(stamp):

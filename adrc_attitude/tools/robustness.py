@@ -1,6 +1,6 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""``python -m adrc_attitude.robustness`` (``scripts/robustness.sh``): the paper's open
+"""``python -m adrc_attitude.tools.robustness`` (``scripts/robustness.sh``): the paper's open
 limits, measured. Monte Carlo on the batch simulator, for each comparator and each phase,
 written to ROBUSTNESS.md, ``robustness/*.png`` and ``robustness/runs.json.gz``.
 
@@ -19,7 +19,6 @@ simulator and prints both scores (they are the same, see ``test/test_robustness.
 """
 import argparse
 import gzip
-from dataclasses import dataclass, replace
 import json
 import math
 import pathlib
@@ -28,162 +27,16 @@ import time
 
 import numpy as np
 
-from .batch_sim import run_batch, scalar_phase, score_batch
-from .benchmarks import machine
-from .cli import run_main
-from .phase import GAINS, PhaseFileError, comparator_file, config_dir, load_phase
-from .simulation import run_phase, score_run, with_controller
-from sim_plant import AXES
+from adrc_attitude.sim.batch_sim import scalar_phase
+from adrc_attitude.sim.campaign import (COMPARATORS, JOINT, JOINT_MILD, JOINTS, SWEEPS,
+                                        design_runs, plant_for, run_group, summarise,
+                                        ticks_for)
+from adrc_attitude.tools.benchmarks import machine
+from adrc_attitude.cli import run_main
+from adrc_attitude.sim.phase import GAINS, PhaseFileError, comparator_file, config_dir, load_phase
+from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
 
 CONFIG = config_dir()
-COMPARATORS = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
-
-# factor: (label, levels of the sweep, unit)
-SWEEPS = {
-    "inertia": ("true inertia / model inertia", (0.7, 0.85, 1.0, 1.15, 1.3), "x"),
-    "authority": ("delivered / commanded torque", (0.7, 0.85, 1.0, 1.15, 1.3), "x"),
-    "noise": ("sensor noise / phase noise", (1.0, 2.0, 5.0, 10.0), "x"),
-    "quantisation": ("encoder resolution", (0.0001, 0.001, 0.002, 0.005), "deg"),
-    "delay": ("feedback delay", (0.0, 0.002, 0.004, 0.006, 0.008, 0.010), "s"),
-    "saturation": ("torque limit / (I a_c)", (1.0, 0.9, 0.8, 0.7, 0.6), "x"),
-    "disturbance": ("constant disturbance / a_c", (0.05, 0.25, 0.5, 0.75, 1.0, 1.25), "x"),
-    "coupled": ("rigid-body coupling (0: decoupled, 1: Euler)", (0.0, 1.0), ""),
-    "late": ("share of late controller ticks, each 1-3 periods late", (0.0, 0.02, 0.05, 0.10,
-                                                                       0.15), ""),
-}
-# joint Monte Carlo, every factor drawn uniformly at once (the coupled plant is a sweep
-# level of its own): "wide" spans the widest ranges studied, "mild" what a calibrated bench sees
-JOINT = {"inertia": (0.7, 1.3), "authority": (0.7, 1.3), "noise": (1.0, 10.0),
-         "quantisation": (0.0001, 0.002), "delay": (0.0, 0.010), "saturation": (0.7, 1.0),
-         "disturbance": (0.0, 0.5), "late": (0.0, 0.15)}
-JOINT_MILD = {"inertia": (0.9, 1.1), "authority": (0.9, 1.1), "noise": (1.0, 2.0),
-              "quantisation": (0.0001, 0.001), "delay": (0.0, 0.004), "saturation": (0.9, 1.0),
-              "disturbance": (0.0, 0.1), "late": (0.0, 0.02)}
-JOINTS = {"joint": JOINT, "joint_mild": JOINT_MILD}
-NOMINAL = {"inertia": 1.0, "authority": 1.0, "noise": 1.0, "quantisation": None,
-           "delay": 0.0, "saturation": 1.0, "disturbance": None, "coupled": 0.0, "late": 0.0}
-
-
-@dataclass
-class Run:
-    id: str
-    phase: str
-    controller: str
-    design: str          # "sweep:<factor>" or "joint"
-    factors: dict
-    seed: int
-
-
-def plant_for(phase, factors: dict, seed: int):
-    """The phase's plant with the run's factors applied (unset factors stay nominal)."""
-    p = phase.plant
-    f = {**NOMINAL, **factors}
-    a_c = phase.controller.core.a_c_deg_s2
-    kw = dict(seed=seed,
-              inertia_kgm2=tuple(i * f["inertia"] for i in p.inertia_kgm2),
-              torque_gain=p.torque_gain * f["authority"],
-              sensor_noise_deg=p.sensor_noise_deg * f["noise"],
-              sensor_delay_s=float(f["delay"]),
-              torque_limit_nm=tuple(x * f["saturation"] for x in p.torque_limit_nm),
-              relay_torque_nm=tuple(x * f["saturation"] for x in p.relay_torque_nm))
-    if f["quantisation"] is not None:
-        kw["sensor_quantisation_deg"] = float(f["quantisation"])
-    if f["disturbance"] is not None:     # replaces the phase's bias; the sign follows the seed
-        kw["bias_deg_s2"] = (1.0 if seed % 2 == 0 else -1.0) * f["disturbance"] * a_c
-    cfg = replace(p, **kw)
-    if f["coupled"]:
-        cfg = _coupled(cfg)
-    return cfg
-
-
-def ticks_for(phase, factors: dict, seed: int):
-    """The run's late ticks (:func:`adrc_attitude.timing.tick_steps`, drawn with its
-    seed), or None for ideal timing."""
-    from .timing import TimingModel, tick_steps
-    late = {**NOMINAL, **factors}["late"]
-    if not late:
-        return None
-    dt = phase.controller.core.dt_s
-    return tick_steps(TimingModel(late_share=float(late), late_max_periods=3.5),
-                      int(round(phase.schedule.duration_s / dt)), dt, seed)
-
-
-def _coupled(p):
-    """Euler's equation on all three axes; an axis the phase does not simulate gets the
-    mean inertia, no command and no disturbance."""
-    axes = tuple(AXES)
-    mean_i = sum(p.inertia_kgm2) / len(p.inertia_kgm2)
-    mean_l = sum(p.torque_limit_nm) / len(p.torque_limit_nm)
-
-    def per_axis(values, fill):
-        d = dict(zip(p.axes, values))
-        return tuple(d.get(a, fill) for a in axes)
-    return replace(p, axes=axes, dynamics="coupled",
-                   inertia_kgm2=per_axis(p.inertia_kgm2, mean_i),
-                   torque_limit_nm=per_axis(p.torque_limit_nm, mean_l),
-                   relay_torque_nm=per_axis(p.relay_torque_nm, mean_l),
-                   initial_deg=per_axis(p.initial_deg, 0.0))
-
-
-def design_runs(phase, controller, seeds: int, joint: int, base_seed: int):
-    """Every run of one phase and controller (deterministic for ``base_seed``)."""
-    runs = []
-    k = 0
-    for factor, (_, levels, _) in SWEEPS.items():
-        for lv in levels:
-            for s in range(seeds):
-                runs.append(Run(f"{phase.name}/{controller}/{k}", phase.name, controller,
-                                f"sweep:{factor}", {factor: lv}, base_seed + s))
-                k += 1
-    for d, (design, ranges) in enumerate(JOINTS.items()):
-        rng = np.random.default_rng(base_seed + d)
-        for j in range(joint):
-            fac = {name: float(rng.uniform(lo, hi)) for name, (lo, hi) in ranges.items()}
-            runs.append(Run(f"{phase.name}/{controller}/{k}", phase.name, controller, design,
-                            fac, base_seed + 1000 * (d + 1) + j))
-            k += 1
-    return runs
-
-
-def summarise(scores):
-    """One run's figures: pass, worst settling, overshoot and steady-state error."""
-    steps = [s for s in scores if s.kind == "step"]
-    settle = max((s.settling_time_s if math.isfinite(s.settling_time_s) else math.inf)
-                 for s in steps) if steps else math.nan        # a hold phase has no step
-    over = max((s.overshoot_deg for s in steps), default=0.0)
-    ss = max(((s.steady_state_error_deg if math.isfinite(s.steady_state_error_deg) else math.inf)
-              for s in scores), default=0.0)
-    hold = [s.hold_error_deg for s in scores if math.isfinite(s.hold_error_deg)]
-    if hold:
-        ss = max(ss, max(hold))
-    return {"passed": all(s.passed for s in scores), "settle_s": settle, "overshoot_deg": over,
-            "ss_error_deg": ss}
-
-
-def run_group(phase, runs, batch, progress):
-    """Simulate ``runs`` (one phase and controller) in batches; fills in the figures."""
-    out = []
-    kind = runs[0].controller
-    ph = with_controller(phase, kind)
-    groups = {}
-    for r in runs:                      # a batch shares its dynamics: coupled runs apart
-        groups.setdefault(bool({**NOMINAL, **r.factors}["coupled"]), []).append(r)
-    for part in groups.values():
-        for i in range(0, len(part), batch):
-            chunk = part[i:i + batch]
-            cfgs = [plant_for(ph, r.factors, r.seed) for r in chunk]
-            ts = [ticks_for(ph, r.factors, r.seed) for r in chunk]
-            if all(t is None for t in ts):
-                ts = None
-            else:
-                n = int(round(ph.schedule.duration_s / ph.controller.core.dt_s))
-                ts = np.stack([np.ones(n, dtype=np.int64) if t is None else t for t in ts],
-                              axis=1)
-            lg = run_batch(ph, cfgs, [ph.controller.core], dtype=np.float32, tick_steps=ts)
-            for r, sc in zip(chunk, score_batch(ph, lg)):
-                out.append((r, summarise(sc)))
-            progress(len(chunk))
-    return out
 
 
 def _fmt(x, nd=3):
@@ -211,13 +64,13 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
     def gains(ph, k):
         return used.get((ph, k), "hand-set")
     md = ["# Robustness", "",
-          "Written by `scripts/robustness.sh` (`python -m adrc_attitude.robustness "
+          "Written by `scripts/robustness.sh` (`python -m adrc_attitude.tools.robustness "
           + " ".join(args.argv) + "`); every figure below comes from that run "
           f"({len(results)} simulated runs in {elapsed_s:.0f} s on {machine}). A run passes "
           "when every segment of every axis meets the phase's acceptance (docs/SCENARIOS.md: "
           "settling under 3 s, overshoot and steady-state error within +-0.01 deg, hold error "
           "in the window). Every run is in `robustness/runs.json.gz` with its factors and seed; "
-          "`python -m adrc_attitude.robustness --replay ID` re-runs one alone in the scalar "
+          "`python -m adrc_attitude.tools.robustness --replay ID` re-runs one alone in the scalar "
           "simulator. Each comparator runs from its tuned file in `config/tuned/` (written by "
           "`tune`) where one ships, else from the phase file's hand-set gains; the `gains` "
           "column says which (`--gains hand-set` runs the phase files' own).", "",
@@ -427,7 +280,7 @@ def main(argv=None):
     md = write_report(results, args, out_dir, elapsed, f"{m['cpu']}, {m['cores']} cores, "
                       f"Python {m['python']}, {m['date']}")
     (out_dir / "runs.json.gz").write_bytes(gzip.compress(json.dumps({
-        "command": "python -m adrc_attitude.robustness " + " ".join(argv),
+        "command": "python -m adrc_attitude.tools.robustness " + " ".join(argv),
         "phase_files": {f"{ph.name}/{k}": _portable(src) for ((f, k), (src, _)), (ph, _r)
                         in zip(sources.items(), plan)},
         "runs": [dict(id=r.id, phase=r.phase, controller=r.controller, design=r.design,

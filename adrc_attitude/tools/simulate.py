@@ -13,11 +13,11 @@ import argparse
 import json
 import sys
 
-from .cli import parse_overrides, run_main
-from .core.config import CONTROLLER_TYPES
-from .phase import load_phase
-from .scoring import format_table
-from .simulation import run_phase, score_run, with_actuator, with_controller
+from adrc_attitude.cli import parse_overrides, run_main
+from adrc_attitude.core.config import CONTROLLER_TYPES
+from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.scoring import format_table
+from adrc_attitude.sim.simulation import run_phase, score_run, with_actuator, with_controller
 
 
 def build_parser():
@@ -55,17 +55,17 @@ def load_timeline(path, phase, seed=0):
     """A :class:`Timeline` for ``phase`` from a bag directory (replayed) or a timing-model
     JSON file (drawn with ``seed``); a path that is neither is a ParameterError."""
     import pathlib
-    from .timing import TimingModel, draw_timeline, timeline_from_wire
+    from adrc_attitude.sim.timing import TimingModel, draw_timeline, timeline_from_wire
     p = pathlib.Path(path)
     if p.suffix == ".json" and p.is_file():
         model = TimingModel.from_json(p)
         return draw_timeline(model, phase.schedule.duration_s, phase.controller.core.dt_s,
                              1.0 / phase.plant.sensor_rate_hz, seed)
     if p.is_dir() or p.suffix == ".mcap":
-        from .report import read_bag
+        from adrc_attitude.recording.read import read_bag
         wire, _, _ = read_bag(p)
         return timeline_from_wire(phase, wire)
-    from .core.errors import ParameterError
+    from adrc_attitude.core.errors import ParameterError
     raise ParameterError("--timing", f"{path}: neither a bag directory nor a timing .json")
 
 
@@ -104,7 +104,7 @@ def main(argv=None):
     plant_cfg = None
     if args.seed is not None:
         plant_cfg = phase.plant.from_mapping({"seed": args.seed}, base=phase.plant)
-    from .core.errors import ParameterError
+    from adrc_attitude.core.errors import ParameterError
     if args.plant_catch_up is not None and not args.plant_catch_up >= 0:
         raise ParameterError("--plant-catch-up", "must be >= 0", args.plant_catch_up)
     if args.plant_command_timeout is not None and not args.plant_command_timeout > 0:
@@ -132,7 +132,7 @@ def main(argv=None):
               f"{phase.scoring.overshoot_limit_deg} deg, |ss error| <= "
               f"{phase.scoring.tolerance_deg} deg): {'PASS' if ok else 'FAIL'}")
     if args.plot:
-        from .plots import plot_axis
+        from adrc_attitude.sim.plots import plot_axis
         for a, lg in logs.items():
             path = plot_axis(f"{args.plot}/{phase.name}_{ctype}_{a}.png", a, lg.t,
                              lg.setpoint_deg, lg.angle_deg, lg.dist_deg_s2,

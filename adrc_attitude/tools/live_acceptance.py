@@ -18,8 +18,8 @@ import subprocess
 import sys
 import time
 
-from .phase import config_dir, load_phase
-from .simulation import run_phase, score_run
+from adrc_attitude.sim.phase import config_dir, load_phase
+from adrc_attitude.sim.simulation import run_phase, score_run
 
 PHASES = ("phase1_attitude_setting", "phase2_separation_hold", "phase3_docking_initial")
 RELIABLE = ("/controller/state", "/plant/truth", "/attitude/setpoint")
@@ -28,8 +28,8 @@ RELIABLE = ("/controller/state", "/plant/truth", "/attitude/setpoint")
 def worst_stall_ms(live, phase):
     """The controller's latest tick [ms] over the whole schedule, from the recording (its
     /diagnostics only keep the last few thousand periods)."""
-    from .report import read_bag
-    from .timing import _lateness, _schedule_only, timeline_from_wire
+    from adrc_attitude.recording.read import read_bag
+    from adrc_attitude.sim.timing import _lateness, _schedule_only, timeline_from_wire
     wire, _, _ = read_bag(pathlib.Path(live["run_dir"]) / "bag")
     tl = _schedule_only(timeline_from_wire(phase, wire))
     late = _lateness(tl.tick_s, phase.controller.core.dt_s)
@@ -57,7 +57,8 @@ def recording_check(live):
 
 def bench_once(phase_file, runs_dir):
     """One run as a user starts it (its own process); the bench's JSON."""
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.bench", str(phase_file), "--json",
+    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.bench", str(phase_file),
+                        "--json",
                         "--runs", str(runs_dir)], capture_output=True, text=True, timeout=300)
     if r.returncode in (0, 1):
         try:
@@ -108,13 +109,15 @@ def main(argv=None):
     bags = [str(pathlib.Path(live["run_dir"]) / "bag") for _, rows in results.values()
             for live, _ in rows if live.get("run_dir")]
     model = runs_dir / "timing.json"
-    subprocess.run([sys.executable, "-m", "adrc_attitude.timing", *bags, "--out", str(model)],
+    subprocess.run([sys.executable, "-m", "adrc_attitude.tools.timing", *bags,
+                    "--out", str(model)],
                    check=True, capture_output=True, text=True)
     draws = {}
     for name, (f, _) in results.items():
         if args.seeds == 0:
             break
-        r = subprocess.run([sys.executable, "-m", "adrc_attitude.simulate", str(f), "--timing",
+        r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.simulate", str(f),
+                            "--timing",
                             str(model), "--repeat", str(args.seeds), "--json"],
                            capture_output=True, text=True)
         draws[name] = json.loads(r.stdout)
@@ -132,7 +135,7 @@ def _kept_model(out):
 
 
 def write(args, results, draws, model, wall_s):
-    from .benchmarks import machine
+    from adrc_attitude.tools.benchmarks import machine
     m = machine()
     where = (f"{m.get('cpu')}, {m.get('cores')} cores, Python {m.get('python')}, "
              f"rclpy {m.get('rclpy')}")
@@ -189,7 +192,7 @@ def write(args, results, draws, model, wall_s):
 
 
 def entry():
-    from .cli import run_main
+    from adrc_attitude.cli import run_main
     sys.exit(run_main(main))
 
 

@@ -12,11 +12,11 @@ import math
 
 import numpy as np
 
-from .core import make_axis_controller, STATE_FIELDS
-from .core.errors import ParameterError
-from .core.loop import step_axis
-from .phase import Phase
-from .scoring import score_axis
+from adrc_attitude.core import make_axis_controller, STATE_FIELDS
+from adrc_attitude.core.errors import ParameterError
+from adrc_attitude.core.loop import step_axis
+from adrc_attitude.sim.phase import Phase
+from adrc_attitude.sim.scoring import score_axis
 
 RAD2DEG = 180.0 / math.pi
 
@@ -64,9 +64,9 @@ def with_actuator(phase: Phase, actuator: str) -> Phase:
 def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None,
               tick_steps=None, command_timeout_s=None):
     """Simulate ``phase``; returns ``{axis: AxisLog}`` for the controlled axes. With a
-    :class:`adrc_attitude.timing.Timeline`, the run has the live graph's timing instead of
+    :class:`adrc_attitude.sim.timing.Timeline`, the run has the live graph's timing instead of
     ideal periods (:func:`run_phase_timed`). ``tick_steps`` (per control period,
-    :func:`adrc_attitude.timing.tick_steps`) gives it late ticks on whole periods, as the
+    :func:`adrc_attitude.sim.timing.tick_steps`) gives it late ticks on whole periods, as the
     batch simulator has them: a period without a tick holds the last command, a late tick
     catches up with the sample on its last step."""
     if timeline is not None:
@@ -140,7 +140,7 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     on the schedule's time base, from its start."""
     from sim_plant import Plant
     from sim_plant.plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S
-    from .core.loop import ControlLoop
+    from adrc_attitude.core.loop import ControlLoop
     cap = MAX_CATCH_UP_S if plant_catch_up_s is None else float(plant_catch_up_s)
     if command_timeout_s is None:
         command_timeout_s = COMMAND_TIMEOUT_S

@@ -13,7 +13,7 @@ import subprocess
 import tempfile
 import time
 
-from .bench import command_for, cpu_seconds, ros_env
+from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env
 
 TOPICS = [f"/load/t{i}" for i in range(4)]
 
@@ -24,7 +24,7 @@ def run_rate(total_hz, seconds, domain, take_period_s=None):
     from rclpy.node import Node
     from rclpy.qos import QoSProfile
     from sensor_msgs.msg import JointState
-    from .report import read_bag
+    from adrc_attitude.recording.read import read_bag
     out = os.path.join(tempfile.mkdtemp(prefix="recbench-"), "bag")
     env = ros_env(domain)
     rec = subprocess.Popen(command_for("recorder") + [
@@ -61,7 +61,7 @@ def run_rate(total_hz, seconds, domain, take_period_s=None):
         from rclpy.duration import Duration
         p.wait_for_all_acked(Duration(seconds=2.0))
     time.sleep(0.5)
-    from .loop_bench import peak_rss_mb
+    from adrc_attitude.tools.loop_bench import peak_rss_mb
     mem = peak_rss_mb(rec.pid)
     rec.send_signal(signal.SIGINT)
     rec.wait(timeout=30)

@@ -15,8 +15,8 @@ import pathlib
 
 import yaml
 
-from .core.config import ControllerConfig
-from .core.errors import ParameterError, finite, require
+from adrc_attitude.core.config import ControllerConfig
+from adrc_attitude.core.errors import ParameterError, finite, require
 from sim_plant.config import AXES, PlantConfig
 from sim_plant.plant import COMMAND_TIMEOUT_S
 
@@ -33,7 +33,7 @@ CONTROLLER_NODE_PARAMS = {
 def config_dir() -> pathlib.Path:
     """The folder of the shipped phase files: ``config/`` of the source tree when running
     from it, else the installed ``share/adrc_attitude/config`` (through the ament index)."""
-    here = pathlib.Path(__file__).resolve().parent.parent / "config"
+    here = pathlib.Path(__file__).resolve().parents[2] / "config"
     if here.is_dir():
         return here
     try:

@@ -18,7 +18,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 
-from .phase import schedule_section
+from adrc_attitude.sim.phase import schedule_section
 from sim_plant.ros import declare, spin_node, values_of
 
 

@@ -25,8 +25,8 @@ from rcl_interfaces.msg import ParameterType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from .recording.bag import BagWriter
-from .recording.msgdefs import message_definition
+from adrc_attitude.recording.bag import BagWriter
+from adrc_attitude.recording.msgdefs import message_definition
 from sim_plant.ros import declare, spin_node, values_of
 
 

@@ -18,9 +18,9 @@ import time
 
 import yaml
 
-from .recorder_node import message_class
-from .recording.bag import BagError
-from .report import mcap_file
+from adrc_attitude.nodes.recorder import message_class
+from adrc_attitude.recording.bag import BagError
+from adrc_attitude.recording.read import mcap_file
 
 CLOCK_PERIOD_S = 0.01
 

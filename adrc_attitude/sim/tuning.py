@@ -6,14 +6,14 @@ phase file.
 
 - A **design** is a fixed list of runs ``(factors, seed)``: nominal runs that differ in
   their noise seed, and runs with every factor of the campaign's mild joint design
-  (:data:`adrc_attitude.robustness.JOINT_MILD`: inertia, authority, noise, quantisation,
+  (:data:`adrc_attitude.sim.campaign.JOINT_MILD`: inertia, authority, noise, quantisation,
   delay, saturation, disturbance, late ticks) drawn at once. Every candidate meets the same
   runs (common random numbers), so two candidates differ by their gains only.
 - :func:`evaluate` runs every candidate on every run of the design in one lockstep batch
   and returns, per candidate, the four objectives in their order of importance: the share
   of runs that fail the phase's acceptance, relay transitions per second (settled, worst
   axis) over the floor of an ideal limit cycle for the phase's disturbance
-  (:func:`adrc_attitude.scoring.switching_floor_per_s`), the effort ``int |u| dt``, and
+  (:func:`adrc_attitude.sim.scoring.switching_floor_per_s`), the effort ``int |u| dt``, and
   the worst settling time.
 - :func:`choose` picks one trial from the evaluated ones in that order.
 """
@@ -24,12 +24,12 @@ import re
 
 import numpy as np
 
-from .batch_sim import run_batch, score_batch
-from .core.config import ControllerConfig, search_space
-from .core.errors import ParameterError
-from .phase import load_phase
-from .robustness import JOINT_MILD, plant_for, summarise, ticks_for
-from .scoring import switching_floor_per_s
+from adrc_attitude.sim.batch_sim import run_batch, score_batch
+from adrc_attitude.core.config import ControllerConfig, search_space
+from adrc_attitude.core.errors import ParameterError
+from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.campaign import JOINT_MILD, plant_for, summarise, ticks_for
+from adrc_attitude.sim.scoring import switching_floor_per_s
 
 HELD_OUT_OFFSET = 50_000          # held-out designs draw from seeds this far away
 OBJECTIVES = ("fail_share", "switching_over_floor", "effort_u_s", "settle_s")
@@ -93,12 +93,12 @@ class Prepared:
 
 def prepare(phase, runs, timing=None) -> Prepared:
     """The plants and ticks of ``runs`` on ``phase``. With a
-    :class:`adrc_attitude.timing.TimingModel`, each run's controller ticks are drawn from
+    :class:`adrc_attitude.sim.timing.TimingModel`, each run's controller ticks are drawn from
     it (with the run's seed) instead of from the design's ``late`` factor."""
     plants = [plant_for(phase, r.factors, r.seed) for r in runs]
     steps = int(round(phase.schedule.duration_s / phase.controller.core.dt_s))
     if timing is not None:
-        from .timing import tick_steps
+        from adrc_attitude.sim.timing import tick_steps
         ticks = [tick_steps(timing, steps, phase.controller.core.dt_s, r.seed) for r in runs]
     else:
         ticks = [ticks_for(phase, r.factors, r.seed) for r in runs]

@@ -20,12 +20,12 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Int8MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool, Trigger
 
-from .core import STATE_FIELDS, kernel, make_axis_controller
-from .core.config import ControllerConfig
-from .core.errors import ParameterError
-from .core.loop import ControlLoop
-from .phase import CONTROLLER_NODE_PARAMS, controller_section
-from .recording.seq import seq_label
+from adrc_attitude.core import STATE_FIELDS, kernel, make_axis_controller
+from adrc_attitude.core.config import ControllerConfig
+from adrc_attitude.core.errors import ParameterError
+from adrc_attitude.core.loop import ControlLoop
+from adrc_attitude.sim.phase import CONTROLLER_NODE_PARAMS, controller_section
+from adrc_attitude.recording.seq import seq_label
 from sim_plant.ros import declare, declare_from, param_value, spin_node, values_of
 from sim_plant.config import AXES
 
@@ -49,7 +49,7 @@ STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stal
 # One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
 # was stepped on, steps how many times (a late tick catches up), sample_step which of those
 # steps took the measurement (-1: none was new, every step predicted), epoch counts
-# resets: with them a recording can be fed through the core again (adrc_attitude.rerun).
+# resets: with them a recording can be fed through the core again (adrc_attitude.tools.rerun).
 # feedback_age_s is the feedback-to-command latency of the tick: from the stamp of the
 # sample used to the command; feedback_transport_s the part of it before the sample arrived
 # here (the rest is the wait for the timer). NaN for unstamped feedback.

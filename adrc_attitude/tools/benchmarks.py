@@ -1,6 +1,6 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""``python -m adrc_attitude.benchmarks``: what the control step costs and how fast the
+"""``python -m adrc_attitude.tools.benchmarks``: what the control step costs and how fast the
 offline simulator runs, measured now, written to BENCHMARKS.md with the machine it ran on.
 
 - Controller step, per axis: every variant of the core, and in the same run the step of
@@ -9,10 +9,10 @@ offline simulator runs, measured now, written to BENCHMARKS.md with the machine 
   Steps are timed in blocks of 100 with ``perf_counter_ns``; median and p99 of the block
   means, in microseconds.
 - Offline simulator: axis-steps per second and the real-time factor of each phase, scalar
-  and batch (:mod:`adrc_attitude.batch_sim`), and the batch/scalar ratio per variant.
+  and batch (:mod:`adrc_attitude.sim.batch_sim`), and the batch/scalar ratio per variant.
 - The ROS loop at 100, 500 and 1000 Hz with plant and recorder running
-  (:mod:`adrc_attitude.loop_bench`), and the recorder as the rate rises until it loses
-  messages (:mod:`adrc_attitude.recorder_bench`), with every node's peak memory.
+  (:mod:`adrc_attitude.tools.loop_bench`), and the recorder as the rate rises until it loses
+  messages (:mod:`adrc_attitude.tools.recorder_bench`), with every node's peak memory.
 - Growth: the tick's cost with the number of axes, the batch simulator's throughput with
   the batch size, and time and memory with the run length.
 - A profile (pyinstrument, if installed) of the batch simulator's step.
@@ -36,10 +36,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from .core import CONTROLLER_TYPES, make_axis_controller
-from .phase import config_dir, load_phase
-from .batch_sim import run_batch
-from .simulation import run_phase, with_controller
+from adrc_attitude.core import CONTROLLER_TYPES, make_axis_controller
+from adrc_attitude.sim.phase import config_dir, load_phase
+from adrc_attitude.sim.batch_sim import run_batch
+from adrc_attitude.sim.simulation import run_phase, with_controller
 
 CONFIG = config_dir()
 BLOCK = 100
@@ -191,7 +191,7 @@ def tune_section(quick=False, trials=40):
     for workers in (1, 2):
         with tempfile.TemporaryDirectory() as d:
             t0 = time.perf_counter()
-            r = subprocess.run([sys.executable, "-m", "adrc_attitude.tune", phase,
+            r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.tune", phase,
                                 "--controller", "enhanced", "--trials", str(n), "--quiet",
                                 "--workers", str(workers), "--run-dir", d, *small],
                                capture_output=True, text=True)
@@ -208,7 +208,7 @@ def _warm():
     """Every kernel compiled or loaded before anything is timed (the cold and warm start
     are measured on their own: :func:`kernel_section`)."""
     from sim_plant import kernel as plant_kernel
-    from .core import kernel
+    from adrc_attitude.core import kernel
     kernel.warm()
     plant_kernel.warm()
 
@@ -249,7 +249,7 @@ def only(section, args):
                 "runs": 20 if args.quick else args.batch,
                 "rows": batch_section(short, 20 if args.quick else args.batch)}
     elif section == "recorder":
-        from .recorder_bench import cpu_at_bench_rate
+        from adrc_attitude.tools.recorder_bench import cpu_at_bench_rate
         figs = {"rows": cpu_at_bench_rate(3.0 if args.quick else 10.0)}
     elif section == "kernel":
         k = kernel_section()
@@ -349,19 +349,19 @@ def main(argv=None):
     # --- ROS --------------------------------------------------------------------------
     loop_rows, rec_rows, rec_cpu, ctrl_prof = [], [], [], None
     if not args.no_ros:
-        from .loop_bench import run_loop
+        from adrc_attitude.tools.loop_bench import run_loop
         domain = 20 + os.getpid() % 60
         for hz in (float(x) for x in args.loop_rates.split(",")):
             loop_rows.append(run_loop(hz, args.loop_seconds, domain, log=sys.stdout))
-        from .loop_bench import SLOW_RATE_OVERRIDES, profile_controller
+        from adrc_attitude.tools.loop_bench import SLOW_RATE_OVERRIDES, profile_controller
         ctrl_prof = profile_controller(max(float(x) for x in args.loop_rates.split(",")),
                                        10.0, domain)
-        from .recorder_bench import cpu_at_bench_rate, main as recorder_bench
+        from adrc_attitude.tools.recorder_bench import cpu_at_bench_rate, main as recorder_bench
         rec_cpu = cpu_at_bench_rate()
         rec_rows = recorder_bench()
     m = machine()
     md = ["# Benchmarks", "",
-          "Written by `scripts/bench.sh` (`python -m adrc_attitude.benchmarks"
+          "Written by `scripts/bench.sh` (`python -m adrc_attitude.tools.benchmarks"
           + (" " + " ".join(argv) if argv else "") + "`); every figure below was measured in "
           "that run. Targets are the project's; nothing here is asserted by the test "
           "suite.", "",
@@ -482,7 +482,7 @@ def main(argv=None):
                f"{r['mb_s']:.2f} | {r['lost_pct']:.2f} | {_mb(r['peak_rss_mb'])} |"
                for r in rec_rows]
     if rec_cpu:
-        from .recorder_bench import BENCH_RATE_HZ
+        from adrc_attitude.tools.recorder_bench import BENCH_RATE_HZ
         md += ["", f"## Recorder CPU at a bench run's rate ({BENCH_RATE_HZ} msg/s on 4 reliable "
                "JointState topics, 10 s each, one after the other)", "",
                "| recorder takes | CPU [% of a core] | recorded [msg/s] | lost [%] |",
@@ -506,7 +506,7 @@ def main(argv=None):
 
 
 def entry():
-    from .cli import run_main
+    from adrc_attitude.cli import run_main
     sys.exit(run_main(main))
 
 

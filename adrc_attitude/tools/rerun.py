@@ -19,12 +19,12 @@ import argparse
 import json
 import sys
 
-from .cli import parse_overrides, run_main
-from .core import STATE_FIELDS, make_axis_controller
-from .core.loop import hold_periods, step_axis
-from .recording.bag import BagError
-from .report import phase_for, read_bag
-from .simulation import with_controller
+from adrc_attitude.cli import parse_overrides, run_main
+from adrc_attitude.core import STATE_FIELDS, make_axis_controller
+from adrc_attitude.core.loop import hold_periods, step_axis
+from adrc_attitude.recording.bag import BagError
+from adrc_attitude.recording.read import phase_for, read_bag
+from adrc_attitude.sim.simulation import with_controller
 
 
 def recorded_state(bag):

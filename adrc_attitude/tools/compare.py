@@ -12,9 +12,9 @@ import argparse
 import math
 import sys
 
-from .core.config import CONTROLLER_TYPES
-from .phase import GAINS, comparator_file, config_dir, load_phase
-from .simulation import run_phase, score_run, with_controller
+from adrc_attitude.core.config import CONTROLLER_TYPES
+from adrc_attitude.sim.phase import GAINS, comparator_file, config_dir, load_phase
+from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
 
 DEFAULT_FILES = sorted(str(p) for p in config_dir().glob("phase*.yaml"))
 
@@ -70,7 +70,7 @@ def main(argv=None):
 
 
 def entry():
-    from .cli import run_main
+    from adrc_attitude.cli import run_main
     sys.exit(run_main(main))
 
 

@@ -25,8 +25,9 @@ import time
 
 import numpy as np
 
-from .bench import close_graph, command_for, cpu_seconds, ros_env, stop
-from .phase import config_dir
+from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, stop
+from adrc_attitude.tools.bench import close_graph
+from adrc_attitude.sim.phase import config_dir
 
 PHASE = config_dir() / "phase3_docking_initial.yaml"
 
@@ -48,8 +49,8 @@ SLOW_RATE_OVERRIDES = {"beta02": -200.0}
 
 def needs_slow_overrides(rate_hz, phase_file=PHASE):
     """True when the phase's controller gains are refused at ``rate_hz``."""
-    from .core.errors import ParameterError
-    from .phase import load_phase
+    from adrc_attitude.core.errors import ParameterError
+    from adrc_attitude.sim.phase import load_phase
     core = load_phase(phase_file).controller.core
     try:
         core.from_mapping({"rate_hz": float(rate_hz)}, base=core)
@@ -84,7 +85,7 @@ def profile_controller(rate_hz, seconds, domain_id, phase_file=PHASE):
     plant = subprocess.Popen(command_for("plant") + plant_args(rate_hz, phase_file), env=env,
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     ctrl = subprocess.Popen([exe, "-i", "0.0005", "-r", "text", "-o", out, "-m",
-                             "adrc_attitude.controller_node"]
+                             "adrc_attitude.nodes.controller"]
                             + controller_args(rate_hz, phase_file),
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:

@@ -1,0 +1,56 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Starting the nodes as processes the way ``ros2 run`` does, with DDS on this host and
+the project's Fast DDS profile, and stopping them; a process's CPU time. The tools and the
+tests start every node through these."""
+import os
+import signal
+import subprocess
+import sys
+
+EXECUTABLES = {"plant": "sim_plant.plant_node", "controller": "adrc_attitude.nodes.controller",
+               "sequencer": "adrc_attitude.nodes.sequencer",
+               "recorder": "adrc_attitude.nodes.recorder"}
+
+
+def command_for(exe):
+    """How ``ros2 run adrc_attitude <exe>`` would start it: ``<prefix>/lib/adrc_attitude/exe``
+    found through the ament index; outside a colcon install, the module itself."""
+    try:
+        from ament_index_python.packages import get_package_prefix
+        path = os.path.join(get_package_prefix("adrc_attitude"), "lib", "adrc_attitude", exe)
+        if os.access(path, os.X_OK):
+            return [path]
+    except (ImportError, LookupError, ValueError, OSError):   # no colcon install in sight
+        pass
+    return [sys.executable, "-m", EXECUTABLES[exe]]
+
+
+def ros_env(domain_id):
+    env = dict(os.environ)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env["ROS_DOMAIN_ID"] = str(domain_id)
+    env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+    from sim_plant.dds import use_dds_profile
+    return use_dds_profile(env)
+
+
+def cpu_seconds(pid):
+    """User + system CPU time of a process [s], from /proc (Linux); None elsewhere."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def stop(proc, timeout=10.0):
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    return proc.returncode
