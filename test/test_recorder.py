@@ -29,6 +29,24 @@ def read_all(path):
         return [(ch.topic, m.log_time, dec) for _, ch, m, dec in r.iter_decoded_messages()]
 
 
+def recording(ctx, src, out, topics, **params):
+    """A recorder of ``topics`` into ``out`` beside the node ``src``, both on one executor,
+    once it subscribes to every topic (and the matching has settled)."""
+    rec = RecorderNode(context=ctx, parameter_overrides=[
+        Parameter("output_dir", value=str(out)), Parameter("topics", value=topics)]
+        + [Parameter(k, value=v) for k, v in params.items()])
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(src)
+    ex.add_node(rec)
+    t_end = time.monotonic() + 20
+    while len(rec.subs) < len(topics) and time.monotonic() < t_end:
+        rec.discover()
+        ex.spin_once(timeout_sec=0.05)
+    assert len(rec.subs) == len(topics)
+    time.sleep(0.5)            # let the matching settle before the first message
+    return rec, ex
+
+
 def test_closing_reports_topics_with_and_without_gaps(ros_context, tmp_path):
     """The closing report mixes warnings (gaps, losses) and infos; rclpy refuses a log call
     site whose severity changes between calls, which made closing fail when the first
@@ -48,18 +66,7 @@ def test_recorded_messages_decode_without_rclpy_and_counts_match(ros_context, tm
     src = Node("source", context=ctx)
     js = src.create_publisher(JointState, "turntable/joint_states", qos_profile_sensor_data)
     arr = src.create_publisher(Float64MultiArray, "controller/state", QoSProfile(depth=50))
-    rec = RecorderNode(context=ctx, parameter_overrides=[
-        Parameter("output_dir", value=str(out)),
-        Parameter("topics", value=["/turntable/joint_states", "/controller/state"])])
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(src)
-    ex.add_node(rec)
-    t_end = time.monotonic() + 20
-    while len(rec.subs) < 2 and time.monotonic() < t_end:
-        rec.discover()
-        ex.spin_once(timeout_sec=0.05)
-    assert len(rec.subs) == 2
-    time.sleep(0.5)            # let the matching settle before the first message
+    rec, ex = recording(ctx, src, out, ["/turntable/joint_states", "/controller/state"])
     for k in range(40):
         js.publish(JointState(name=["rx", "rz"], position=[0.001 * k, -0.002 * k]))
         arr.publish(Float64MultiArray(data=[float(k), math.pi]))
@@ -95,18 +102,7 @@ def test_log_times_are_arrival_times_in_order_across_topics(ros_context, tmp_pat
     src = Node("source", context=ctx)
     topics = ["/a", "/b", "/c"]
     pubs = [src.create_publisher(Float64MultiArray, t, QoSProfile(depth=100)) for t in topics]
-    rec = RecorderNode(context=ctx, parameter_overrides=[
-        Parameter("output_dir", value=str(out)), Parameter("topics", value=topics),
-        Parameter("take_period_s", value=period)])
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(src)
-    ex.add_node(rec)
-    t_end = time.monotonic() + 20
-    while len(rec.subs) < 3 and time.monotonic() < t_end:
-        rec.discover()
-        ex.spin_once(timeout_sec=0.05)
-    assert len(rec.subs) == 3
-    time.sleep(0.5)
+    rec, ex = recording(ctx, src, out, topics, take_period_s=period)
     sent = []
     for k in range(60):
         p = pubs[k % 3]
