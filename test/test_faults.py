@@ -93,6 +93,7 @@ class Graph:
         self.queue = collections.deque()
         self.held = None
         self.sent = collections.Counter()          # what the injector published, by mode
+        self.relayed = []                          # when it published feedback (monotonic)
         self.torque = []                           # (t, [torques])
         self.truth = []                            # (t, {axis: deg})
         self.diag = []                             # (t, level, {key: value})
@@ -144,6 +145,13 @@ class Graph:
     def publish(self, m, mode):
         self.pub_fb.publish(m)
         self.sent[mode] += 1
+        self.relayed.append(time.monotonic())
+
+    def relay_gap(self, t0, t1):
+        """[s] the longest the injector went without publishing feedback within [t0, t1]:
+        when the controller goes stale, this says whether the relay (this process) did it."""
+        ts = [t for t in self.relayed if t0 <= t <= t1]
+        return max((b - a for a, b in zip(ts, ts[1:])), default=math.inf)
 
     def release(self):
         now = time.monotonic()
@@ -382,7 +390,10 @@ def test_dropped_feedback_gives_zero_torque_then_recovers(timeline_a):
 def test_delayed_feedback_keeps_control(timeline_a):
     g, w = timeline_a
     t0, t1 = w["delay"]
-    assert g.zero_after(t0) > t1 - t0                     # never stale: 5 ms < timeout
+    # never stale: 5 ms < timeout; on failure, say who stopped the feedback
+    assert g.zero_after(t0) > t1 - t0, (
+        f"zero torque {g.zero_after(t0):.3f} s into the delay; the injector's longest gap in "
+        f"relaying {1e3 * g.relay_gap(t0, t1):.1f} ms; canary: {w.get('canary')}")
     err = ridden_through(g, w, "delay")
     print(f"delay 5 ms for {t1 - t0:.1f} s: max error {err:.4f} deg")
 

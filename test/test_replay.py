@@ -49,7 +49,7 @@ def replay_into(ros_context, bag, *extra):
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.nodes.replay", str(bag),
-                             "--wait-s", "2.0", *extra],
+                             "--wait-s", "10.0", *extra],
                             env=ros_env(ctx.get_domain_id()), cwd=str(ROOT),
                             stderr=subprocess.PIPE, text=True)
     t_end = time.monotonic() + 30

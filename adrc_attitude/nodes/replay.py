@@ -71,6 +71,26 @@ def make_publishers(node, channels, clock=False):
     return pubs, clock_pub
 
 
+MATCH_SETTLE_S = 0.3    # after the last topic matched: the reader's side of the handshake
+
+
+def wait_for_subscribers(node, pubs, wait_s):
+    """Spin until every publisher has a subscriber (then ``MATCH_SETTLE_S`` more), or for
+    ``wait_s`` at most: a volatile subscriber that matches after the first message misses
+    it (discovery took up to 3 s on the 2-core machine under load, where a fixed 2 s pause
+    lost the first second of a replay)."""
+    import rclpy
+    t_end = time.monotonic() + wait_s
+    matched_at = None
+    while time.monotonic() < t_end:
+        rclpy.spin_once(node, timeout_sec=0.05)
+        if matched_at is None and all(p.get_subscription_count() > 0 for p in pubs.values()):
+            matched_at = time.monotonic()
+        if matched_at is not None and time.monotonic() - matched_at >= MATCH_SETTLE_S:
+            return True
+    return matched_at is not None
+
+
 def play(pubs, msgs, rate=1.0, start_s=0.0, loop=False, clock_pub=None):
     """Publish ``msgs`` with their recorded spacing divided by ``rate``; returns how many."""
     if not msgs:
@@ -120,7 +140,8 @@ def main(argv=None):
     p.add_argument("--loop", action="store_true", help="start again at the end")
     p.add_argument("--clock", action="store_true", help="publish /clock with the bag's time")
     p.add_argument("--wait-s", type=float, default=1.0,
-                   help="[s] pause for subscribers to match before the first message")
+                   help="[s] at most this long for subscribers to match before the first "
+                        "message; playing starts once every topic has one")
     args = p.parse_args(own)
     if not args.rate > 0:
         p.error("--rate must be > 0")
@@ -142,9 +163,7 @@ def main(argv=None):
     try:
         # create the publishers, give subscribers time to match, then play
         pubs, clock_pub = make_publishers(node, channels, args.clock)
-        t_end = time.monotonic() + args.wait_s
-        while time.monotonic() < t_end:
-            rclpy.spin_once(node, timeout_sec=0.05)
+        wait_for_subscribers(node, pubs, args.wait_s)
         n = play(pubs, msgs, args.rate, args.start, args.loop, clock_pub)
         # reliable subscribers must have everything before the publishers go away
         from rclpy.duration import Duration
