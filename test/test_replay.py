@@ -43,8 +43,11 @@ def replay_into(ros_context, bag, *extra):
     ctx = ros_context()
     node = Node("listener", context=ctx)
     got = []
+    # each message with the time the replay published it (the middleware's source
+    # timestamp): the replay's pacing, not this listener's wake-ups on a loaded machine
     node.create_subscription(Float64MultiArray, "/x",
-                             lambda m: got.append((time.monotonic(), m.data[0])),
+                             lambda m, info: got.append((info["source_timestamp"] * 1e-9,
+                                                         m.data[0])),
                              QoSProfile(depth=1000))
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
