@@ -24,11 +24,17 @@ def dds_profile():
     return next((c for c in candidates if os.path.isfile(c)), None)
 
 
+OPT_IN_ENV = "ADRC_DDS_UDP"
+
+
 def use_dds_profile(env=None):
-    """Point ``env`` (default: this process's environment, before its first participant)
-    at :func:`dds_profile` unless the variable is already set (empty: Fast DDS defaults)."""
+    """With ``ADRC_DDS_UDP=1`` in ``env`` (default: this process's environment, before its
+    first participant), point Fast DDS at :func:`dds_profile` unless a profile is already
+    set. Off by default: on the 2-core machine the UDP transport cost timing margin (the
+    docking phase's offline draws and fresh-clone CI runs failed more often with it;
+    docs/ros_contract.md, "Transport")."""
     env = os.environ if env is None else env
-    if DDS_PROFILE_ENV not in env:
+    if env.get(OPT_IN_ENV) == "1" and DDS_PROFILE_ENV not in env:
         path = dds_profile()
         if path:
             env[DDS_PROFILE_ENV] = path

@@ -16,8 +16,8 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-# this process is a DDS participant too (probes, injectors): the project's profile
-# (config/dds/localhost_udp.xml), as every process it starts gets through ros_env
+# this process is a DDS participant too (probes, injectors): with ADRC_DDS_UDP=1 it takes
+# the project's Fast DDS profile (config/dds/localhost_udp.xml), as the processes it starts
 from sim_plant.dds import use_dds_profile  # noqa: E402
 use_dds_profile()
 

@@ -13,18 +13,21 @@ import pytest
 from sim_plant.dds import DDS_PROFILE_ENV, dds_profile, use_dds_profile
 
 
-def test_a_process_gets_the_profile_unless_it_chose_one():
-    env = use_dds_profile({})
+def test_a_process_gets_the_profile_when_it_opts_in_and_chose_none():
+    assert DDS_PROFILE_ENV not in use_dds_profile({})                          # off by default
+    env = use_dds_profile({"ADRC_DDS_UDP": "1"})
     assert env[DDS_PROFILE_ENV] == dds_profile() and os.path.isfile(env[DDS_PROFILE_ENV])
-    assert use_dds_profile({DDS_PROFILE_ENV: ""})[DDS_PROFILE_ENV] == ""       # defaults
-    assert use_dds_profile({DDS_PROFILE_ENV: "/x.xml"})[DDS_PROFILE_ENV] == "/x.xml"
+    chosen = {"ADRC_DDS_UDP": "1", DDS_PROFILE_ENV: "/x.xml"}
+    assert use_dds_profile(chosen)[DDS_PROFILE_ENV] == "/x.xml"
 
 
-def test_the_tools_start_processes_with_it():
+def test_the_tools_start_processes_with_it_when_asked(monkeypatch):
     from adrc_attitude.nodes.processes import ros_env
+    monkeypatch.delenv(DDS_PROFILE_ENV, raising=False)
+    monkeypatch.setenv("ADRC_DDS_UDP", "1")
     env = ros_env(33)
     assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
-    assert env[DDS_PROFILE_ENV] == os.environ.get(DDS_PROFILE_ENV, dds_profile())
+    assert env[DDS_PROFILE_ENV] == dds_profile()
 
 
 PARTICIPANT = """
@@ -46,8 +49,7 @@ def test_with_the_profile_a_participant_opens_no_shared_memory_port(profile):
     from conftest import next_domain_id
     from adrc_attitude.nodes.processes import ros_env
     env = ros_env(next_domain_id())
-    if profile != "project":
-        env[DDS_PROFILE_ENV] = ""
+    env[DDS_PROFILE_ENV] = dds_profile() if profile == "project" else ""
     r = subprocess.run([sys.executable, "-c", PARTICIPANT], env=env, capture_output=True,
                        text=True, timeout=60)
     assert r.returncode == 0, r.stderr[-2000:]

@@ -9,10 +9,10 @@
      reader that announces only a UDP locator cannot block its writers when it dies. The
      participant still creates its shared-memory segment; it opens no shared-memory port.
 
-     Where it applies: scripts/env.sh, adrc_attitude.nodes.processes.ros_env, every node's main()
-     set FASTRTPS_DEFAULT_PROFILES_FILE to this file unless it is already set (set it empty
-     to run on Fast DDS's defaults). Tools outside the project (ros2 bag record, rviz) get
-     it only if you export it. Cost and evidence: docs/ros_contract.md, "Transport". -->
+     Opt-in: ADRC_DDS_UDP=1 makes scripts/env.sh, adrc_attitude.nodes.processes.ros_env and
+     every node's main() set FASTRTPS_DEFAULT_PROFILES_FILE to this file (unless one is set).
+     Off by default: on the 2-core machine the UDP transport cost timing margin (the docking
+     phase's offline draws, fresh-clone CI runs); docs/ros_contract.md, "Transport". -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <participant profile_name="adrc_attitude_user_data_over_udp" is_default_profile="true">
