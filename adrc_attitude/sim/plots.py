@@ -41,6 +41,11 @@ def plot_axis(path, axis, t, target_deg, angle_deg, dist_true=None, z3=None, u=N
     ax[-1].set_xlabel("t [s]")
     if title:
         ax[0].set_title(title)
+    return _save(plt, fig, path)
+
+
+def _save(plt, fig, path):
+    """Lay out, write ``fig`` to ``path`` (its folder made), close it; the path."""
     fig.tight_layout()
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -56,9 +61,4 @@ def plot_error_phase_plane(path, axis, err_deg, err_rate_deg_s, title=""):
     ax.set_xlabel(f"{axis} error [deg]")
     ax.set_ylabel("error rate [deg/s]")
     ax.set_title(title or f"{axis} error phase plane")
-    fig.tight_layout()
-    path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
