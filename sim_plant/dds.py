@@ -1,41 +1,82 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""The project's Fast DDS profile and how a process picks it up (no ROS import: the tools
+"""The project's Fast DDS profiles and how a process picks one up (no ROS import: the tools
 call it for the processes they start, the nodes before their first participant)."""
 import os
 
 DDS_PROFILE_ENV = "FASTRTPS_DEFAULT_PROFILES_FILE"
-DDS_PROFILE = "config/dds/localhost_udp.xml"
-
-
-def dds_profile():
-    """The project's Fast DDS profile (user data over UDP on 127.0.0.1, no shared-memory
-    port: ``config/dds/localhost_udp.xml`` says why): the installed copy, else the source
-    tree's; None if neither is there."""
-    candidates = []
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        candidates.append(os.path.join(get_package_share_directory("adrc_attitude"),
-                                       DDS_PROFILE))
-    except (ImportError, LookupError, ValueError, OSError):
-        pass
-    candidates.append(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
-        __file__))), DDS_PROFILE))
-    return next((c for c in candidates if os.path.isfile(c)), None)
-
-
+# the default: Fast DDS's transports with a shared-memory port deep enough for a stalled
+# recorder (config/dds/deep_shm.xml says why and what it costs)
+DDS_PROFILE = "config/dds/deep_shm.xml"
+# opt-in (ADRC_DDS_UDP=1): user data over UDP on 127.0.0.1, no shared-memory port
+UDP_PROFILE = "config/dds/localhost_udp.xml"
+PROFILES = (DDS_PROFILE, UDP_PROFILE)
 OPT_IN_ENV = "ADRC_DDS_UDP"
 
 
+def dds_profile(name=DDS_PROFILE):
+    """The installed copy of one of :data:`PROFILES`, else the source tree's; None if
+    neither is there."""
+    candidates = []
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        candidates.append(os.path.join(get_package_share_directory("adrc_attitude"), name))
+    except (ImportError, LookupError, ValueError, OSError):
+        pass
+    candidates.append(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
+        __file__))), name))
+    return next((c for c in candidates if os.path.isfile(c)), None)
+
+
 def use_dds_profile(env=None):
-    """With ``ADRC_DDS_UDP=1`` in ``env`` (default: this process's environment, before its
-    first participant), point Fast DDS at :func:`dds_profile` unless a profile is already
-    set. Off by default: on the 2-core machine the UDP transport cost timing margin (the
-    docking phase's offline draws and fresh-clone CI runs failed more often with it;
-    docs/ros_contract.md, "Transport")."""
+    """Point Fast DDS at the project's profile in ``env`` (default: this process's
+    environment, before its first participant) unless one is already set there (an empty
+    value keeps Fast DDS's defaults): :data:`DDS_PROFILE`, or :data:`UDP_PROFILE` with
+    ``ADRC_DDS_UDP=1``."""
     env = os.environ if env is None else env
-    if env.get(OPT_IN_ENV) == "1" and DDS_PROFILE_ENV not in env:
-        path = dds_profile()
+    if DDS_PROFILE_ENV not in env:
+        path = dds_profile(UDP_PROFILE if env.get(OPT_IN_ENV) == "1" else DDS_PROFILE)
         if path:
             env[DDS_PROFILE_ENV] = path
     return env
+
+
+SHM_DIR = "/dev/shm"
+
+
+def domain_ports(domain_id):
+    """The RTPS port numbers of a domain (7400 + 250 * domain + offsets below 250), which
+    Fast DDS's shared-memory transport names its listening ports after."""
+    low = 7400 + 250 * int(domain_id)
+    return range(low, low + 250)
+
+
+def remove_stale_shm_ports(domain_id, shm_dir=SHM_DIR):
+    """Remove the shared-memory listening ports of ``domain_id`` that no process has mapped:
+    those a SIGKILLed participant left behind. Fast DDS opens such a file again for the next
+    participant of that number with the queue it was made with, so a stale port of the
+    default 512 messages would undo config/dds/deep_shm.xml. Returns the names removed."""
+    if not os.path.isdir(shm_dir):
+        return []
+    ports = {f"fastrtps_port{p}" for p in domain_ports(domain_id)}
+    present = ports.intersection(os.listdir(shm_dir))
+    if not present:
+        return []
+    mapped = set()
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            with open(f"/proc/{pid}/maps") as f:
+                mapped.update(ln.rsplit("/", 1)[-1].strip() for ln in f if "fastrtps_port" in ln)
+        except OSError:                 # gone meanwhile, or not ours to read
+            continue
+    removed = []
+    for name in sorted(present - mapped):
+        for f in (name, name + "_el", f"sem.{name}_mutex"):
+            try:
+                os.remove(os.path.join(shm_dir, f))
+            except OSError:
+                pass
+        removed.append(name)
+    return removed

@@ -16,8 +16,8 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-# this process is a DDS participant too (probes, injectors): with ADRC_DDS_UDP=1 it takes
-# the project's Fast DDS profile (config/dds/localhost_udp.xml), as the processes it starts
+# this process is a DDS participant too (probes, injectors): it takes the project's Fast DDS
+# profile (config/dds/), as the processes it starts do
 from sim_plant.dds import use_dds_profile  # noqa: E402
 use_dds_profile()
 
@@ -32,9 +32,13 @@ _domain = [0]
 
 def next_domain_id():
     """A ROS_DOMAIN_ID of this test process's own: pytest-xdist workers or parallel runs of
-    the suite do not hear each other (base from the pid, then one per call)."""
+    the suite do not hear each other (base from the pid, then one per call). The
+    shared-memory ports a killed participant left on it go first (as ``ros_env`` does)."""
+    from sim_plant.dds import remove_stale_shm_ports
     _domain[0] += 1
-    return 10 + (os.getpid() * 7 + _domain[0]) % 80
+    domain = 10 + (os.getpid() * 7 + _domain[0]) % 80
+    remove_stale_shm_ports(domain)
+    return domain
 
 
 @pytest.fixture

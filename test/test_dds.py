@@ -1,60 +1,138 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""The project's Fast DDS profile (config/dds/localhost_udp.xml): every process the
-project starts picks it up unless told otherwise, and with it a participant opens no
-shared-memory port (a SIGKILLed reader's port blocked its writers for 1 s)."""
+"""The project's Fast DDS profiles (config/dds/): every process the project starts picks
+one up unless told otherwise. The default keeps Fast DDS's transports with a deeper
+shared-memory port (a stalled recorder lost best-effort messages past 512 queued); the
+opt-in UDP one opens no shared-memory port (a SIGKILLed reader's port blocked its writers
+for 1 s)."""
 import ast
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 
-from sim_plant.dds import DDS_PROFILE_ENV, dds_profile, use_dds_profile
+from sim_plant.dds import (DDS_PROFILE, DDS_PROFILE_ENV, UDP_PROFILE, dds_profile,
+                           use_dds_profile)
 
 
-def test_a_process_gets_the_profile_when_it_opts_in_and_chose_none():
-    assert DDS_PROFILE_ENV not in use_dds_profile({})                          # off by default
+def test_a_process_gets_the_default_profile_unless_it_opts_in_or_chose_one():
+    env = use_dds_profile({})
+    assert env[DDS_PROFILE_ENV] == dds_profile() and env[DDS_PROFILE_ENV].endswith(DDS_PROFILE)
     env = use_dds_profile({"ADRC_DDS_UDP": "1"})
-    assert env[DDS_PROFILE_ENV] == dds_profile() and os.path.isfile(env[DDS_PROFILE_ENV])
-    chosen = {"ADRC_DDS_UDP": "1", DDS_PROFILE_ENV: "/x.xml"}
-    assert use_dds_profile(chosen)[DDS_PROFILE_ENV] == "/x.xml"
+    assert env[DDS_PROFILE_ENV] == dds_profile(UDP_PROFILE)
+    assert os.path.isfile(env[DDS_PROFILE_ENV]) and env[DDS_PROFILE_ENV].endswith(UDP_PROFILE)
+    for chosen in ("/x.xml", ""):                   # "" keeps Fast DDS's own defaults
+        assert use_dds_profile({DDS_PROFILE_ENV: chosen})[DDS_PROFILE_ENV] == chosen
 
 
-def test_the_tools_start_processes_with_it_when_asked(monkeypatch):
+def test_the_tools_start_processes_with_it(monkeypatch):
     from adrc_attitude.nodes.processes import ros_env
     monkeypatch.delenv(DDS_PROFILE_ENV, raising=False)
-    monkeypatch.setenv("ADRC_DDS_UDP", "1")
+    monkeypatch.delenv("ADRC_DDS_UDP", raising=False)
     env = ros_env(33)
     assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
     assert env[DDS_PROFILE_ENV] == dds_profile()
+    monkeypatch.setenv("ADRC_DDS_UDP", "1")
+    assert ros_env(33)[DDS_PROFILE_ENV] == dds_profile(UDP_PROFILE)
 
 
+def test_env_sh_exports_the_same_choice():
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    for opt, name in (("0", DDS_PROFILE), ("1", UDP_PROFILE)):
+        env = {k: v for k, v in os.environ.items() if k != DDS_PROFILE_ENV}
+        env["ADRC_DDS_UDP"] = opt
+        r = subprocess.run(["bash", "-c", ". scripts/env.sh; echo \"$" + DDS_PROFILE_ENV + "\""],
+                           cwd=root, env=env, capture_output=True, text=True, timeout=30)
+        assert r.stdout.strip() == os.path.join(root, name), (opt, r.stdout, r.stderr)
+
+
+# the shared-memory listening ports a participant has mapped, with their sizes: those of its
+# domain's range (RTPS: port 7400 + 250 * domain + offset; Fast DDS maps one more, of its
+# own, outside it). Mapped, not new in /dev/shm: a port file of the same number may be left
+# from an earlier process.
 PARTICIPANT = """
-import os, time, rclpy
+import os, re, sys, time, rclpy
 from rclpy.node import Node
-before = set(os.listdir('/dev/shm'))
 rclpy.init()
 n = Node('shm_probe')
 time.sleep(0.5)
-print(sorted(f for f in set(os.listdir('/dev/shm')) - before if 'port' in f))
+low = 7400 + 250 * int(os.environ['ROS_DOMAIN_ID'])
+with open('/proc/self/maps') as f:
+    ports = set(int(p) for p in re.findall(r'/dev/shm/fastrtps_port(\\d+)$', f.read(), re.M))
+print({p: os.path.getsize(f'/dev/shm/fastrtps_port{p}') for p in sorted(ports)
+       if low <= p < low + 250})
 n.destroy_node()
 rclpy.shutdown()
 """
 
 
-@pytest.mark.skipif(not os.path.isdir("/dev/shm"), reason="no /dev/shm here")
-@pytest.mark.parametrize("profile", ["project", "fast-dds defaults"])
-def test_with_the_profile_a_participant_opens_no_shared_memory_port(profile):
+def participant_ports(profile):
     from conftest import next_domain_id
     from adrc_attitude.nodes.processes import ros_env
     env = ros_env(next_domain_id())
-    env[DDS_PROFILE_ENV] = dds_profile() if profile == "project" else ""
+    env[DDS_PROFILE_ENV] = profile
     r = subprocess.run([sys.executable, "-c", PARTICIPANT], env=env, capture_output=True,
                        text=True, timeout=60)
     assert r.returncode == 0, r.stderr[-2000:]
-    ports = ast.literal_eval(r.stdout.strip().splitlines()[-1])
-    if profile == "project":
-        assert ports == [], ports
-    else:                       # the control: without it the same participant opens ports
-        assert ports, r.stdout
+    return ast.literal_eval(r.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.skipif(not os.path.isdir("/dev/shm"), reason="no /dev/shm here")
+def test_the_default_profile_deepens_the_shared_memory_port_and_udp_opens_none():
+    defaults = participant_ports("")    # the control: Fast DDS's own (it logs that "" is no file)
+    deep = participant_ports(dds_profile())
+    assert defaults and deep, (defaults, deep)
+    # the port file grows with its queue, 4,096 cells against the default 512 (deep_shm.xml):
+    # here 124,080 bytes against 52,400, a header of about 42 KB and 20 bytes a cell
+    assert min(deep.values()) > 2 * max(defaults.values()), (deep, defaults)
+    assert participant_ports(dds_profile(UDP_PROFILE)) == {}
+
+
+KILLED = """
+import os, signal, time, rclpy
+from rclpy.node import Node
+rclpy.init()
+n = Node('killed_probe')
+time.sleep(0.5)
+os.kill(os.getpid(), signal.SIGKILL)
+"""
+
+
+@pytest.mark.skipif(not os.path.isdir("/dev/shm"), reason="no /dev/shm here")
+def test_a_killed_participants_port_goes_before_the_next_graph_on_its_domain():
+    """A SIGKILLed participant leaves its port file; Fast DDS would open it again, with the
+    default 512-message queue it was made with, for the next participant of that number."""
+    from conftest import next_domain_id
+    from sim_plant.dds import domain_ports, remove_stale_shm_ports
+    from adrc_attitude.nodes.processes import ros_env
+    domain = next_domain_id()
+    env = ros_env(domain)
+    env[DDS_PROFILE_ENV] = ""
+    r = subprocess.run([sys.executable, "-c", KILLED], env=env, capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == -9, r.stderr[-2000:]
+    left = [f"fastrtps_port{p}" for p in domain_ports(domain)
+            if os.path.exists(f"/dev/shm/fastrtps_port{p}")]
+    assert left                                     # what the kill left behind
+    stale_size = max(os.path.getsize(f"/dev/shm/{f}") for f in left)   # 512 messages
+    assert remove_stale_shm_ports(domain) == sorted(left)
+    assert not any(os.path.exists(f"/dev/shm/{f}") for f in left)
+    # a live participant's port is mapped, and stays
+    env[DDS_PROFILE_ENV] = dds_profile()
+    longer = PARTICIPANT.replace("time.sleep(0.5)", "time.sleep(3.0)")
+    p = subprocess.Popen([sys.executable, "-c", longer], env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline and not any(
+                os.path.exists(f"/dev/shm/fastrtps_port{q}") for q in domain_ports(domain)):
+            time.sleep(0.1)
+        time.sleep(0.5)
+        assert remove_stale_shm_ports(domain) == []
+    finally:
+        out, err = p.communicate(timeout=60)
+    ports = ast.literal_eval(out.strip().splitlines()[-1])
+    # ... and the next participant of that number made its port anew, with the deep queue
+    assert ports and min(ports.values()) > 2 * stale_size, (ports, stale_size, err[-2000:])

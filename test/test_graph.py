@@ -66,10 +66,11 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     assert installed == shipped and shipped
     paper = sorted(p.name for p in (ROOT / "config" / "paper").glob("*.yaml"))
     assert sorted(os.listdir(os.path.join(share, "config", "paper"))) == paper and paper
-    # the Fast DDS profile the nodes pick up when started like ``ros2 run``
-    from sim_plant.dds import DDS_PROFILE, dds_profile
-    assert dds_profile() == os.path.join(share, DDS_PROFILE)
-    assert open(dds_profile()).read() == (ROOT / DDS_PROFILE).read_text()
+    # the Fast DDS profiles the nodes pick up when started like ``ros2 run``
+    from sim_plant.dds import PROFILES, dds_profile
+    for name in PROFILES:
+        assert dds_profile(name) == os.path.join(share, name)
+        assert open(dds_profile(name)).read() == (ROOT / name).read_text()
 
 
 def test_installed_controller_started_like_ros2_run_publishes_torque(install, monkeypatch,
@@ -259,7 +260,8 @@ def rosbags_counts(bag):
 def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     """SIGSTOP the recorder for 1 s in the middle of a docking run, then SIGCONT. Every
     reliable numbered stream is complete in the bag (the publishers keep 2 s of history);
-    on the best-effort ones the sequence numbers count exactly what is missing; rosbags
+    on the best-effort ones the sequence numbers count exactly what is missing, which with
+    the project's transport profile is nothing; rosbags
     reads the same number of messages as the report."""
     import signal as sig
     from adrc_attitude.recording.read import read_bag
@@ -300,6 +302,10 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
         q = seqs[t]
         assert q["recorded"] + q["lost"] == q["published"], (t, q)
         assert q["recorded"] + q["duplicates"] == counts[t], (t, q, counts[t])
+        # and the project's Fast DDS profile (config/dds/deep_shm.xml) queues 4,096
+        # messages per port, about 2 s of what the recorder reads: a 1 s stop loses none
+        # (with Fast DDS's 512: 354 of each stream's 500)
+        assert q["lost"] == 0, (t, q)
     # the 1 s pause itself: the reliable state stream spans it without a gap in numbers,
     # while its receive times show the pause
     assert gaps["/controller/state"]["longest_gap_ms"] > 500

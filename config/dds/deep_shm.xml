@@ -1,0 +1,45 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- The default Fast DDS profile of every process the project starts: Fast DDS's own
+     transports (shared memory, and UDPv4 for discovery and for peers on other hosts), with a
+     deeper shared-memory transport.
+
+     Why: a participant's shared-memory listening port holds 512 messages by default, shared
+     by every topic the participant reads. The recorder reads about 1,750 messages a second
+     in a bench run, so a recorder descheduled for more than about 0.3 s lost best-effort
+     messages (a 1 s SIGSTOP lost 354 of each best-effort stream's 500; a loaded CI run lost
+     21 of 7,550 joint states). Reliable streams were repaired from the writers' history. With
+     4,096 messages per port and a 4 MB segment per participant (what the writer holds until
+     every reader has taken it), a port rides out about 2 s of a stalled reader.
+
+     Cost: /dev/shm, about 4.5 MB per participant while it runs (the tmpfs pages are touched
+     as used). Transport and timing are otherwise Fast DDS's defaults.
+
+     Nothing here binds DDS to this host: ROS_AUTOMATIC_DISCOVERY_RANGE does, as without a
+     profile. A process with FASTRTPS_DEFAULT_PROFILES_FILE already set keeps its own (an
+     empty value means Fast DDS's defaults); ADRC_DDS_UDP=1 picks localhost_udp.xml instead.
+     docs/ros_contract.md, "Transport". -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>adrc_attitude_shm</transport_id>
+        <type>SHM</type>
+        <segment_size>4194304</segment_size>
+        <port_queue_capacity>4096</port_queue_capacity>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>adrc_attitude_udpv4</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="adrc_attitude_deep_shm" is_default_profile="true">
+      <rtps>
+        <userTransports>
+          <transport_id>adrc_attitude_shm</transport_id>
+          <transport_id>adrc_attitude_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
