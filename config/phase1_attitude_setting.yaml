@@ -28,6 +28,8 @@ controller:
     delta_deg: 0.00262365  # tuned; the paper's file: 0.01 (not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README))
     switching_tau_s: 0.0868335  # tuned; the paper's file: 0.12 (s = e + tau*e_dot (docs/MATH.md s5))
     neso_omega_o_rad_s: 14.873  # tuned; not in the paper (0: the Table betas)
+    observer_input: applied   # not in the paper (which integrates the command as computed:
+    #                           sent): the drive's report in JointState.effort; docs/MATH.md 4
 plant:
   ros__parameters:
     axes: [rx, rz]

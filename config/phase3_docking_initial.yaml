@@ -27,6 +27,8 @@ controller:
     delta_deg: 0.00820005  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
     switching_tau_s: 0.140842  # tuned; the paper's file: 0.12
     neso_omega_o_rad_s: 11.0039  # tuned; not in the paper (0: the Table betas)
+    observer_input: applied   # not in the paper (which integrates the command as computed:
+    #                           sent): the drive's report in JointState.effort; docs/MATH.md 4
 plant:
   ros__parameters:
     axes: [rx, rz]

@@ -26,6 +26,8 @@ class BatchPlant(Rows):
     torque = property(lambda self: self.SS[:, :, K.X_TORQUE].copy())
     measured = property(lambda self: self.SS[:, :, K.X_MANGLE].copy(),
                         doc="measured angle [rad], shape (runs, axes)")
+    applied = property(lambda self: self.SS[:, :, K.X_APPLIED].copy(),
+                       doc="the drive's mean torque setpoint over the last sample [N m]")
 
     def command(self, values):
         """Torque [N m] (or relay state) per run and axis, shape ``(runs, axes)``."""

@@ -18,7 +18,9 @@ torque with a first-order lag, or an on/off relay with a minimum on-time); dynam
 ``I theta_dd = T_c + T_d`` (decoupled) or Euler's equation with the gyroscopic term
 (coupled); Coulomb friction with stiction, stopping the axis inside a substep where the rate
 crosses zero; the sensor's delay line, Gaussian noise and quantisation on every
-``sensor_every``-th substep.
+``sensor_every``-th substep. With each sample goes the drive's report of the torque it was
+set to over the sample's interval (its mean, ``X_APPLIED``): the command as it held it,
+limited, timed out, and in relay mode the relay's state; not the gain error or the lag.
 """
 import math
 
@@ -31,8 +33,8 @@ from .noise import TWO32, normal as _normal_py
  Q_S_NOISE, Q_S_QUANT, Q_R_NOISE, Q_ALPHA, Q_MIN_ON, Q_DELAY) = range(17)
 NQ = 17
 (X_ANGLE, X_RATE, X_DACC, X_TORQUE, X_INJ, X_CMD, X_ASTATE, X_AHELD, X_NOISE, X_MANGLE,
- X_MRATE) = range(11)
-NX = 11
+ X_MRATE, X_SETSUM, X_APPLIED) = range(13)
+NX = 13
 
 _C1 = np.uint64(0xBF58476D1CE4E5B9)
 _C2 = np.uint64(0x94D049BB133111EB)
@@ -93,8 +95,10 @@ def actuator(q, x, h, relay_mode):
         target = x[X_ASTATE] * q[Q_RELAY_T]
     else:
         target = x[X_CMD]
-    target = q[Q_GAIN] * target
     lim = q[Q_LIMIT]
+    # what the drive reports: its setpoint after its limit (it cannot see its gain error)
+    x[X_SETSUM] += (lim if target > lim else (-lim if target < -lim else target)) * h
+    target = q[Q_GAIN] * target
     target = lim if target > lim else (-lim if target < -lim else target)
     x[X_TORQUE] += q[Q_ALPHA] * (target - x[X_TORQUE])
     return x[X_TORQUE]
@@ -173,6 +177,9 @@ def advance_row(pp, ss, ev, bases, hist, k0, steps, h, coupled, relay_mode, body
         substep(pp, ss, ev, bases, hist, k, h, coupled, relay_mode, body, slots, scratch)
         if (k + 1) % every == 0:
             sample(pp, ss, bases, hist, k + 1, slots, (k + 1) // every)
+            for i in range(pp.shape[0]):
+                ss[i, X_APPLIED] = ss[i, X_SETSUM] / (every * h)
+                ss[i, X_SETSUM] = 0.0
 
 
 @_jit(parallel=True)

@@ -165,6 +165,10 @@ class Plant(Rows):
     dist_acc = property(lambda self: self._col(K.X_DACC),
                         doc="true disturbance, friction included [rad/s^2]")
     torque = property(lambda self: self._col(K.X_TORQUE), doc="delivered torque [N m]")
+    applied = property(lambda self: self._col(K.X_APPLIED),
+                       doc="the drive's torque setpoint over the last sample's interval, "
+                           "its mean [N m] (what the sensor's sample reports beside the "
+                           "angle: the command as held, limited and timed out)")
     injected_nm = property(lambda self: self._col(K.X_INJ),
                            doc="operator-injected disturbance torque [N m]")
 

@@ -159,6 +159,8 @@ class PlantNode(Node):
         self.js.header.frame_id = f"seq:{self.ticks}"
         self.js.position = [m[0] for m in p.measured]
         self.js.velocity = [m[1] for m in p.measured]
+        # the drive's report: its torque setpoint over the sample's interval, mean [N m]
+        self.js.effort = p.applied
         self.pub_js.publish(self.js)
         self.ticks += 1
         self._publish_truth(stamp)

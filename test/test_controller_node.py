@@ -12,7 +12,8 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
-from adrc_attitude.nodes.controller import ControllerNode, RejectedInput, parse_joint_state
+from adrc_attitude.nodes.controller import (ControllerNode, RejectedInput, joint_efforts,
+                                            parse_joint_state)
 from adrc_attitude.core.errors import ParameterError
 from conftest import PHASE_FILES, params_args
 
@@ -136,6 +137,38 @@ def test_malformed_feedback_is_refused_and_counted(ros_context, names, pos, kind
     node = make_node(ros_context, PHASE_FILES[-1])
     node.on_feedback(feedback(names, pos))
     assert node.counts[kind] == 1 and node.feedback_at is None
+    node.destroy_node()
+
+
+@pytest.mark.parametrize("effort, expected", [
+    ([1.0, 9.0, -2.0], {"rx": 1.0, "rz": -2.0}),    # a full report
+    ([], None),                                     # none: the observer takes the sent one
+    ([1.0, -2.0], None),                            # not one per name
+    ([1.0, 0.0, math.nan], None),                   # not finite on a controlled axis
+])
+def test_the_drives_effort_report_is_taken_whole_or_not_at_all(effort, expected):
+    msg = JointState(name=["rx", "ry", "rz"], position=[0.0] * 3, effort=effort)
+    assert joint_efforts(msg, ("rx", "rz")) == expected
+
+
+def test_the_node_gives_the_observer_the_reported_command(ros_context):
+    """The effort of a feedback message [N m] reaches the loop as the normalised command
+    (``/ (I a_c)``) and the state row's ``applied_u`` column says what the step took."""
+    node = make_node(ros_context, PHASE_FILES[-1])
+    Capture(node)
+    rows = []
+    node.pub_state.publish = lambda m: rows.append(list(m.data))
+    k = node.per_u
+    node.on_feedback(JointState(name=["rx", "ry", "rz"], position=[0.0] * 3,
+                                effort=[0.5 * k[0], 0.0, -0.25 * k[1]]))
+    node.on_tick()
+    assert node.loop.applied_used == pytest.approx([0.5, -0.25], rel=1e-12)
+    node.on_tick()                                  # no new sample: nothing applied
+    assert node.loop.applied_used == [None, None]
+    from adrc_attitude.nodes.controller import STATE_COLUMNS
+    col = STATE_COLUMNS.index("applied_u")            # the first axis's block comes first
+    assert len(rows) == 2 and rows[0][col] == pytest.approx(0.5, rel=1e-12)
+    assert math.isnan(rows[-1][col])
     node.destroy_node()
 
 

@@ -214,3 +214,53 @@ def test_a_catch_up_holds_the_last_command_only_as_long_as_the_actuator_does():
         assert c.s[K.S_Z2] == pytest.approx(periods * DT * cfg.a_c_deg_s2, rel=1e-12)
     loop = ControlLoop([make_axis_controller(cfg)], DT, 0.05, hold_s=0.02)
     assert loop.hold_steps == 10
+
+
+def test_the_step_that_takes_a_sample_integrates_the_drives_report_not_the_command_sent():
+    """``observer_input: applied``: the sample's reported command replaces, for the step
+    that takes the sample, the one the last tick sent; with no innovation (the sample is
+    the prediction) the observer's rate moves by ``dt * a_c * u`` (docs/MATH.md section 4)
+    with that ``u``. ``sent`` (the paper's) and a sample without a report keep the sent one."""
+    for oi, applied, u_seen in (("applied", [0.25], 0.25), ("applied", None, 1.0),
+                                ("sent", [0.25], 1.0)):
+        cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0, observer_input=oi)
+        c = make_axis_controller(cfg)
+        loop = ControlLoop([c], DT, 0.05, hold_s=0.02)
+        loop.feedback([0.0], 0.0, 0.0)
+        loop.tick(0.0, [0.0])
+        c.hold(1.0)                                 # the command the last tick sent
+        z1, z2 = c.s[K.S_Z1], c.s[K.S_Z2]
+        loop.feedback([z1], DT, DT, applied)        # innovation zero
+        loop.tick(DT, [0.0])
+        assert c.s[K.S_Z2] - z2 == pytest.approx(DT * cfg.a_c_deg_s2 * u_seen, rel=1e-9), oi
+        assert loop.applied_used == (applied or [None])
+
+
+def test_under_a_command_transport_delay_the_applied_input_tracks_the_disturbance_better():
+    """The plant applies each command when it arrives, 0.5-3 ms after the tick that sent it
+    (live: p99 2.3 ms). An observer integrating the command as sent books the difference
+    as disturbance; on the drive's report it does not. Phase 3 under that transport alone,
+    two timelines: z3's RMS error against the true disturbance (after the first quarter)
+    and the worst overshoot, each way (measured: 0.001-0.009 against 0.012-0.029 deg/s^2,
+    overshoot 0.003 against 0.009 deg)."""
+    from conftest import CONFIG
+    from adrc_attitude.sim.phase import load_phase
+    from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
+    phase = load_phase(CONFIG / "phase3_docking_initial.yaml")
+    model = TimingModel(command_transport_s=(0.5e-3, 3e-3))
+    res = {}
+    for oi in ("applied", "sent"):
+        p = with_controller(phase, observer_input=oi)
+        errs, over = [], []
+        for seed in (0, 1):
+            tl = draw_timeline(model, p.schedule.duration_s, p.controller.core.dt_s,
+                               1.0 / p.plant.sensor_rate_hz, seed=seed)
+            logs = run_phase(p, timeline=tl)
+            for lg in logs.values():
+                q = len(lg.t) // 4
+                errs.append(math.sqrt(np.mean((lg.col("z3_deg_s2") - lg.dist_deg_s2)[q:] ** 2)))
+            over.append(max(s.overshoot_deg for s in score_run(p, logs)))
+        res[oi] = (float(np.mean(errs)), max(over))
+    print("z3 RMS error, worst overshoot:", res)
+    assert res["applied"][0] < 0.6 * res["sent"][0], res
+    assert res["applied"][1] < res["sent"][1], res

@@ -90,6 +90,36 @@ def test_relay_actuator_min_on_time():
     assert p.torque[0] == 0.0
 
 
+def test_each_sample_reports_the_drives_mean_setpoint_over_its_interval():
+    """``applied``: the torque the drive was set to over the sample's interval, its mean
+    (what goes out in JointState.effort): a command taken mid-interval weighs by the
+    substeps it ran, the drive's limit applies, the gain error and the lag do not (the drive
+    cannot see them), and in relay mode it is the relay torque the relay held."""
+    p = plant(plant_rate_hz=2000.0, sensor_rate_hz=500.0, torque_limit_nm=[8.0],
+              torque_gain=0.8, actuator_lag_s=0.05)
+    every = 4                                       # substeps a sample: 2000 / 500
+    p.command([2.0])
+    p.run(every)
+    assert p.applied[0] == pytest.approx(2.0, rel=1e-12)
+    p.command([6.0])                                # one substep of 6, then three of 3
+    p.run(1)
+    assert p.applied[0] == pytest.approx(2.0, rel=1e-12)   # no new sample yet
+    p.command([3.0])
+    p.run(every - 1)
+    assert p.applied[0] == pytest.approx((6.0 + 3 * 3.0) / every, rel=1e-12)
+    assert p.torque[0] != pytest.approx(3.0, rel=1e-3)     # the lag and the gain: not seen
+    p.command([50.0])                               # beyond the drive's limit
+    p.run(every)
+    assert p.applied[0] == pytest.approx(8.0, rel=1e-12)
+    r = plant(actuator_mode="relay", min_on_time_s=0.05, plant_rate_hz=2000.0,
+              sensor_rate_hz=500.0)
+    r.command([1])
+    r.run(every)
+    r.command([0])                                  # held on by the minimum on-time
+    r.run(every)
+    assert r.applied[0] == pytest.approx(10.0, rel=1e-12)
+
+
 def test_same_seed_same_run_other_seed_other_run():
     def run(seed):
         p = plant(noise_rms_deg_s2=0.05, sensor_noise_deg=0.001, seed=seed)

@@ -58,8 +58,8 @@ def synthetic_bag(path, phase, logs):
         for a in axes:
             lg = logs[a]
             row += [(T0_NS * 1e-9) + t[i], *lg.state[i], lg.torque_nm[i], lg.setpoint_deg[i],
-                    lg.measured_deg[i], 1.0, 0.0, 1.0, 0.001, 0.0002]
-            # steps, sample_step, epoch, ages
+                    lg.measured_deg[i], 1.0, 0.0, 1.0, 0.001, 0.0002, lg.state[i][-1]]
+            # steps, sample_step, epoch, ages, the applied command (here the one sent)
         st = Float64MultiArray(data=row)
         st.layout.dim = layout
         w.write("/controller/state", serialize_message(st), ns)

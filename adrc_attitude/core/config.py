@@ -15,6 +15,7 @@ from .neso import euler_stable, hurwitz, linear_error_poly
 
 CONTROLLER_TYPES = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
 OUTPUT_MODES = ("torque", "relay")
+OBSERVER_INPUTS = ("applied", "sent")
 ADRC = ("enhanced", "literal")
 
 
@@ -76,6 +77,10 @@ class ControllerConfig:
     #: [s] rate weight of s = e + tau*e_dot (enhanced)
     switching_tau_s: float = _tuned(0.12, 0.02, 0.5, ("enhanced",), log=True)
     compensate: bool = True              #: subtract z3/a_c from the relay output
+    #: what the observer integrates as the input: "applied", the drive's report of the
+    #: torque it was set to over each sample (JointState.effort; the command it sent where a
+    #: sample has none), or "sent", the command as computed (the paper's)
+    observer_input: str = "applied"
     # baseline relay (paper section 3)
     #: [deg] deadband of the baseline relay
     relay_theta_d_deg: float = _tuned(0.005, 0.001, 0.009, ("relay", "relay_rate"), log=True)
@@ -105,6 +110,8 @@ class ControllerConfig:
         require(0.0 < self.u_max <= 1.0, "u_max", "must be in (0, 1]", self.u_max)
         require(isinstance(self.compensate, bool), "compensate", "must be true or false",
                 self.compensate)
+        require(self.observer_input in OBSERVER_INPUTS, "observer_input",
+                f"must be one of {', '.join(OBSERVER_INPUTS)}", self.observer_input)
         # the rules of the blocks the selected controller runs, and only those: a relay
         # at 200 Hz is not refused for observer gains it never uses
         kind = self.controller_type

@@ -75,15 +75,24 @@ def params(cfg: ControllerConfig) -> np.ndarray:
     return p
 
 
+def uses_applied(cfg: ControllerConfig) -> bool:
+    """Whether ``cfg``'s observer integrates the applied command (``observer_input:
+    applied``, and a controller with an observer: enhanced, literal, ladrc)."""
+    return (cfg.observer_input == "applied"
+            and cfg.controller_type in ("enhanced", "literal", "ladrc"))
+
+
 class AxisController:
     """One axis of the controller ``cfg.controller_type`` names: its parameter and state
     vectors, stepped by the kernel. The first step resets on the measurement."""
 
-    __slots__ = ("cfg", "kind", "p", "s", "_out")
+    __slots__ = ("cfg", "kind", "p", "s", "_out", "uses_applied")
 
     def __init__(self, cfg: ControllerConfig):
         self.cfg = cfg
         self.kind = cfg.controller_type
+        #: its observer integrates the drive's reported torque where a sample carries one
+        self.uses_applied = uses_applied(cfg)
         self.p = params(cfg)
         self.s = np.zeros(K.NS)
         self._out = np.zeros(len(STATE_FIELDS))

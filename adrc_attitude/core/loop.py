@@ -61,17 +61,24 @@ def hold_periods(hold_s, dt_s):
 
 
 def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
-              held=None, hold_steps=None) -> float:
+              held=None, hold_steps=None, applied=None) -> float:
     """Step ``controller`` ``n`` times; step ``j`` takes ``measured_deg``, the others only
     predict (``None``). The commands of all but the last step are never sent: with
     ``held`` (the command the actuator holds meanwhile) the observer integrates that one
     instead, for the first ``hold_steps`` periods (None: all of them), then zero, as an
-    actuator that times out a command does. A controller not started yet starts on
-    ``measured_deg``. Returns the last command."""
+    actuator that times out a command does. ``applied``: the command the drive reports it
+    applied over the sample's interval (normalised, as ``u``); the step that takes the
+    sample integrates that instead of the command it sent, where the controller
+    :attr:`uses_applied`. A controller not started yet starts on ``measured_deg``. Returns
+    the last command."""
     if not controller.started:
         controller.reset(measured_deg)
+    if applied is not None and not controller.uses_applied:
+        applied = None
     u = 0.0
     for i in range(n):
+        if i == j and applied is not None:
+            controller.hold(applied)
         u = controller.step(setpoint_deg, measured_deg if i == j else None)
         if held is not None and i < n - 1:
             controller.hold(held if hold_steps is None or i + 1 < hold_steps else 0.0)
@@ -105,6 +112,8 @@ class ControlLoop:
         self.measured = None        # the last good sample, degrees per axis
         self.feedback_at = None     # when it arrived
         self.sample_t = None        # when the sample not yet used was taken
+        self.applied = None         # what the drive reports it applied, with that sample
+        self.applied_used = [None] * len(self.controllers)   # ... as the last tick took it
         self.stale = True
         self.stale_since = None     # arrival of the last sample before a loss
         self.epoch = 0              # incremented on every reset
@@ -115,10 +124,13 @@ class ControlLoop:
         self.sent = [0.0] * len(self.controllers)   # the commands the actuator holds
         self.last_tick = None       # when the last tick ran
 
-    def feedback(self, measured, arrival_t, sample_t=None):
+    def feedback(self, measured, arrival_t, sample_t=None, applied=None):
+        """A good sample; ``applied``: per axis, the command the drive reports it applied
+        over the sample's interval (normalised), or None."""
         self.measured = list(measured)
         self.feedback_at = arrival_t
         self.sample_t = arrival_t if sample_t is None else sample_t
+        self.applied = None if applied is None else list(applied)
 
     def reset(self, keep_disturbance=False, keep_rate=False):
         """Every axis restarts on the last sample (bumpless); a new epoch."""
@@ -142,6 +154,7 @@ class ControlLoop:
             late = 0.0                  # too long a stall to ride through: a loss
         self.last_tick = now
         if not self.fresh(now, late):
+            self.applied_used = [None] * len(self.controllers)
             if not self.stale:
                 self.stale_since = self.feedback_at
             self.stale = True
@@ -156,11 +169,15 @@ class ControlLoop:
             self.resumed = True
         n, t_prev = self.clock.advance(now)
         j = sample_step(n, t_prev, self.clock.dt_s, self.sample_t)
-        self.sample_t = None
+        applied = self.applied if j >= 0 and self.applied is not None else \
+            [None] * len(self.controllers)
+        self.sample_t = self.applied = None
+        self.applied_used = applied
         self.missed += n - 1
         self.steps, self.sample_step = n, j
-        us = [step_axis(c, sp, y, n, j, held, self.hold_steps)
-              for c, sp, y, held in zip(self.controllers, setpoints, self.measured, self.sent)]
+        us = [step_axis(c, sp, y, n, j, held, self.hold_steps, a)
+              for c, sp, y, held, a in zip(self.controllers, setpoints, self.measured,
+                                           self.sent, applied)]
         self.sent = us
         return us
 

@@ -52,10 +52,13 @@ STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stal
 # resets: with them a recording can be fed through the core again (adrc_attitude.tools.rerun).
 # feedback_age_s is the feedback-to-command latency of the tick: from the stamp of the
 # sample used to the command; feedback_transport_s the part of it before the sample arrived
-# here (the rest is the wait for the timer). NaN for unstamped feedback.
+# here (the rest is the wait for the timer). NaN for unstamped feedback. applied_u is the
+# drive's reported command (normalised) the step that took the sample was given, NaN when
+# none was (no new sample, or one without a full effort vector).
 STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg",
                                                "steps", "sample_step", "epoch",
-                                               "feedback_age_s", "feedback_transport_s")
+                                               "feedback_age_s", "feedback_transport_s",
+                                               "applied_u")
 
 
 class RejectedInput(ValueError):
@@ -91,6 +94,20 @@ def parse_joint_state(msg, wanted, require_all):
             raise RejectedInput("missing_axis", f"{missing}")
     elif not out:
         raise RejectedInput("unknown_axis", f"none of {names} is controlled here")
+    return out
+
+
+def joint_efforts(msg, wanted):
+    """``{axis: effort}`` for the axes of ``wanted`` in ``msg`` (a message
+    :func:`parse_joint_state` took), or None where the message carries no full, finite
+    effort vector: the drive's report is optional, and without it the observer integrates
+    the command it sent."""
+    names, eff = list(msg.name), list(msg.effort)
+    if len(eff) != len(names):
+        return None
+    out = {n: e for n, e in zip(names, eff) if n in wanted}
+    if len(out) != len(wanted) or not all(math.isfinite(e) for e in out.values()):
+        return None
     return out
 
 
@@ -230,7 +247,9 @@ class ControllerNode(Node):
             self.transport = time.time() - stamp * 1e-9
             # when it was taken, on the steady clock (the stamp is the plant's system time)
             sample_t = arrival - max(0.0, self.transport)
-        self.loop.feedback([self.measured[a] for a in self.axes], arrival, sample_t)
+        eff = joint_efforts(msg, self.axes)
+        applied = None if eff is None else [eff[a] / k for a, k in zip(self.axes, self.per_u)]
+        self.loop.feedback([self.measured[a] for a in self.axes], arrival, sample_t, applied)
 
     def on_setpoint(self, msg):
         self.setpoints_received += 1
@@ -349,12 +368,13 @@ class ControllerNode(Node):
     def _publish_state(self, torques, steps, sample_step, age, transport):
         stamp = self.get_clock().now().nanoseconds * 1e-9
         row = []
+        applied = self.loop.applied_used
         for k, (a, c) in enumerate(zip(self.axes, self.controllers)):
             row.append(stamp)
             row.extend(c.state())
             row.extend((torques[k], self.setpoint.get(a, 0.0), self.measured.get(a, 0.0),
                         float(steps), float(sample_step), float(self.loop.epoch), age,
-                        transport))
+                        transport, math.nan if applied[k] is None else applied[k]))
         self._state_msg.data = row
         self._state_msg.layout.dim[-1].label = seq_label(self.sent["state"])
         self.sent["state"] += 1

@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from adrc_attitude.core.batch import BatchController
+from adrc_attitude.core.controllers import uses_applied
 from adrc_attitude.sim.phase import Phase
 from adrc_attitude.sim.scoring import score_axis
 from sim_plant.batch import BatchPlant
@@ -65,6 +66,8 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     per_u = np.array([[i * math.radians(c.a_c_deg_s2) for i in ctrl.inertia_kgm2]
                       for c in controller_cfgs])
     relay_mode = plant.relay_mode
+    # the runs whose observers integrate the drive's reported torque (observer_input)
+    by_applied = np.array([[uses_applied(c)] for c in controller_cfgs])
     lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
     sched = phase.schedule
     initial = plant.angle[:, idx] * RAD2DEG
@@ -84,15 +87,18 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
             sp = np.minimum(hi, np.maximum(lo, np.broadcast_to(targets[nxt], (B, na))))
             nxt += 1
         y = plant.measured[:, idx] * RAD2DEG
+        applied = plant.applied[:, idx] / per_u
         if k == 0:
             bc.reset(y)
         if tick_steps is None:
+            bc.hold_masked(by_applied, applied)
             u = bc.step(sp, y)
             cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
         else:
             n = tick_steps[k][:, None]
             held = bc.u            # what the actuator holds: the command last sent
             for i in range(int(n.max())):
+                bc.hold_masked(by_applied & (i == n - 1), applied)
                 bc.step_masked(sp, y, i < n, i == n - 1)
                 bc.hold_masked(i < n - 1, held)
             u = bc.u

@@ -99,7 +99,8 @@ def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None
             sp = min(hi, max(lo, sched.target_at(a, t, initial[j])))
             y = plant.measured[i][0] * RAD2DEG
             if n:                  # no tick in this period (late): the command is held
-                u_last[j] = step_axis(c, sp, y, n, n - 1, u_last[j])
+                u_last[j] = step_axis(c, sp, y, n, n - 1, u_last[j],
+                                      applied=plant.applied[i] / per_u[j])
                 cmd[i] = float(c.relay_state) if relay_mode else u_last[j] * per_u[j]
             u = u_last[j]
             SP[k, j], MEAS[k, j], TQ[k, j] = sp, y, u * per_u[j]
@@ -197,7 +198,8 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
                 plant.command(deferred[1])
                 cmd_at, deferred = deferred[0], None
             meas = [plant.measured[i][0] * RAD2DEG for i in idx]
-            samples[k] = (t, meas)
+            applied = plant.applied
+            samples[k] = (t, meas, [applied[i] / q for i, q in zip(idx, per_u)])
             heapq.heappush(ev, (t + float(timeline.feedback_transport_s[k]), 2, k))
             if t < 0.0:            # before the schedule: not scored
                 continue
@@ -218,8 +220,8 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
                 plant.command(c)
                 cmd_at = t
         elif kind == 2:            # a sample arrives at the controller
-            stamp, meas = samples.pop(k)
-            loop.feedback(meas, t, stamp)
+            stamp, meas, applied = samples.pop(k)
+            loop.feedback(meas, t, stamp, applied)
         else:                      # controller tick
             sp = [min(hi, max(lo, sched.target_at(a, t, initial[j])))
                   for j, a in enumerate(ctrl.axes)]

@@ -17,6 +17,7 @@ made during the recording (``ros2 param set``) are not replayed.
 """
 import argparse
 import json
+import math
 import sys
 
 from adrc_attitude.cli import parse_overrides, run_main
@@ -47,6 +48,8 @@ def rerun(bag, phase, overrides=None):
     nf = len(fields)
     ix = {n: fields.index(n) for n in ("steps", "sample_step", "epoch", "setpoint_deg",
                                        "measured_deg", "u")}
+    # the drive's report the sample step was given (a recording before it had none)
+    ia = fields.index("applied_u") if "applied_u" in fields else None
     out = {}
     state_cols = [fields.index(n) for n in STATE_FIELDS]
     for j, a in enumerate(axes):
@@ -75,8 +78,9 @@ def rerun(bag, phase, overrides=None):
                 c.restore(tuple(r[i] for i in state_cols))
                 sent = r[ix["u"]]
                 continue
+            applied = None if ia is None or math.isnan(r[ia]) else r[ia]
             u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]), sent,
-                          hold_steps)
+                          hold_steps, applied)
             sent = r[ix["u"]]
             du = abs(u - r[ix["u"]])
             same += du == 0.0

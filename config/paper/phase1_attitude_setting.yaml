@@ -22,6 +22,7 @@ controller:
     beta03: -20.0                       # Table 2
     delta_deg: 0.01                     # not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README)
     switching_tau_s: 0.12               # s = e + tau*e_dot (docs/MATH.md s5)
+    observer_input: sent                # the paper's: the observer integrates the command computed
 plant:
   ros__parameters:
     axes: [rx, rz]

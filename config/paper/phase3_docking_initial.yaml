@@ -21,6 +21,7 @@ controller:
     beta03: -40.0                       # Table 4
     delta_deg: 0.005                    # not in the paper: 10x the sensor noise RMS
     switching_tau_s: 0.12
+    observer_input: sent                # the paper's: the observer integrates the command computed
 plant:
   ros__parameters:
     axes: [rx, rz]
