@@ -70,3 +70,49 @@ def test_reset_is_bumpless():
     obs.reset(3.0)
     z = obs.step(3.0, 0.0)
     assert z == (3.0, 0.0, 0.0)
+
+
+def _t90_triple_pole():
+    """``w t`` at which the step response of a triple real pole, ``1 - e^-x (1 + x +
+    x^2/2)``, reaches 0.9 (bisection)."""
+    lo, hi = 0.0, 20.0
+    for _ in range(100):
+        x = 0.5 * (lo + hi)
+        lo, hi = (x, hi) if 1.0 - math.exp(-x) * (1.0 + x + 0.5 * x * x) < 0.9 else (lo, x)
+    return 0.5 * (lo + hi)
+
+
+@pytest.mark.parametrize("phase_file", ["phase1_attitude_setting.yaml",
+                                        "phase2_separation_hold.yaml",
+                                        "phase3_docking_initial.yaml"])
+def test_the_shipped_observers_find_a_disturbance_step_within_a_second(phase_file):
+    """The shipped observers are set by one bandwidth (``neso_omega_o_rad_s``: all three
+    linear-zone poles at ``-w_o``). A disturbance step of 0.3 deg/s^2 on a resting axis
+    keeps the observer's error inside ``delta`` (linear), so z3 reaches 90 % of it when a
+    triple pole does, at ``x90 / w_o`` (x90 = 5.32): 0.36, 0.18 and 0.48 s for the three
+    phases, within a second. Exact double integrator, no command, forward Euler at the
+    loop's step."""
+    from conftest import CONFIG
+    from adrc_attitude.sim.phase import load_phase
+    cfg = load_phase(CONFIG / phase_file).controller.core
+    assert cfg.neso_omega_o_rad_s > 0.0
+    dt, a_d = cfg.dt_s, 0.3
+    obs = NESO(*cfg.neso_gains, delta=cfg.delta_deg, a_c=cfg.a_c_deg_s2, dt_s=dt,
+               alpha1=cfg.fal_alpha1, alpha2=cfg.fal_alpha2, alpha3=cfg.fal_alpha3)
+    obs.reset(0.0)
+    y = v = 0.0
+    t90 = None
+    worst_e = 0.0
+    for k in range(int(2.0 / dt)):
+        worst_e = max(worst_e, abs(obs.z1 - y))      # the innovation this step sees
+        obs.step(y, 0.0)
+        if t90 is None and obs.z3 >= 0.9 * a_d:
+            t90 = (k + 1) * dt
+        y += v * dt + 0.5 * a_d * dt * dt
+        v += a_d * dt
+    expected = _t90_triple_pole() / cfg.neso_omega_o_rad_s
+    assert worst_e < cfg.delta_deg                  # it stayed in the linear zone
+    assert t90 is not None and t90 <= 1.0
+    print(phase_file, "t90", t90, "triple pole", expected, "worst |e1|", worst_e)
+    assert t90 == pytest.approx(expected, rel=0.15, abs=2 * dt), (t90, expected)
+    assert obs.z3 == pytest.approx(a_d, rel=0.01)
