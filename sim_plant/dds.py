@@ -51,11 +51,35 @@ def domain_ports(domain_id):
     return range(low, low + 250)
 
 
+def _lock_held(path):
+    """Whether some process holds the exclusive lock of ``path`` (a port's ``_el`` file):
+    Fast DDS's listener keeps an ``flock`` on it for as long as it lives, and the kernel
+    drops it when the process dies, whatever namespace the process runs in. Absent: no."""
+    import fcntl
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except FileNotFoundError:
+        return False
+    except OSError:
+        return True                     # cannot tell: keep it
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        return True
+    else:
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return False
+    finally:
+        os.close(fd)
+
+
 def remove_stale_shm_ports(domain_id, shm_dir=SHM_DIR):
-    """Remove the shared-memory listening ports of ``domain_id`` that no process has mapped:
+    """Remove the shared-memory listening ports of ``domain_id`` that no process uses:
     those a SIGKILLed participant left behind. Fast DDS opens such a file again for the next
     participant of that number with the queue it was made with, so a stale port of the
-    default 512 messages would undo config/dds/deep_shm.xml. Returns the names removed."""
+    default 512 messages would undo config/dds/deep_shm.xml. A port is in use while a
+    process here maps it, or while anyone (another container sharing /dev/shm included)
+    holds the lock of its ``_el`` file. Returns the names removed."""
     if not os.path.isdir(shm_dir):
         return []
     ports = {f"fastrtps_port{p}" for p in domain_ports(domain_id)}
@@ -73,6 +97,8 @@ def remove_stale_shm_ports(domain_id, shm_dir=SHM_DIR):
             continue
     removed = []
     for name in sorted(present - mapped):
+        if _lock_held(os.path.join(shm_dir, name + "_el")):
+            continue
         for f in (name, name + "_el", f"sem.{name}_mutex"):
             try:
                 os.remove(os.path.join(shm_dir, f))

@@ -136,3 +136,22 @@ def test_a_killed_participants_port_goes_before_the_next_graph_on_its_domain():
     ports = ast.literal_eval(out.strip().splitlines()[-1])
     # ... and the next participant of that number made its port anew, with the deep queue
     assert ports and min(ports.values()) > 2 * stale_size, (ports, stale_size, err[-2000:])
+
+
+def test_a_port_whose_lock_someone_holds_stays_though_no_process_here_maps_it(tmp_path):
+    """The lock is what a participant in another container (sharing /dev/shm, invisible in
+    this /proc) would hold: its port is kept. Released, the port is stale and goes."""
+    import fcntl
+    from sim_plant.dds import domain_ports, remove_stale_shm_ports
+    port = f"fastrtps_port{domain_ports(7)[11]}"
+    for f in (port, port + "_el", f"sem.{port}_mutex"):
+        (tmp_path / f).write_bytes(b"\0" * 64)
+    fd = os.open(tmp_path / (port + "_el"), os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        assert remove_stale_shm_ports(7, shm_dir=str(tmp_path)) == []
+        assert (tmp_path / port).exists()
+    finally:
+        os.close(fd)                                # the lock goes with the descriptor
+    assert remove_stale_shm_ports(7, shm_dir=str(tmp_path)) == [port]
+    assert sorted(os.listdir(tmp_path)) == []
