@@ -3,6 +3,8 @@
 """The project's Fast DDS profiles and how a process picks one up (no ROS import: the tools
 call it for the processes they start, the nodes before their first participant)."""
 import os
+import re
+import time
 
 DDS_PROFILE_ENV = "FASTRTPS_DEFAULT_PROFILES_FILE"
 # the default: Fast DDS's transports with a shared-memory port deep enough for a stalled
@@ -73,31 +75,54 @@ def _lock_held(path):
         os.close(fd)
 
 
-def remove_stale_shm_ports(domain_id, shm_dir=SHM_DIR):
-    """Remove the shared-memory listening ports of ``domain_id`` that no process uses:
-    those a SIGKILLed participant left behind. Fast DDS opens such a file again for the next
-    participant of that number with the queue it was made with, so a stale port of the
-    default 512 messages would undo config/dds/deep_shm.xml. A port is in use while a
-    process here maps it, or while anyone (another container sharing /dev/shm included)
-    holds the lock of its ``_el`` file. Returns the names removed."""
-    if not os.path.isdir(shm_dir):
-        return []
-    ports = {f"fastrtps_port{p}" for p in domain_ports(domain_id)}
-    present = ports.intersection(os.listdir(shm_dir))
-    if not present:
-        return []
+SEGMENT = re.compile(r"fastrtps_[0-9a-f]{16}")
+MIN_AGE_S = 10.0        # younger files may belong to a participant still opening them
+
+
+def _mapped_here():
+    """Names of the files in /dev/shm that some process of this /proc has mapped."""
     mapped = set()
     for pid in os.listdir("/proc"):
         if not pid.isdigit():
             continue
         try:
             with open(f"/proc/{pid}/maps") as f:
-                mapped.update(ln.rsplit("/", 1)[-1].strip() for ln in f if "fastrtps_port" in ln)
+                mapped.update(ln.rsplit("/", 1)[-1].strip() for ln in f if "/fastrtps_" in ln)
         except OSError:                 # gone meanwhile, or not ours to read
             continue
+    return mapped
+
+
+def remove_stale_shm(domain_id, shm_dir=SHM_DIR, min_age_s=MIN_AGE_S, segments=True):
+    """Remove what SIGKILLed Fast DDS participants left in ``shm_dir``: the listening ports
+    of ``domain_id`` and the segments (``fastrtps_<16 hex>``, 4 MB each under
+    config/dds/deep_shm.xml) of any domain, as Fast DDS's own ``fastdds shm clean`` does.
+    A stale port matters beyond its memory: Fast DDS opens it again for the next
+    participant of that number with the queue it was made with, so a port of the default
+    512 messages would undo the deep profile. A file is in use while a process here maps
+    it, or while anyone (another container sharing /dev/shm included) holds the lock
+    Fast DDS keeps on its ``_el`` file; files younger than ``min_age_s`` are left alone.
+    ``segments`` false: the domain's ports only. Returns the names removed."""
+    if not os.path.isdir(shm_dir):
+        return []
+    ports = {f"fastrtps_port{p}" for p in domain_ports(domain_id)}
+    names = os.listdir(shm_dir)
+    present = ports.intersection(names)
+    if segments:
+        present |= {n for n in names if SEGMENT.fullmatch(n)}
+    if not present:
+        return []
+    mapped = _mapped_here()
+    now = time.time()
     removed = []
     for name in sorted(present - mapped):
-        if _lock_held(os.path.join(shm_dir, name + "_el")):
+        path = os.path.join(shm_dir, name)
+        try:
+            if now - os.stat(path).st_mtime < min_age_s:
+                continue
+        except OSError:
+            continue
+        if _lock_held(path + "_el"):
             continue
         for f in (name, name + "_el", f"sem.{name}_mutex"):
             try:

@@ -34,10 +34,10 @@ def next_domain_id():
     """A ROS_DOMAIN_ID of this test process's own: pytest-xdist workers or parallel runs of
     the suite do not hear each other (base from the pid, then one per call). The
     shared-memory ports a killed participant left on it go first (as ``ros_env`` does)."""
-    from sim_plant.dds import remove_stale_shm_ports
+    from sim_plant.dds import remove_stale_shm
     _domain[0] += 1
     domain = 10 + (os.getpid() * 7 + _domain[0]) % 80
-    remove_stale_shm_ports(domain)
+    remove_stale_shm(domain)
     return domain
 
 

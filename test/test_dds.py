@@ -105,7 +105,7 @@ def test_a_killed_participants_port_goes_before_the_next_graph_on_its_domain():
     """A SIGKILLed participant leaves its port file; Fast DDS would open it again, with the
     default 512-message queue it was made with, for the next participant of that number."""
     from conftest import next_domain_id
-    from sim_plant.dds import domain_ports, remove_stale_shm_ports
+    from sim_plant.dds import domain_ports, remove_stale_shm
     from adrc_attitude.nodes.processes import ros_env
     domain = next_domain_id()
     env = ros_env(domain)
@@ -117,7 +117,7 @@ def test_a_killed_participants_port_goes_before_the_next_graph_on_its_domain():
             if os.path.exists(f"/dev/shm/fastrtps_port{p}")]
     assert left                                     # what the kill left behind
     stale_size = max(os.path.getsize(f"/dev/shm/{f}") for f in left)   # 512 messages
-    assert remove_stale_shm_ports(domain) == sorted(left)
+    assert [n for n in remove_stale_shm(domain, min_age_s=0.0, segments=False)] == sorted(left)
     assert not any(os.path.exists(f"/dev/shm/{f}") for f in left)
     # a live participant's port is mapped, and stays
     env[DDS_PROFILE_ENV] = dds_profile()
@@ -130,7 +130,7 @@ def test_a_killed_participants_port_goes_before_the_next_graph_on_its_domain():
                 os.path.exists(f"/dev/shm/fastrtps_port{q}") for q in domain_ports(domain)):
             time.sleep(0.1)
         time.sleep(0.5)
-        assert remove_stale_shm_ports(domain) == []
+        assert not [n for n in remove_stale_shm(domain, min_age_s=0.0, segments=False)]
     finally:
         out, err = p.communicate(timeout=60)
     ports = ast.literal_eval(out.strip().splitlines()[-1])
@@ -142,16 +142,44 @@ def test_a_port_whose_lock_someone_holds_stays_though_no_process_here_maps_it(tm
     """The lock is what a participant in another container (sharing /dev/shm, invisible in
     this /proc) would hold: its port is kept. Released, the port is stale and goes."""
     import fcntl
-    from sim_plant.dds import domain_ports, remove_stale_shm_ports
+    from sim_plant.dds import domain_ports, remove_stale_shm
     port = f"fastrtps_port{domain_ports(7)[11]}"
     for f in (port, port + "_el", f"sem.{port}_mutex"):
         (tmp_path / f).write_bytes(b"\0" * 64)
     fd = os.open(tmp_path / (port + "_el"), os.O_RDONLY)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX)
-        assert remove_stale_shm_ports(7, shm_dir=str(tmp_path)) == []
+        assert remove_stale_shm(7, shm_dir=str(tmp_path), min_age_s=0.0) == []
         assert (tmp_path / port).exists()
     finally:
         os.close(fd)                                # the lock goes with the descriptor
-    assert remove_stale_shm_ports(7, shm_dir=str(tmp_path)) == [port]
+    assert remove_stale_shm(7, shm_dir=str(tmp_path)) == []      # too young to judge
+    assert remove_stale_shm(7, shm_dir=str(tmp_path), min_age_s=0.0) == [port]
     assert sorted(os.listdir(tmp_path)) == []
+
+
+def test_stale_segments_go_and_held_or_young_ones_stay(tmp_path):
+    """A SIGKILLed participant's segment (``fastrtps_<16 hex>``, 4 MB under the deep
+    profile) goes once it is old enough and nobody holds its lock; a held one and a young
+    one stay, and so does anything else in the folder."""
+    import fcntl
+    from sim_plant.dds import remove_stale_shm
+    old, held, young = "fastrtps_0123456789abcdef", "fastrtps_fedcba9876543210", \
+        "fastrtps_00000000000000aa"
+    for name in (old, held, young):
+        (tmp_path / name).write_bytes(b"\0" * 64)
+        (tmp_path / (name + "_el")).write_bytes(b"")
+    (tmp_path / "other_file").write_bytes(b"x")
+    past = time.time() - 60.0
+    for name in (old, held):
+        for f in (name, name + "_el"):
+            os.utime(tmp_path / f, (past, past))
+    fd = os.open(tmp_path / (held + "_el"), os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        assert remove_stale_shm(7, shm_dir=str(tmp_path)) == [old]
+    finally:
+        os.close(fd)
+    assert sorted(os.listdir(tmp_path)) == sorted(
+        [held, held + "_el", young, young + "_el", "other_file"])
+    assert remove_stale_shm(7, shm_dir=str(tmp_path), segments=False) == []

@@ -34,8 +34,8 @@ def ros_env(domain_id):
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    from sim_plant.dds import remove_stale_shm_ports, use_dds_profile
-    remove_stale_shm_ports(domain_id)
+    from sim_plant.dds import remove_stale_shm, use_dds_profile
+    remove_stale_shm(domain_id)
     return use_dds_profile(env)
 
 
