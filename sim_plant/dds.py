@@ -54,9 +54,10 @@ def domain_ports(domain_id):
 
 
 def _lock_held(path):
-    """Whether some process holds the exclusive lock of ``path`` (a port's ``_el`` file):
-    Fast DDS's listener keeps an ``flock`` on it for as long as it lives, and the kernel
-    drops it when the process dies, whatever namespace the process runs in. Absent: no."""
+    """Whether some process holds the exclusive lock of ``path`` (the ``_el`` file of a port
+    or a segment): Fast DDS's owner keeps an ``flock`` on it for as long as it lives, and
+    the kernel drops it when the process dies, whatever namespace the process runs in.
+    Absent: no."""
     import fcntl
     try:
         fd = os.open(path, os.O_RDONLY)

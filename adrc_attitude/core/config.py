@@ -17,6 +17,7 @@ CONTROLLER_TYPES = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid"
 OUTPUT_MODES = ("torque", "relay")
 OBSERVER_INPUTS = ("applied", "sent")
 ADRC = ("enhanced", "literal")
+OBSERVERS = ADRC + ("ladrc",)   # the controllers with an extended state observer (z3)
 
 
 @dataclass(frozen=True)

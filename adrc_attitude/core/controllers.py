@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from . import kernel as K
-from .config import CONTROLLER_TYPES, ControllerConfig
+from .config import CONTROLLER_TYPES, OBSERVERS, ControllerConfig
 from .kernel import STATE_FIELDS
 
 assert K.KINDS == CONTROLLER_TYPES, (K.KINDS, CONTROLLER_TYPES)
@@ -78,8 +78,7 @@ def params(cfg: ControllerConfig) -> np.ndarray:
 def uses_applied(cfg: ControllerConfig) -> bool:
     """Whether ``cfg``'s observer integrates the applied command (``observer_input:
     applied``, and a controller with an observer: enhanced, literal, ladrc)."""
-    return (cfg.observer_input == "applied"
-            and cfg.controller_type in ("enhanced", "literal", "ladrc"))
+    return cfg.observer_input == "applied" and cfg.controller_type in OBSERVERS
 
 
 class AxisController:

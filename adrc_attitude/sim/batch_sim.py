@@ -68,6 +68,7 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     relay_mode = plant.relay_mode
     # the runs whose observers integrate the drive's reported torque (observer_input)
     by_applied = np.array([[uses_applied(c)] for c in controller_cfgs])
+    any_applied = bool(by_applied.any())
     lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
     sched = phase.schedule
     initial = plant.angle[:, idx] * RAD2DEG
@@ -87,18 +88,20 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
             sp = np.minimum(hi, np.maximum(lo, np.broadcast_to(targets[nxt], (B, na))))
             nxt += 1
         y = plant.measured[:, idx] * RAD2DEG
-        applied = plant.applied[:, idx] / per_u
+        applied = plant.applied[:, idx] / per_u if any_applied else None
         if k == 0:
             bc.reset(y)
         if tick_steps is None:
-            bc.hold_masked(by_applied, applied)
+            if any_applied:
+                bc.hold_masked(by_applied, applied)
             u = bc.step(sp, y)
             cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
         else:
             n = tick_steps[k][:, None]
             held = bc.u            # what the actuator holds: the command last sent
             for i in range(int(n.max())):
-                bc.hold_masked(by_applied & (i == n - 1), applied)
+                if any_applied:
+                    bc.hold_masked(by_applied & (i == n - 1), applied)
                 bc.step_masked(sp, y, i < n, i == n - 1)
                 bc.hold_masked(i < n - 1, held)
             u = bc.u

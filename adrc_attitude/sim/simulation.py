@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from adrc_attitude.core import make_axis_controller, STATE_FIELDS
+from adrc_attitude.core.config import OBSERVERS
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core.loop import step_axis
 from adrc_attitude.sim.phase import Phase
@@ -95,12 +96,13 @@ def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None
         t = k * dt
         T[k] = t
         n = 1 if tick_steps is None else int(tick_steps[k])
+        measured, applied = plant.measured, plant.applied     # this period's sample
         for j, (a, i, c) in enumerate(zip(ctrl.axes, idx, controllers)):
             sp = min(hi, max(lo, sched.target_at(a, t, initial[j])))
-            y = plant.measured[i][0] * RAD2DEG
+            y = measured[i][0] * RAD2DEG
             if n:                  # no tick in this period (late): the command is held
                 u_last[j] = step_axis(c, sp, y, n, n - 1, u_last[j],
-                                      applied=plant.applied[i] / per_u[j])
+                                      applied=applied[i] / per_u[j])
                 cmd[i] = float(c.relay_state) if relay_mode else u_last[j] * per_u[j]
             u = u_last[j]
             SP[k, j], MEAS[k, j], TQ[k, j] = sp, y, u * per_u[j]
@@ -118,7 +120,7 @@ def score_run(phase: Phase, logs):
     out = []
     sched = phase.schedule
     for a, lg in logs.items():
-        has_z3 = phase.controller.core.controller_type in ("enhanced", "literal", "ladrc")
+        has_z3 = phase.controller.core.controller_type in OBSERVERS
         out += score_axis(a, lg.t, lg.angle_deg, sched.times_s, sched.targets_deg[a],
                           lg.setpoint_deg[0], phase.scoring, relay=lg.col("relay"),
                           u=lg.col("u"), torque_nm=lg.torque_nm,

@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from adrc_attitude.core.config import OBSERVERS
 from adrc_attitude.sim.scoring import score_axis
 
 
@@ -112,7 +113,7 @@ def series(phase, col: WireData):
 
 def score_wire(phase, col: WireData):
     """docs/SCENARIOS.md scores of every controlled axis from what crossed the wire."""
-    has_z3 = phase.controller.core.controller_type in ("enhanced", "literal", "ladrc")
+    has_z3 = phase.controller.core.controller_type in OBSERVERS
     out = []
     for a, d in series(phase, col).items():
         out += score_axis(a, d["t"], d["angle_deg"], d["times_s"], d["targets_deg"],

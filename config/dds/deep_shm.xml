@@ -6,8 +6,8 @@
      Why: a participant's shared-memory listening port holds 512 messages by default, shared
      by every topic the participant reads. The recorder reads about 1,750 messages a second
      in a bench run, so a recorder descheduled for more than about 0.3 s lost best-effort
-     messages (a 1 s SIGSTOP lost 354 of each best-effort stream's 500; a loaded CI run lost
-     21 of 7,550 joint states). Reliable streams were repaired from the writers' history. With
+     messages (a 1 s SIGSTOP lost 354 of each best-effort stream's 500: test/test_graph.py
+     with FASTRTPS_DEFAULT_PROFILES_FILE empty). Reliable streams were repaired from the writers' history. With
      4,096 messages per port and a 4 MB segment per participant (what the writer holds until
      every reader has taken it), a port rides out about 2 s of a stalled reader.
 
