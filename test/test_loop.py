@@ -5,6 +5,7 @@
 References: the rules as the module states them, checked on hand-made cases; the lateness
 estimator against timelines whose lateness is known because the test drew it."""
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -12,7 +13,8 @@ import pytest
 from adrc_attitude.core import ControllerConfig, make_axis_controller
 from adrc_attitude.core import kernel as K
 from adrc_attitude.core.errors import ParameterError
-from adrc_attitude.core.loop import ControlLoop, StepClock, sample_step, step_axis
+from adrc_attitude.core.loop import (MATCH_LIMIT, ControlLoop, InputMatch, StepClock,
+                                     sample_step, step_axis)
 from adrc_attitude.sim.timing import (TimingModel, _grid_ticks, _lateness, draw_timeline,
                                       tick_steps)
 
@@ -234,6 +236,110 @@ def test_the_step_that_takes_a_sample_integrates_the_drives_report_not_the_comma
         loop.tick(DT, [0.0])
         assert c.s[K.S_Z2] - z2 == pytest.approx(DT * cfg.a_c_deg_s2 * u_seen, rel=1e-9), oi
         assert loop.applied_used == (applied or [None])
+
+
+class _Drive:
+    """A controller stand-in that integrates what it holds: ``seen`` is the input of each
+    step (the command it holds when stepped), ``taken`` the measurements."""
+
+    started = True
+    uses_applied = True
+
+    def __init__(self, sends):
+        self.u, self.sends, self.seen, self.taken = 0.0, sends, [], []
+
+    def hold(self, u):
+        self.u = u
+
+    def step(self, sp, y):
+        self.seen.append(self.u)
+        self.taken.append(y)
+        self.u = self.sends
+        return self.u
+
+
+def test_slipped_samples_leave_the_observer_with_the_impulse_the_drive_reported():
+    """The drive reports a full-authority pulse (mean 1 over every 2 ms interval) while the
+    controller sends 0.25. Ticks: one finds a sample, the next none (the step integrates
+    the 0.25 it sent), the next two (the older one's report would be lost), then one each.
+    Integral matching (docs/MATH.md section 4): at each step that takes a sample the sum
+    of the inputs integrated equals the impulse reported since the count started there,
+    so the slip costs nothing after the next sample: inputs 1, 0.25, 1.75, 1, 1
+    (1.75 = (3 periods x 1 - 1 - 0.25) / 1 period). Without the match the step with two
+    samples takes their mean, 1, and 0.75 of a period of full authority is lost for good."""
+    m = InputMatch(DT)
+    c = _Drive(0.25)
+    arrivals = [[0], [], [1, 2], [3], [4]]       # the samples each tick finds
+    for found in arrivals:
+        for k in found:
+            m.report(1.0, 0.0005 + k * DT)
+        step_axis(c, 0.0, 1.0 if found else None, 1, 0 if found else -1, applied=1.0
+                  if found else None, match=m)
+    assert c.seen == pytest.approx([1.0, 0.25, 1.75, 1.0, 1.0], rel=1e-12)
+    assert m.integrated == pytest.approx(m.reported, rel=1e-12)
+    assert m.taken == pytest.approx(1.0)
+    # a larger slip than MATCH_LIMIT periods can take is carried to the next sample
+    m2, c2 = InputMatch(DT), _Drive(0.0)
+    for k, found in enumerate([[0], [], [], [], [1, 2, 3, 4]]):
+        for i in found:
+            m2.report(1.0, i * DT)
+        step_axis(c2, 0.0, 0.0 if found else None, 1, 0 if found else -1,
+                  applied=1.0 if found else None, match=m2)
+    assert c2.seen[-1] == MATCH_LIMIT
+    assert m2.reported - m2.integrated == pytest.approx((4 - MATCH_LIMIT) * DT)  # 4 periods at 1
+
+
+def test_a_gap_in_the_samples_or_a_reset_restarts_the_count():
+    """Samples more than 0.1 s apart, and a reset of the loop (a resume after stale
+    feedback), start the count again: the step takes the sample's own mean, as it would
+    without the match."""
+    m = InputMatch(DT)
+    c = _Drive(0.0)
+    m.report(1.0, 0.0)
+    step_axis(c, 0.0, 0.0, 1, 0, applied=1.0, match=m)
+    step_axis(c, 0.0, None, 1, -1, match=m)      # integrates 0
+    m.report(0.5, 0.5)                           # 0.5 s later: a gap
+    step_axis(c, 0.0, 0.0, 1, 0, applied=0.5, match=m)
+    assert c.seen == [1.0, 0.0, 0.5]
+    cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
+    loop = ControlLoop([make_axis_controller(cfg)], DT, 0.05)
+    loop.feedback([0.0], 0.0, 0.0, [1.0])
+    loop.tick(0.0, [0.0])
+    assert loop.match[0].synced
+    loop.reset(keep_disturbance=True)
+    assert not loop.match[0].synced
+    sent = make_axis_controller(ControllerConfig(controller_type="enhanced", rate_hz=500.0,
+                                                 observer_input="sent"))
+    assert ControlLoop([sent], DT, 0.05).match == [None]
+
+
+def test_integral_matching_passes_the_recorded_docking_run_that_slipped():
+    """test/data/timing_docking_slip.npz is the timing (timer ticks, sample and command
+    transport, lead; microseconds) of a recorded live phase-3 run of the docking test whose
+    offline replay failed: rx overshot 0.0121 deg on a relay pulse where about one tick in
+    five found no new sample and one in five two. Replayed with each sample's own mean
+    (the match patched out) rx still fails (0.0115 deg at this file's rounding); with the
+    match both axes pass (measured: 0.0036 and 0.0021 deg)."""
+    from conftest import CONFIG
+    from adrc_attitude.core import loop as L
+    from adrc_attitude.sim.phase import load_phase
+    from adrc_attitude.sim.simulation import run_phase, score_run
+    from adrc_attitude.sim.timing import Timeline
+    phase = load_phase(CONFIG / "phase3_docking_initial.yaml")
+    z = np.load(pathlib.Path(__file__).parent / "data" / "timing_docking_slip.npz")
+    keys = ("tick_us", "plant_us", "feedback_transport_us", "command_transport_us")
+    tl = Timeline(*(z[k] * 1e-6 for k in keys), lead_s=float(z["lead_us"]) * 1e-6)
+    scores = {}
+    for name in ("match", "mean"):
+        with pytest.MonkeyPatch.context() as mp:
+            if name == "mean":
+                mp.setattr(L.InputMatch, "input_for", lambda self, a: a)
+            scores[name] = score_run(phase, run_phase(phase, timeline=tl))
+    print({k: [(s.axis, round(s.overshoot_deg, 4)) for s in v] for k, v in scores.items()})
+    assert all(s.passed for s in scores["match"])
+    assert not all(s.passed for s in scores["mean"])      # the file still holds the slip
+    assert (max(s.overshoot_deg for s in scores["match"])
+            < 0.5 * max(s.overshoot_deg for s in scores["mean"]))
 
 
 def test_under_a_command_transport_delay_the_applied_input_tracks_the_disturbance_better():

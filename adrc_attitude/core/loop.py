@@ -60,8 +60,58 @@ def hold_periods(hold_s, dt_s):
     return None if hold_s is None else max(1, int(round(hold_s / dt_s)))
 
 
+MATCH_LIMIT = 2.0          # |u| the matched input of one step may take (normalised)
+MATCH_GAP_S = 0.1          # samples further apart than this restart the match
+
+
+class InputMatch:
+    """Keeps the input an observer integrates equal, at each sample it takes, to the
+    impulse the drive reports it applied up to that sample (normalised ``u`` times
+    seconds, summed from each sample's mean over its interval).
+
+    Two free-running timers (the plant's sensor, the controller's tick) slip: some ticks
+    find no new sample, and the step integrates the command it sent; some find two, and
+    the older one's report is never used. At a full-authority relay pulse each slip books
+    ``a_c`` times a period of rate the drive never gave, as disturbance. Integrating the
+    difference of the two impulses at the step that takes a sample cancels every slip at
+    the next sample (``|u|`` limited to :data:`MATCH_LIMIT`, the rest carried on)."""
+
+    __slots__ = ("dt", "reported", "integrated", "synced", "stamp", "taken")
+
+    def __init__(self, dt_s: float):
+        self.dt = float(dt_s)
+        self.reported = 0.0       # the drive's impulse up to the last sample
+        self.integrated = 0.0     # the observer's, up to its last step
+        self.synced = False       # False: the next sample starts the count
+        self.stamp = None         # when the last sample was taken
+        self.taken = None         # the input the last sample step integrated
+
+    def restart(self) -> None:
+        self.synced = False
+
+    def report(self, applied: float, sample_t: float) -> None:
+        """A sample with the drive's mean command ``applied`` over its interval, taken at
+        ``sample_t``: the interval since the last sample's."""
+        gap = None if self.stamp is None else sample_t - self.stamp
+        if gap is None or not 0.0 < gap <= MATCH_GAP_S:
+            self.synced = False
+        else:
+            self.reported += applied * gap
+        self.stamp = sample_t
+
+    def input_for(self, applied: float) -> float:
+        """The input of the step that takes the sample: the impulse not yet integrated, over
+        one period (``applied`` itself when the count starts here)."""
+        if not self.synced:
+            self.integrated = self.reported - applied * self.dt
+            self.synced = True
+            return applied
+        u = (self.reported - self.integrated) / self.dt
+        return MATCH_LIMIT if u > MATCH_LIMIT else (-MATCH_LIMIT if u < -MATCH_LIMIT else u)
+
+
 def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
-              held=None, hold_steps=None, applied=None) -> float:
+              held=None, hold_steps=None, applied=None, match=None) -> float:
     """Step ``controller`` ``n`` times; step ``j`` takes ``measured_deg``, the others only
     predict (``None``). The commands of all but the last step are never sent: with
     ``held`` (the command the actuator holds meanwhile) the observer integrates that one
@@ -69,16 +119,22 @@ def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
     actuator that times out a command does. ``applied``: the command the drive reports it
     applied over the sample's interval (normalised, as ``u``); the step that takes the
     sample integrates that instead of the command it sent, where the controller
-    :attr:`uses_applied`. A controller not started yet starts on ``measured_deg``. Returns
-    the last command."""
+    :attr:`uses_applied`; with an :class:`InputMatch`, the impulse that input leaves to
+    match instead. A controller not started yet starts on ``measured_deg``. Returns the
+    last command."""
     if not controller.started:
         controller.reset(measured_deg)
-    if applied is not None and not controller.uses_applied:
-        applied = None
+    if (applied is not None or match is not None) and not controller.uses_applied:
+        applied = match = None
     u = 0.0
     for i in range(n):
         if i == j and applied is not None:
-            controller.hold(applied)
+            u_in = applied if match is None else match.input_for(applied)
+            controller.hold(u_in)
+            if match is not None:
+                match.taken = u_in
+        if match is not None:
+            match.integrated += controller.u * match.dt
         u = controller.step(setpoint_deg, measured_deg if i == j else None)
         if held is not None and i < n - 1:
             controller.hold(held if hold_steps is None or i + 1 < hold_steps else 0.0)
@@ -114,6 +170,8 @@ class ControlLoop:
         self.sample_t = None        # when the sample not yet used was taken
         self.applied = None         # what the drive reports it applied, with that sample
         self.applied_used = [None] * len(self.controllers)   # ... as the last tick took it
+        # the reported impulse each observer matches (where it integrates the report)
+        self.match = [InputMatch(dt_s) if c.uses_applied else None for c in self.controllers]
         self.stale = True
         self.stale_since = None     # arrival of the last sample before a loss
         self.epoch = 0              # incremented on every reset
@@ -131,12 +189,18 @@ class ControlLoop:
         self.feedback_at = arrival_t
         self.sample_t = arrival_t if sample_t is None else sample_t
         self.applied = None if applied is None else list(applied)
+        for m, a in zip(self.match, applied or ()):
+            if m is not None:
+                m.report(a, self.sample_t)
 
     def reset(self, keep_disturbance=False, keep_rate=False):
         """Every axis restarts on the last sample (bumpless); a new epoch."""
         if self.measured is not None:
             for c, y in zip(self.controllers, self.measured):
                 c.reset(y, keep_disturbance, keep_rate)
+        for m in self.match:
+            if m is not None:
+                m.restart()
         self.epoch += 1
 
     def fresh(self, now, late=0.0):
@@ -172,12 +236,14 @@ class ControlLoop:
         applied = self.applied if j >= 0 and self.applied is not None else \
             [None] * len(self.controllers)
         self.sample_t = self.applied = None
-        self.applied_used = applied
         self.missed += n - 1
         self.steps, self.sample_step = n, j
-        us = [step_axis(c, sp, y, n, j, held, self.hold_steps, a)
-              for c, sp, y, held, a in zip(self.controllers, setpoints, self.measured,
-                                           self.sent, applied)]
+        us = [step_axis(c, sp, y, n, j, held, self.hold_steps, a, m)
+              for c, sp, y, held, a, m in zip(self.controllers, setpoints, self.measured,
+                                              self.sent, applied, self.match)]
+        # what each sample step integrated (rerun holds it again)
+        self.applied_used = [a if m is None or a is None else m.taken
+                             for a, m in zip(applied, self.match)]
         self.sent = us
         return us
 
@@ -188,6 +254,9 @@ class ControlLoop:
         if self.measured is None or not all(c.started for c in self.controllers):
             return
         n, _ = self.clock.advance(now)
+        for m in self.match:
+            if m is not None:
+                m.restart()
         for c, sp, held in zip(self.controllers, setpoints, self.sent):
             c.hold(held)
             step_axis(c, sp, None, n, -1, 0.0)

@@ -53,8 +53,9 @@ STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stal
 # feedback_age_s is the feedback-to-command latency of the tick: from the stamp of the
 # sample used to the command; feedback_transport_s the part of it before the sample arrived
 # here (the rest is the wait for the timer). NaN for unstamped feedback. applied_u is the
-# drive's reported command (normalised) the step that took the sample was given, NaN when
-# none was (no new sample, or one without a full effort vector).
+# input (normalised) the step that took the sample integrated, matched to the drive's
+# reported impulse (core/loop.py InputMatch), NaN when none was (no new sample, or one
+# without a full effort vector).
 STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg",
                                                "steps", "sample_step", "epoch",
                                                "feedback_age_s", "feedback_transport_s",
