@@ -5,7 +5,8 @@
 Runs the plant core in real time on its own substep (the timer fires at the sensor rate and
 integrates as many substeps as wall time has advanced; held still until the first
 command), applies the latest command (torque, or relay state for the on/off actuator; zero
-if commands stop for ``command_timeout_s``), publishes the measured joint states while a
+if commands stop for ``command_timeout_s``; a torque plan on ``turntable/effort_plan`` is
+followed to its end instead, :mod:`sim_plant.drive`), publishes the measured joint states while a
 command holds, and its true state and disturbance for scoring only.
 """
 import math
@@ -24,6 +25,7 @@ from .ros import declare, declare_from, spin_node, values_of
 from .typed import require
 from .config import PlantConfig
 from . import kernel
+from .drive import Drive
 from .plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S, Plant
 
 # An injected disturbance beyond this [N m] is refused as not physical (and so that no
@@ -56,8 +58,8 @@ class PlantNode(Node):
         self.plant = Plant(self.cfg)
         self.rejected = 0
         self.paused_s = 0.0                 # simulated time dropped after long stalls
-        self.cmd_at = None
-        self.timed_out = True
+        self.drive = Drive(self.cmd_timeout)
+        self.closed = False                 # a command has come: the clock runs
         self.pub_js = self.create_publisher(JointState, "turntable/joint_states",
                                             qos_profile_sensor_data)
         # reliable, 2 s of history: a subscriber (the recorder) stalled for 1 s loses nothing
@@ -73,6 +75,9 @@ class PlantNode(Node):
         else:
             self.cmd_sub = self.create_subscription(
                 Float64MultiArray, "turntable/effort_command", self.on_command,
+                qos_profile_sensor_data)
+            self.plan_sub = self.create_subscription(
+                Float64MultiArray, "turntable/effort_plan", self.on_plan,
                 qos_profile_sensor_data)
         self.create_subscription(Vector3Stamped, "plant/disturbance", self.on_disturbance,
                                  QoSProfile(depth=10))
@@ -100,9 +105,28 @@ class PlantNode(Node):
         # newest must not be applied to the time missed before it (a relay pulse at full
         # authority held over a 100 ms stall moved an axis by 0.1 deg in a fault test).
         self.advance_to(now)
-        self.plant.command(values)
-        self.cmd_at = now
-        self.timed_out = False
+        self.drive.take(values, now)
+        self.closed = True
+
+    def on_plan(self, msg):
+        """A torque plan: ``layout.dim[0]`` the axes (``command_axes``' count), ``dim[1]``
+        labelled ``period_s:P`` with the steps, ``data`` per axis its steps [N m], step 0
+        the command itself (docs/ros_contract.md). Followed from its arrival."""
+        plan = parse_plan(msg, len(self.cmd_idx))
+        if plan is None:
+            self.rejected += 1
+            return
+        period, steps = plan
+        rows = []
+        for step in steps:
+            values = [0.0] * self.plant.n
+            for i, v in zip(self.cmd_idx, step):
+                values[i] = v
+            rows.append(values)
+        now = time.monotonic()
+        self.advance_to(now)
+        self.drive.take(rows[0], now, rows, period)
+        self.closed = True
 
     def on_disturbance(self, msg):
         v = {"rx": msg.vector.x, "ry": msg.vector.y, "rz": msg.vector.z}
@@ -118,7 +142,7 @@ class PlantNode(Node):
         """Integrate the substeps due by ``now`` (monotonic) with the held command, which
         gives way to zero torque where it times out."""
         p = self.plant
-        if self.cmd_at is None:
+        if not self.closed:
             # no loop closed yet: the mock-up is held still and its clock does not run, so a
             # phase starts from its initial conditions whenever the controller comes up
             self.t0 = now
@@ -127,20 +151,16 @@ class PlantNode(Node):
             self.paused_s += due * p.h - MAX_CATCH_UP_S
             self.t0 += due * p.h - MAX_CATCH_UP_S
             due = int(MAX_CATCH_UP_S / p.h)
-        if not self.timed_out:
-            # the held command runs until it times out, then the torque is zero
-            held = max(0, int((self.cmd_at + self.cmd_timeout - self.t0) / p.h) - p.k)
-            if held < due:
-                p.run(held)
-                due -= held
-                self.get_logger().warn("commands stopped: zero torque")
-                self.timed_out = True
-                p.command([0.0] * p.n)
-        p.run(due)
+        was = self.drive.timed_out
+        for n, values in self.drive.segments(p.k, p.k + due, self.t0, p.h):
+            p.command([0.0] * p.n if values is None else values)
+            p.run(n)
+        if self.drive.timed_out and not was:
+            self.get_logger().warn("commands stopped: zero torque")
 
     def on_tick(self):
         self.advance_to(time.monotonic())
-        if self.timed_out:
+        if self.drive.timed_out:
             # Silent while no command holds (before the first, and once commands stop for
             # command_timeout_s; the world moves on, plant/truth goes on): a controller that
             # took a measurement before its commands reach the plant closes a loop that is
@@ -183,14 +203,33 @@ class PlantNode(Node):
 
     def publish_diagnostics(self):
         st = DiagnosticStatus(name="adrc_attitude: plant", hardware_id="sim_plant")
-        st.level = DiagnosticStatus.WARN if self.timed_out else DiagnosticStatus.OK
-        st.message = "no command: zero torque" if self.timed_out else "simulating"
+        st.level = DiagnosticStatus.WARN if self.drive.timed_out else DiagnosticStatus.OK
+        st.message = "no command: zero torque" if self.drive.timed_out else "simulating"
         st.values = [KeyValue(key="sim_time_s", value=f"{self.plant.t:.3f}"),
                      KeyValue(key="rejected_commands", value=str(self.rejected)),
                      KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}")]
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(msg)
+
+
+def parse_plan(msg, n_axes):
+    """``(period_s, steps)`` of a plan message (``steps``: per step the axes' torques), or
+    None where it is not one for ``n_axes`` axes: the layout, the period, the element count,
+    and every value finite."""
+    dims = list(msg.layout.dim)
+    if len(dims) < 2 or dims[0].size != n_axes or not dims[1].label.startswith("period_s:"):
+        return None
+    try:
+        period = float(dims[1].label[len("period_s:"):])
+    except ValueError:
+        return None
+    h = dims[1].size
+    data = list(msg.data)
+    if not (math.isfinite(period) and period > 0.0) or h < 1 or len(data) != n_axes * h \
+            or not all(math.isfinite(x) for x in data):
+        return None
+    return period, [[data[j * h + m] for j in range(n_axes)] for m in range(h)]
 
 
 def main(args=None):

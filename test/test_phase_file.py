@@ -74,3 +74,20 @@ def test_command_line_prints_one_line_and_exits_2(tmp_path):
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.simulate", str(PHASE_FILES[0]),
                         "--set", "delta_deg"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 2 and "NAME=VALUE" in r.stderr
+
+
+@pytest.mark.parametrize("bad", [-0.01, 1.5, "x", True, float("nan")])
+def test_a_bad_command_plan_is_refused_by_name(bad):
+    from adrc_attitude.core.errors import ParameterError
+    from adrc_attitude.sim.phase import controller_section
+    with pytest.raises(ParameterError, match="command_plan_s"):
+        controller_section({"command_plan_s": bad})
+
+
+def test_the_plan_covers_its_seconds_in_control_periods():
+    """``command_plan_s`` over the period (0.05 s at 500 Hz: 25); none at 0, and none for
+    a controller driving an on/off actuator (it publishes relay states, not torques)."""
+    from adrc_attitude.sim.phase import controller_section
+    assert controller_section({"rate_hz": 500.0}).plan_steps == 25
+    assert controller_section({"rate_hz": 500.0, "command_plan_s": 0.0}).plan_steps == 0
+    assert controller_section({"rate_hz": 500.0, "output_mode": "relay"}).plan_steps == 0

@@ -99,9 +99,60 @@ def test_the_plant_is_silent_while_no_command_holds(plant_node):
     assert len(sent) == 1 and node.plant.k == 10          # the world runs from the command
     clock[0] += 0.030                                     # commands stop: 20 ms timeout
     node.on_tick()
-    assert len(sent) == 1 and node.timed_out and node.plant.k == 40   # silent, world on
+    assert len(sent) == 1 and node.drive.timed_out and node.plant.k == 40   # silent, world on
     command(0.0)
     clock[0] += 0.002
     node.on_tick()
     assert len(sent) == 2                                  # a command opens it again
     node.destroy_publisher(pub)
+
+
+def plan_msg(period_s, steps_rx, steps_rz=None):
+    from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+    steps_rz = steps_rz or [0.0] * len(steps_rx)
+    h = len(steps_rx)
+    m = Float64MultiArray(data=list(steps_rx) + list(steps_rz))
+    m.layout.dim = [MultiArrayDimension(label="axis:rx,rz", size=2, stride=2 * h),
+                    MultiArrayDimension(label=f"period_s:{period_s!r}", size=h, stride=h),
+                    MultiArrayDimension(label="seq:0", size=1, stride=1)]
+    return m
+
+
+def test_a_plan_is_followed_through_a_stall_then_zero(plant_node):
+    """A plan of +1, +1, -1, -1 N m at 10 ms a step arrives at t = 0; the process stalls
+    110 ms. The world must have run the plan step by step and then coasted: the rate is
+    a (10 + 10 - 10 - 10) ms = 0 and the angle that of the +1, +1, -1, -1 profile (a
+    triangle in rate: a (20 ms)^2), where the held command alone would have pushed for
+    20 ms and left the axis moving."""
+    node, clock, command = plant_node
+    node.on_plan(plan_msg(0.01, [1.0, 1.0, -1.0, -1.0]))
+    clock[0] += 0.1105
+    node.on_tick()
+    p = node.plant
+    a = 1.0 / INERTIA
+    assert p.k == 110 and node.drive.timed_out
+    assert p.rate[0] == pytest.approx(0.0, abs=1e-12)
+    assert p.angle[0] == pytest.approx(a * 0.020 ** 2, rel=1e-9)
+    assert p.angle[1] == 0.0
+
+
+def test_a_plain_command_replaces_a_plan_and_bad_plans_are_counted(plant_node):
+    """A command without a plan after it cancels the plan (the drive holds it for the
+    timeout). A plan with the wrong axis count, no period label, a bad period, a short data
+    vector or a non-finite value is refused and counted, and what the drive held goes on."""
+    node, clock, command = plant_node
+    node.on_plan(plan_msg(0.01, [1.0] * 10))
+    clock[0] += 0.005
+    command(0.0)
+    assert node.drive.plan is None
+    bad = [plan_msg(0.01, [1.0, 1.0]), plan_msg(0.0, [1.0]), plan_msg(float("nan"), [1.0]),
+           plan_msg(0.01, [1.0, float("inf")])]
+    bad[0].layout.dim[0].size = 3                                  # axis count
+    short = plan_msg(0.01, [1.0, 1.0])
+    short.data = short.data[:3]
+    nolabel = plan_msg(0.01, [1.0])
+    nolabel.layout.dim[1].label = "step"
+    for m in bad + [short, nolabel]:
+        node.on_plan(m)
+    assert node.rejected == 6
+    assert node.drive.plan is None and node.drive.values[0] == 0.0

@@ -138,6 +138,13 @@ class AxisController:
         where there is one, integrates what was applied."""
         K.hold(self.p, self.s, float(u))
 
+    def plan(self, setpoint_deg: float, n: int):
+        """The commands of the next ``n`` periods (the last one first) as this controller
+        predicts them with no new sample: the plan a drive follows through a stall."""
+        out = np.empty(int(n))
+        K.predict(self.p, self.s, float(setpoint_deg), out)
+        return out
+
     def state(self):
         K.state_fields(self.p, self.s, self._out)
         return tuple(self._out.tolist())

@@ -263,6 +263,18 @@ def hold(p, s, u):
 
 
 @_jit()
+def predict(p, s, sp, out):
+    """The commands of the next ``len(out)`` periods as the controller predicts them (no
+    sample comes, the setpoint stays ``sp``): ``out[0]`` the command of the last step,
+    then the steps after it, on a copy of the state (``s`` is not changed). The plan the
+    drive follows through a stall (:mod:`sim_plant.drive`)."""
+    s2 = s.copy()
+    out[0] = s2[S_U]
+    for m in range(1, out.shape[0]):
+        out[m] = step(p, s2, sp, 0.0, False)
+
+
+@_jit()
 def state_fields(p, s, out):
     """The internal signals in the order of :data:`STATE_FIELDS` (0.0 where a controller
     does not have one) into ``out``."""
@@ -340,6 +352,7 @@ def warm():
     step(P[0], S[0], 0.0, 0.0, True)
     reset(P[0], S[0], 0.0, False, False)
     hold(P[0], S[0], 0.0)
+    predict(P[0], S[0], 0.0, np.zeros(2))
     state_fields(P[0], S[0], out)
     restore(P[0], S[0], out)
     step_axes(P, S, one, one, flag, one)

@@ -116,7 +116,9 @@ def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
     predict (``None``). The commands of all but the last step are never sent: with
     ``held`` (the command the actuator holds meanwhile) the observer integrates that one
     instead, for the first ``hold_steps`` periods (None: all of them), then zero, as an
-    actuator that times out a command does. ``applied``: the command the drive reports it
+    actuator that times out a command does; ``held`` a sequence (the plan the last tick
+    sent, its command first): the drive follows it, so step ``i + 1`` integrates
+    ``held[i + 1]``, zero after its end. ``applied``: the command the drive reports it
     applied over the sample's interval (normalised, as ``u``); the step that takes the
     sample integrates that instead of the command it sent, where the controller
     :attr:`uses_applied`; with an :class:`InputMatch`, the impulse that input leaves to
@@ -126,6 +128,7 @@ def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
         controller.reset(measured_deg)
     if (applied is not None or match is not None) and not controller.uses_applied:
         applied = match = None
+    plan = held if isinstance(held, (list, tuple)) or hasattr(held, "shape") else None
     u = 0.0
     for i in range(n):
         if i == j and applied is not None:
@@ -136,7 +139,9 @@ def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
         if match is not None:
             match.integrated += controller.u * match.dt
         u = controller.step(setpoint_deg, measured_deg if i == j else None)
-        if held is not None and i < n - 1:
+        if plan is not None and i < n - 1:
+            controller.hold(float(plan[i + 1]) if i + 1 < len(plan) else 0.0)
+        elif held is not None and i < n - 1:
             controller.hold(held if hold_steps is None or i + 1 < hold_steps else 0.0)
     return u
 
@@ -160,7 +165,7 @@ class ControlLoop:
     with a relay pulse held in the observer for all of it, where the plant had dropped it
     after 20 ms, put 0.7 deg/s of rate into the estimate and the axis out of the band."""
 
-    def __init__(self, controllers, dt_s, feedback_timeout_s, hold_s=None):
+    def __init__(self, controllers, dt_s, feedback_timeout_s, hold_s=None, plan_steps=0):
         self.controllers = list(controllers)
         self.clock = StepClock(dt_s, MAX_CATCH_UP)
         self.timeout = float(feedback_timeout_s)
@@ -180,6 +185,8 @@ class ControlLoop:
         self.sample_step = -1       # of the last tick
         self.resumed = False        # the last tick restarted after stale feedback
         self.sent = [0.0] * len(self.controllers)   # the commands the actuator holds
+        self.plan_steps = int(plan_steps)   # > 0: each tick also predicts that many periods
+        self.plans = None                   # ... per axis (normalised, the command first)
         self.last_tick = None       # when the last tick ran
 
     def feedback(self, measured, arrival_t, sample_t=None, applied=None):
@@ -238,13 +245,16 @@ class ControlLoop:
         self.sample_t = self.applied = None
         self.missed += n - 1
         self.steps, self.sample_step = n, j
+        helds = self.plans or self.sent
         us = [step_axis(c, sp, y, n, j, held, self.hold_steps, a, m)
               for c, sp, y, held, a, m in zip(self.controllers, setpoints, self.measured,
-                                              self.sent, applied, self.match)]
+                                              helds, applied, self.match)]
         # what each sample step integrated (rerun holds it again)
         self.applied_used = [a if m is None or a is None else m.taken
                              for a, m in zip(applied, self.match)]
         self.sent = us
+        self.plans = ([c.plan(sp, self.plan_steps) for c, sp in zip(self.controllers, setpoints)]
+                      if self.plan_steps > 0 else None)
         return us
 
     def _coast(self, now, setpoints):
@@ -257,8 +267,10 @@ class ControlLoop:
         for m in self.match:
             if m is not None:
                 m.restart()
-        for c, sp, held in zip(self.controllers, setpoints, self.sent):
+        helds = self.plans or [None] * len(self.controllers)
+        for c, sp, held, plan in zip(self.controllers, setpoints, self.sent, helds):
             c.hold(held)
-            step_axis(c, sp, None, n, -1, 0.0)
+            step_axis(c, sp, None, n, -1, 0.0 if plan is None else plan)
             c.hold(0.0)
         self.sent = [0.0] * len(self.controllers)
+        self.plans = None

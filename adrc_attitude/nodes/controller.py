@@ -37,6 +37,9 @@ NODE_DOCS = {
     "actuator_hold_s": "[s] how long the actuator holds a command when no new one comes, "
                        "then gives zero (the plant node's command_timeout_s); a late tick's "
                        "catch-up steps assume it",
+    "command_plan_s": "[s] each tick also publishes the torques it predicts for this long "
+                      "(turntable/effort_plan), which the plant follows through a stall "
+                      "instead of holding the last command (0: no plan)",
     "setpoint_min_deg": "[deg] setpoints below are clamped to it (counted, WARN)",
     "setpoint_max_deg": "[deg] setpoints above are clamped to it (counted, WARN)",
 }
@@ -149,6 +152,8 @@ class ControllerNode(Node):
                                                 qos_profile_sensor_data)
         self.pub_relay = self.create_publisher(Int8MultiArray, "turntable/relay_command",
                                                qos_profile_sensor_data)
+        self.pub_plan = self.create_publisher(Float64MultiArray, "turntable/effort_plan",
+                                              qos_profile_sensor_data)
         # reliable, history for STATE_HISTORY_S of ticks: a subscriber (the recorder) that
         # stalls that long loses nothing
         self.pub_state = self.create_publisher(
@@ -169,7 +174,7 @@ class ControllerNode(Node):
         self._state_msg = self._make_state_msg()
         self._effort_msg = self._make_command_msg(Float64MultiArray)
         self._relay_msg = self._make_command_msg(Int8MultiArray)
-        self.sent = {"effort": 0, "relay": 0, "state": 0}
+        self.sent = {"effort": 0, "relay": 0, "state": 0, "plan": 0}
         self._relay_listened = True         # until the first diagnostics look
         self.get_logger().info(
             f"controlling {list(self.axes)} with '{self.section.core.controller_type}' at "
@@ -196,7 +201,8 @@ class ControllerNode(Node):
         old = getattr(self, "loop", None)
         self.controllers = [make_axis_controller(section.core) for _ in section.axes]
         self.loop = ControlLoop(self.controllers, section.core.dt_s, section.feedback_timeout_s,
-                                hold_s=section.actuator_hold_s)
+                                hold_s=section.actuator_hold_s, plan_steps=section.plan_steps)
+        self._plan_msg = self._make_plan_msg(section) if section.plan_steps else None
         if old is not None:
             self.loop.measured, self.loop.feedback_at = old.measured, old.feedback_at
             self.loop.stale, self.loop.epoch = old.stale, old.epoch
@@ -322,6 +328,8 @@ class ControllerNode(Node):
         torques = [u * k for u, k in zip(us, self.per_u)]
         relays = [c.relay_state for c in self.controllers]
         self._publish(torques, relays)
+        if self.loop.plans is not None and self._plan_msg is not None:
+            self._publish_plan(self.loop.plans)
         age = math.nan
         if self.feedback_stamp_ns:
             # feedback-to-command latency: from the sample's stamp (the plant's clock, the
@@ -347,6 +355,27 @@ class ControllerNode(Node):
             self._relay_msg.layout.dim[-1].label = seq_label(self.sent["relay"])
             self.sent["relay"] += 1
             self.pub_relay.publish(self._relay_msg)
+
+    def _publish_plan(self, plans):
+        data = []
+        for plan, k in zip(plans, self.per_u):
+            data.extend((plan * k).tolist())
+        self._plan_msg.data = data
+        self._plan_msg.layout.dim[-1].label = seq_label(self.sent["plan"])
+        self.sent["plan"] += 1
+        self.pub_plan.publish(self._plan_msg)
+
+    def _make_plan_msg(self, section):
+        """turntable/effort_plan: per axis the torques [N m] of the next ``plan_steps``
+        periods, the command itself first (docs/ros_contract.md)."""
+        m = Float64MultiArray()
+        n, h = len(section.axes), section.plan_steps
+        m.layout.dim = [MultiArrayDimension(label="axis:" + ",".join(section.axes), size=n,
+                                            stride=n * h),
+                        MultiArrayDimension(label=f"period_s:{section.core.dt_s!r}", size=h,
+                                            stride=h),
+                        MultiArrayDimension(label=seq_label(0), size=1, stride=1)]
+        return m
 
     def _make_command_msg(self, cls):
         m = cls()

@@ -27,7 +27,9 @@ CONTROLLER_NODE_PARAMS = {
     "actuator_hold_s": COMMAND_TIMEOUT_S,  # [s] the plant holds a command this long, then 0
     "setpoint_min_deg": -30.0,           # [deg] setpoints below are clamped (and reported)
     "setpoint_max_deg": 30.0,            # [deg] setpoints above are clamped (and reported)
+    "command_plan_s": 0.05,              # [s] each tick's torque plan for a stall (0: none)
 }
+MAX_PLAN_S = 1.0                         # [s] the longest plan a tick may send
 
 
 def config_dir() -> pathlib.Path:
@@ -76,6 +78,15 @@ class ControllerSection:
     setpoint_max_deg: float
     core: ControllerConfig
     actuator_hold_s: float = COMMAND_TIMEOUT_S
+    command_plan_s: float = 0.05
+
+    @property
+    def plan_steps(self) -> int:
+        """Control periods each tick's torque plan covers (0: no plan, and none for a
+        controller that drives an on/off actuator: ``output_mode: relay``)."""
+        if self.core.output_mode == "relay":
+            return 0
+        return int(round(self.command_plan_s / self.core.dt_s))
 
     def torque_per_u_nm(self):
         """[N m] torque for u = 1 on each axis: ``I * a_c`` with ``a_c`` in rad/s^2."""
@@ -146,7 +157,8 @@ def controller_section(values: dict) -> ControllerSection:
             f"needs one value per axis ({len(axes)})", inertia)
     require(all(isinstance(x, (int, float)) and not isinstance(x, bool) and finite(x) and x > 0
                 for x in inertia), "inertia_kgm2", "must be numbers > 0", inertia)
-    for k in ("feedback_timeout_s", "setpoint_min_deg", "setpoint_max_deg", "actuator_hold_s"):
+    for k in ("feedback_timeout_s", "setpoint_min_deg", "setpoint_max_deg", "actuator_hold_s",
+              "command_plan_s"):
         v = node[k]
         require(isinstance(v, (int, float)) and not isinstance(v, bool) and finite(v), k,
                 "must be a finite number", v)
@@ -154,13 +166,15 @@ def controller_section(values: dict) -> ControllerSection:
             node["feedback_timeout_s"])
     require(node["actuator_hold_s"] > 0, "actuator_hold_s", "must be > 0",
             node["actuator_hold_s"])
+    require(0.0 <= node["command_plan_s"] <= MAX_PLAN_S, "command_plan_s",
+            f"must be in [0, {MAX_PLAN_S:g}] s", node["command_plan_s"])
     require(node["setpoint_min_deg"] < node["setpoint_max_deg"], "setpoint_max_deg",
             "must be > setpoint_min_deg", node["setpoint_max_deg"])
     core = ControllerConfig.from_mapping(values)
     return ControllerSection(tuple(axes), tuple(float(x) for x in inertia),
                              float(node["feedback_timeout_s"]), float(node["setpoint_min_deg"]),
                              float(node["setpoint_max_deg"]), core,
-                             float(node["actuator_hold_s"]))
+                             float(node["actuator_hold_s"]), float(node["command_plan_s"]))
 
 
 def schedule_section(values: dict) -> Schedule:

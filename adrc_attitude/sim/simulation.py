@@ -142,6 +142,7 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     live graph does. Logged at the plant's ticks (the truth the live graph publishes),
     on the schedule's time base, from its start."""
     from sim_plant import Plant
+    from sim_plant.drive import Drive
     from sim_plant.plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S
     from adrc_attitude.core.loop import ControlLoop
     cap = MAX_CATCH_UP_S if plant_catch_up_s is None else float(plant_catch_up_s)
@@ -153,9 +154,12 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     h = plant.h
     idx = [plant.axes.index(a) for a in ctrl.axes]
     controllers = [make_axis_controller(cfg) for _ in ctrl.axes]
-    loop = ControlLoop(controllers, cfg.dt_s, ctrl.feedback_timeout_s, hold_s=ctrl.actuator_hold_s)
-    per_u = ctrl.torque_per_u_nm()
     relay_mode = plant.cfg.actuator_mode == "relay"
+    # a torque plan goes out where the plant node would subscribe to one
+    plan_steps = 0 if relay_mode else ctrl.plan_steps
+    loop = ControlLoop(controllers, cfg.dt_s, ctrl.feedback_timeout_s,
+                       hold_s=ctrl.actuator_hold_s, plan_steps=plan_steps)
+    per_u = ctrl.torque_per_u_nm()
     initial = [plant.angle[i] * RAD2DEG for i in idx]
     sched = phase.schedule
     dur = sched.duration_s
@@ -172,7 +176,8 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     rows_t, SP, ANG, MEAS, TQ, DIST, ST = [], [], [], [], [], [], []
     cmd = [0.0] * plant.n
     t0 = -lead                     # the plant's steady time of sim time 0
-    cmd_at = None                  # when the last command arrived
+    drive = Drive(command_timeout_s)   # what the plant applies between commands
+    zero = [0.0] * plant.n
     last_plant = -lead             # the plant's last tick
     deferred = None                # a command that arrived while the plant was stalled
     stall_s = 1.5 / plant.cfg.sensor_rate_hz
@@ -180,6 +185,12 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     torques = [0.0] * na
     samples = {}                   # sample id -> (stamp, measured degrees)
     commands = {}
+
+    def run_to(now):               # the plant integrates up to ``now`` with what the drive holds
+        for n, values in drive.segments(plant.k, int((now - t0) / h + 1e-9), t0, h):
+            plant.command(zero if values is None else values)
+            plant.run(n)
+
     while ev:
         t, kind, k = heapq.heappop(ev)
         if kind == 0:              # plant tick: integrate to t, publish a sample
@@ -187,18 +198,11 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             if due * h > cap:      # a stall longer than the plant catches up: pause
                 t0 += due * h - cap
                 due = int(cap / h + 1e-9)
-            if cmd_at is not None:  # the held command runs until it times out
-                held = max(0, int((cmd_at + command_timeout_s - t0) / h + 1e-9) - plant.k)
-                if held < due:
-                    plant.run(held)
-                    due -= held
-                    plant.command([0.0] * plant.n)
-                    cmd_at = None
-            plant.run(due)
+            run_to(t)
             last_plant = t
             if deferred is not None:   # the plant node takes them after its timer
-                plant.command(deferred[1])
-                cmd_at, deferred = deferred[0], None
+                drive.take(deferred[0], t, deferred[1], cfg.dt_s)
+                deferred = None
             meas = [plant.measured[i][0] * RAD2DEG for i in idx]
             applied = plant.applied
             samples[k] = (t, meas, [applied[i] / q for i, q in zip(idx, per_u)])
@@ -212,15 +216,15 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             TQ.append(list(torques))
             DIST.append([plant.dist_acc[i] * RAD2DEG for i in idx])
             ST.append([c.state() for c in controllers])
-        elif kind == 1:            # a command arrives: the plant holds it from now on
+        elif kind == 1:            # a command (and its plan) arrives: it acts from now on
             c = commands.pop(k)
             if t - last_plant > stall_s:
                 # the plant's process is stalled: after it, its timer runs first and
-                # integrates the stall with the command held before it
-                deferred = (t, c)
+                # integrates the stall with what the drive held before it
+                deferred = c
             else:
-                plant.command(c)
-                cmd_at = t
+                run_to(t)
+                drive.take(c[0], t, c[1], cfg.dt_s)
         elif kind == 2:            # a sample arrives at the controller
             stamp, meas, applied = samples.pop(k)
             loop.feedback(meas, t, stamp, applied)
@@ -237,7 +241,13 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             for j, i in enumerate(idx):
                 cmd[i] = float(rel[j]) if relay_mode else us[j] * per_u[j]
             torques = [u * q for u, q in zip(us, per_u)]
-            commands[k] = list(cmd)
+            plan = None
+            if loop.plans is not None and not loop.stale:
+                plan = [list(cmd) for _ in range(plan_steps)]
+                for j, i in enumerate(idx):
+                    for m, u in enumerate(loop.plans[j]):
+                        plan[m][i] = float(u) * per_u[j]
+            commands[k] = (list(cmd), plan)
             heapq.heappush(ev, (t + float(timeline.command_transport_s[k]), 1, k))
     T = np.asarray(rows_t)
     SP, ANG, MEAS, TQ, DIST = (np.asarray(x, dtype=float).reshape(len(T), na)

@@ -56,6 +56,9 @@ def rerun(bag, phase, overrides=None):
         c = make_axis_controller(phase.controller.core)
         # what the node's loop assumes the actuator held through a late tick (ControlLoop)
         hold_steps = hold_periods(phase.controller.actuator_hold_s, phase.controller.core.dt_s)
+        # ... or the plan each tick sent, which the drive follows (command_plan_s)
+        plan_steps = phase.controller.plan_steps
+        plan = None
         epoch, same, worst, n = None, 0, 0.0, 0
         sent = 0.0                  # the command of the previous tick: what the plant held
         for k, row in enumerate(rows):
@@ -70,6 +73,7 @@ def rerun(bag, phase, overrides=None):
                 c.restore(tuple(r[i] for i in state_cols))
                 epoch = r[ix["epoch"]]
                 sent = r[ix["u"]]
+                plan = c.plan(sp, plan_steps) if plan_steps else None
                 continue
             if r[ix["epoch"]] != epoch:
                 # the controller was reset on this tick (how depends on why: a stale-feedback
@@ -77,11 +81,13 @@ def rerun(bag, phase, overrides=None):
                 epoch = r[ix["epoch"]]
                 c.restore(tuple(r[i] for i in state_cols))
                 sent = r[ix["u"]]
+                plan = c.plan(sp, plan_steps) if plan_steps else None
                 continue
             applied = None if ia is None or math.isnan(r[ia]) else r[ia]
-            u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]), sent,
-                          hold_steps, applied)
+            u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]),
+                          sent if plan is None else plan, hold_steps, applied)
             sent = r[ix["u"]]
+            plan = c.plan(sp, plan_steps) if plan_steps else None
             du = abs(u - r[ix["u"]])
             same += du == 0.0
             worst = max(worst, du)
