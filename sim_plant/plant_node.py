@@ -117,12 +117,15 @@ class PlantNode(Node):
             self.rejected += 1
             return
         period, steps = plan
-        rows = []
-        for step in steps:
-            values = [0.0] * self.plant.n
-            for i, v in zip(self.cmd_idx, step):
-                values[i] = v
-            rows.append(values)
+        if self.cmd_idx == list(range(self.plant.n)):
+            rows = steps                    # the command's axes are the plant's, in order
+        else:
+            rows = []
+            for step in steps:
+                values = [0.0] * self.plant.n
+                for i, v in zip(self.cmd_idx, step):
+                    values[i] = v
+                rows.append(values)
         now = time.monotonic()
         self.advance_to(now)
         self.drive.take(rows[0], now, rows, period)
@@ -225,11 +228,11 @@ def parse_plan(msg, n_axes):
     except ValueError:
         return None
     h = dims[1].size
-    data = list(msg.data)
+    data = msg.data
     if not (math.isfinite(period) and period > 0.0) or h < 1 or len(data) != n_axes * h \
-            or not all(math.isfinite(x) for x in data):
+            or not all(map(math.isfinite, data)):
         return None
-    return period, [[data[j * h + m] for j in range(n_axes)] for m in range(h)]
+    return period, list(zip(*[data[j * h:(j + 1) * h] for j in range(n_axes)]))
 
 
 def main(args=None):
