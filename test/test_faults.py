@@ -103,10 +103,9 @@ class Graph:
                                                  QoSProfile(depth=10))
         self.node.create_subscription(JointState, "fault/joint_states_in", self.on_feedback,
                                       qos_profile_sensor_data)
+        self.sent_at = []                          # when the controller sent each (monotonic)
         self.node.create_subscription(Float64MultiArray, "turntable/effort_command",
-                                      lambda m: self.torque.append((time.monotonic(),
-                                                                    list(m.data))),
-                                      qos_profile_sensor_data)
+                                      self.on_command, qos_profile_sensor_data)
         self.node.create_subscription(JointState, "plant/truth", self.on_truth,
                                       QoSProfile(depth=100))
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self.on_diag,
@@ -174,6 +173,16 @@ class Graph:
         m = self.JointState(name=list(TARGET), position=[math.radians(v) for v in TARGET.values()])
         m.header.stamp = self.node.get_clock().now().to_msg()
         self.pub_sp.publish(m)
+
+    def on_command(self, m, info):
+        self.torque.append((time.monotonic(), list(m.data)))
+        # the writer's source time: a gap here is the controller's, not this listener's
+        self.sent_at.append(info["source_timestamp"] * 1e-9 - (time.time() - time.monotonic()))
+
+    def send_gap(self, t0, t1):
+        """[s] the longest the controller went without sending a command within [t0, t1]."""
+        ts = [t for t in self.sent_at if t0 <= t <= t1]
+        return max((b - a for a, b in zip(ts, ts[1:])), default=math.inf)
 
     def on_truth(self, m):
         self.truth.append((time.monotonic(), {n: math.degrees(p)
@@ -555,7 +564,11 @@ def test_controller_restarted_while_the_plant_runs(timeline_b):
 def test_plant_restarted_under_a_running_controller(timeline_b):
     g, w = timeline_b
     t_k, t_s = w["plant_killed"], w["plant_started"]
-    assert g.zero_after(t_k) <= TIMEOUT + 0.05
+    # seen once in 8 runs: the controller sent nothing for 1.005 s after the kill (Fast
+    # DDS's shared-memory health check is 1 s; a writer to a SIGKILLed reader's locked port
+    # waits for it). The message says whether the controller's sends or this listener gapped
+    assert g.zero_after(t_k) <= TIMEOUT + 0.05, \
+        f"controller's longest send gap after the kill: {g.send_gap(t_k - 0.1, t_k + 1.5):.3f} s"
     assert 2 in g.levels(t_k, t_s + 0.5)
     # the new plant starts at 0 deg; the controller restarts on it and steps to the target
     rec = g.back_in_band(t_s, w["recorder_killed"])
