@@ -29,7 +29,7 @@ class Drive:
         (rows like ``values``, row 0 the command itself) and its ``period_s``."""
         self.values = list(values)
         self.since = float(now)
-        self.plan = None if plan is None else [list(r) for r in plan]
+        self.plan = plan
         self.period_s = None if plan is None else float(period_s)
         self.timed_out = False
 

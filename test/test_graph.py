@@ -58,7 +58,8 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     share = get_package_share_directory("adrc_attitude")
     assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(
         [p.name for p in PHASE_FILES]
-        + ["foxglove_layout.json", "timing_live_2core.json", "tuned", "paper", "dds"])
+        + ["foxglove_layout.json", "timing_live_2core.json", "timing_stalls.json", "tuned",
+           "paper", "dds"])
     shipped = sorted(p.relative_to(ROOT / "config").as_posix()
                      for p in (ROOT / "config" / "tuned").glob("*/*.yaml"))
     installed = sorted(f"tuned/{c}/{f}" for c in os.listdir(os.path.join(share, "config", "tuned"))

@@ -264,9 +264,6 @@ class ControlLoop:
         if self.measured is None or not all(c.started for c in self.controllers):
             return
         n, _ = self.clock.advance(now)
-        for m in self.match:
-            if m is not None:
-                m.restart()
         helds = self.plans or [None] * len(self.controllers)
         for c, sp, held, plan in zip(self.controllers, setpoints, self.sent, helds):
             c.hold(held)

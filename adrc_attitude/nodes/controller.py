@@ -328,7 +328,7 @@ class ControllerNode(Node):
         torques = [u * k for u, k in zip(us, self.per_u)]
         relays = [c.relay_state for c in self.controllers]
         self._publish(torques, relays)
-        if self.loop.plans is not None and self._plan_msg is not None:
+        if self._plan_msg is not None:          # the loop made one (plan_steps > 0)
             self._publish_plan(self.loop.plans)
         age = math.nan
         if self.feedback_stamp_ns:

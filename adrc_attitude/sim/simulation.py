@@ -197,7 +197,6 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             due = int((t - t0) / h + 1e-9) - plant.k
             if due * h > cap:      # a stall longer than the plant catches up: pause
                 t0 += due * h - cap
-                due = int(cap / h + 1e-9)
             run_to(t)
             last_plant = t
             if deferred is not None:   # the plant node takes them after its timer
@@ -242,7 +241,7 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
                 cmd[i] = float(rel[j]) if relay_mode else us[j] * per_u[j]
             torques = [u * q for u, q in zip(us, per_u)]
             plan = None
-            if loop.plans is not None and not loop.stale:
+            if loop.plans is not None:   # none while stale
                 plan = [list(cmd) for _ in range(plan_steps)]
                 for j, i in enumerate(idx):
                     for m, u in enumerate(loop.plans[j]):

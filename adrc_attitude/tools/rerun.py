@@ -72,26 +72,22 @@ def rerun(bag, phase, overrides=None):
                                    "cannot be resumed from its recorded state")
                 c.restore(tuple(r[i] for i in state_cols))
                 epoch = r[ix["epoch"]]
-                sent = r[ix["u"]]
-                plan = c.plan(sp, plan_steps) if plan_steps else None
-                continue
-            if r[ix["epoch"]] != epoch:
+            elif r[ix["epoch"]] != epoch:
                 # the controller was reset on this tick (how depends on why: a stale-feedback
                 # restart keeps the disturbance estimate): resume from the recorded state
                 epoch = r[ix["epoch"]]
                 c.restore(tuple(r[i] for i in state_cols))
-                sent = r[ix["u"]]
-                plan = c.plan(sp, plan_steps) if plan_steps else None
-                continue
-            applied = None if ia is None or math.isnan(r[ia]) else r[ia]
-            u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]),
-                          sent if plan is None else plan, hold_steps, applied)
+            else:
+                applied = None if ia is None or math.isnan(r[ia]) else r[ia]
+                u = step_axis(c, sp, y, int(r[ix["steps"]]), int(r[ix["sample_step"]]),
+                              sent if plan is None else plan, hold_steps, applied)
+                du = abs(u - r[ix["u"]])
+                same += du == 0.0
+                worst = max(worst, du)
+                n += 1
+            # what the plant held through the next tick: this one's command, or its plan
             sent = r[ix["u"]]
             plan = c.plan(sp, plan_steps) if plan_steps else None
-            du = abs(u - r[ix["u"]])
-            same += du == 0.0
-            worst = max(worst, du)
-            n += 1
         out[a] = {"ticks": n, "identical": same, "max_abs_du": worst}
     return out
 
