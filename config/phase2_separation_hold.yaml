@@ -27,6 +27,8 @@ controller:
     delta_deg: 0.00274953  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
     switching_tau_s: 0.0217223  # tuned; the paper's file: 0.12
     neso_omega_o_rad_s: 30.1885  # tuned; not in the paper (0: the Table betas)
+    pulse_omega_o_rad_s: 60.0           # not in the paper: with --actuator relay, the
+    pulse_filter_s: 0.1                 # on/off actuator's observer and pulse sizing (docs/MATH.md 2b)
     observer_input: applied   # not in the paper (which integrates the command as computed:
     #                           sent): the drive's report in JointState.effort; docs/MATH.md 4
 plant:

@@ -128,7 +128,7 @@ def test_one_enhanced_step_is_the_equations():
     sw = e + cfg.switching_tau_s * (X2 - Z2)
     on = 1.0 if sw >= th else (-1.0 if sw <= -th else (0.0 if sw <= (1 - hy) * th else 1.0))
     U = max(-cfg.u_max, min(cfg.u_max, on - Z3 / cfg.a_c_deg_s2))
-    assert c.state() == pytest.approx((X1, X2, Z1, Z2, Z3, th, hy, sw, on, U), rel=1e-12)
+    assert c.state() == pytest.approx((X1, X2, Z1, Z2, Z3, th, hy, sw, on, U, Z3), rel=1e-12)
     assert out == pytest.approx(U, rel=1e-12)
 
 
@@ -196,3 +196,88 @@ def test_restore_is_refused_where_the_record_is_not_the_whole_state():
         else:
             with pytest.raises(ValueError, match=kind):
                 c.restore(c.state())
+
+
+# --- the on/off actuator's designed pulses (docs/MATH.md section 5b) -----------------------
+@pytest.mark.parametrize("state,q,w,d,want", [
+    # off: fires at the edge the braked stop point reaches, not while coming back
+    (0.0, 0.0059, 0.0, 0.5, 0.0),          # inside the band, at rest
+    (0.0, 0.0060, 0.0, 0.5, -1.0),         # at the upper edge
+    (0.0, -0.0060, 0.0, 0.5, 1.0),         # at the lower edge
+    (0.0, 0.0050, 0.1, 0.5, -1.0),         # stop point 0.005 + 0.01/9 = 0.0061 >= E
+    (0.0, 0.0050, 0.09, 0.5, 0.0),         # stop point 0.005 + 0.0081/9 = 0.0059 < E
+    (0.0, 0.0065, -0.01, 0.5, 0.0),        # past E but already coming back
+    (0.0, 0.0076, -0.01, 0.5, -1.0),       # past E_out = 1.25 E: fire anyway
+    (0.0, -0.0050, -0.1, 0.5, 0.0),        # braked with a_c + d = 5.5: stop -0.0059 ...
+    (0.0, -0.0050, -0.1, -0.5, 1.0),       # ... with a_c + d = 4.5: -0.0061
+    # on (-1): hold while moving out or outside E_out; end where the coast under d turns
+    # at or past -0.75 E = -0.0045
+    (-1.0, 0.0061, 0.01, 0.5, -1.0),
+    (-1.0, 0.0080, -0.5, 0.5, -1.0),       # outside E_out: held
+    (-1.0, 0.0061, -0.10, 0.5, -1.0),      # coast turns at 0.0061 - 0.01 = -0.0039
+    (-1.0, 0.0061, -0.11, 0.5, 0.0),       # ... at 0.0061 - 0.0121 = -0.0060
+    (-1.0, 0.0061, -0.001, -0.5, 0.0),     # d pushes down too: off once reversed
+    # on (+1): the mirror image
+    (1.0, -0.0061, 0.11, -0.5, 0.0),
+    (1.0, -0.0061, 0.10, -0.5, 1.0),
+    (1.0, -0.0061, 0.001, 0.5, 0.0),
+    (1.0, -0.0080, 0.5, -0.5, 1.0),
+])
+def test_pulse_stage_truth_table(state, q, w, d, want):
+    """Each case by hand from the rules of docs/MATH.md 5b, a_c = 5, E = 0.006 deg (a step
+    short enough that the one-step look-ahead of the pulse's end does not enter)."""
+    assert K.pulse(state, q, w, d, 5.0, 0.006, 1e-9) == want
+    assert K.pulse.py_func(state, q, w, d, 5.0, 0.006, 1e-9) == want
+
+
+def test_pulse_stage_holds_a_constant_disturbance_with_a_one_sided_cycle_near_the_floor():
+    """The stage alone on ``q'' = a_c u + a_d`` with exact ``q``, ``w`` and ``d`` at 500 Hz:
+    only the edge the disturbance pushes to ever fires, the axis stays in the band (plus
+    what one sample of rate adds), and the rate of transitions is the floor of
+    docs/CHATTER.md's ideal cycle (its formula, :func:`switching_floor_per_s`) on the band
+    the stage uses, ``E + 0.75 E``, within what whole-sample pulses cost."""
+    from adrc_attitude.sim.scoring import switching_floor_per_s
+    a_c, E, h, sub = 5.0, 0.006, 0.002, 20
+    for a_d in (0.1, 0.5):
+        q, w, state, t = 0.0, 0.0, 0.0, 0.0
+        levels, trans, qs = set(), [], []
+        while t < 30.0:
+            new = K.pulse(state, q, w, a_d, a_c, E, h)
+            if new != state:
+                trans.append(t)
+                levels.add(new)
+            state = new
+            for _ in range(sub):                   # the plant between samples
+                w += (a_c * state + a_d) * h / sub
+                q += w * h / sub
+            t += h
+            if t > 5.0:
+                qs.append(q)
+        assert levels == {-1.0, 0.0}, levels       # the far side never fired
+        assert max(abs(x) for x in qs) <= E + 2 * h * a_c * h + 1e-4
+        rate = sum(1 for x in trans if x > 5.0) / 25.0
+        floor = switching_floor_per_s(1.75 * E, a_c, a_d)
+        assert floor <= rate * 1.05 and rate <= 1.35 * floor, (a_d, rate, floor)
+
+
+def test_pulse_stage_runs_only_for_the_enhanced_law_on_the_on_off_actuator():
+    base = dict(controller_type="enhanced", output_mode="relay", pulse_band_deg=0.006)
+    assert params(ControllerConfig(**base))[K.P_PBAND] == 0.006
+    assert params(ControllerConfig(**{**base, "output_mode": "torque"}))[K.P_PBAND] == 0.0
+    assert params(ControllerConfig(**{**base, "controller_type": "literal"}))[K.P_PBAND] == 0.0
+    assert params(ControllerConfig(**{**base, "pulse_band_deg": 0.0}))[K.P_PBAND] == 0.0
+    # the on/off actuator's own observer bandwidth, where one is given
+    both = ControllerConfig(neso_omega_o_rad_s=20.0, pulse_omega_o_rad_s=40.0)
+    relay = replace(both, output_mode="relay")
+    assert both.neso_gains == replace(both, pulse_omega_o_rad_s=0.0).neso_gains
+    assert relay.neso_gains == replace(both, neso_omega_o_rad_s=40.0).neso_gains
+
+
+def test_pulse_ends_a_step_early_rather_than_a_step_late():
+    """At 500 Hz one more step of -1 adds (a_c - d) h = 0.009 deg/s: from q = 0.0061 at
+    w = -0.100 the coast would turn at 0.0061 - 0.1^2/1 = -0.0039 (short of -0.75 E), after
+    one more step at 0.0061 - 0.109^2/1 = -0.0058 (past it): the pulse ends now."""
+    assert K.pulse(-1.0, 0.0061, -0.100, 0.5, 5.0, 0.006, 1e-9) == -1.0
+    assert K.pulse(-1.0, 0.0061, -0.100, 0.5, 5.0, 0.006, 0.002) == 0.0
+    assert K.pulse(1.0, -0.0061, 0.100, -0.5, 5.0, 0.006, 0.002) == 0.0
+    assert K.pulse(-1.0, 0.0061, -0.080, 0.5, 5.0, 0.006, 0.002) == -1.0  # -0.0018: on

@@ -89,3 +89,25 @@ def test_same_phase_same_scores():
     a = [s.as_dict() for s in scores(phase)]
     b = [s.as_dict() for s in scores(phase)]
     assert a == b
+
+
+@pytest.mark.parametrize("path", PHASE_FILES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("seed", [None, 5])
+def test_on_off_actuator_meets_the_acceptance_with_few_designed_pulses(path, seed):
+    """``--actuator relay`` on every shipped phase: the acceptance met and at most 10
+    transitions/s once settled (the target for an on/off actuator; docs/CHATTER.md's floor
+    for these disturbances is 1.5-3.6 /s), with pulses longer than one sample (the Schmitt
+    trigger's were one or two, docs/CHATTER.md "Why it chatters")."""
+    from adrc_attitude.sim.scoring import switching
+    from adrc_attitude.sim.simulation import with_actuator
+    phase = with_actuator(load_phase(path), "relay")
+    plant = phase.plant.from_mapping({"seed": seed}, base=phase.plant) if seed else None
+    logs = run_phase(phase, plant)
+    for s in score_run(phase, logs):
+        assert s.passed, s
+        assert s.switches_per_s_settled <= 10.0, s
+    for a, lg in logs.items():
+        for r in switching(phase, a, lg.t, lg.col("relay"), lg.dist_deg_s2,
+                           phase.schedule.times_s):
+            one_sample = r["pulse_width_hist"][0]         # pulses of 0-4 ms
+            assert r["pulses"] and one_sample <= r["pulses"] // 4, r

@@ -78,6 +78,14 @@ class ControllerConfig:
     #: [s] rate weight of s = e + tau*e_dot (enhanced)
     switching_tau_s: float = _tuned(0.12, 0.02, 0.5, ("enhanced",), log=True)
     compensate: bool = True              #: subtract z3/a_c from the relay output
+    #: [deg] with ``output_mode: relay``, the band the designed-pulse stage holds the
+    #: deviation in (0: the paper's Schmitt trigger drives the on/off actuator)
+    pulse_band_deg: float = 0.006
+    #: [s] time constant of the low-pass on z3 that sizes the pulses (0: none)
+    pulse_filter_s: float = 0.0
+    #: [rad/s] with ``output_mode: relay``, the observer bandwidth instead of
+    #: ``neso_omega_o_rad_s`` (0: the same observer for both actuators)
+    pulse_omega_o_rad_s: float = 0.0
     #: what the observer integrates as the input: "applied", the drive's report of the
     #: torque it was set to over each sample (JointState.effort; the command it sent where a
     #: sample has none), or "sent", the command as computed (the paper's)
@@ -160,6 +168,8 @@ class ControllerConfig:
             require(self.e_max_deg > 0.0, "e_max_deg", "must be > 0", self.e_max_deg)
             require(self.switching_tau_s >= 0.0, "switching_tau_s", "must be >= 0",
                     self.switching_tau_s)
+            for name in ("pulse_band_deg", "pulse_filter_s", "pulse_omega_o_rad_s"):
+                require(getattr(self, name) >= 0.0, name, "must be >= 0", getattr(self, name))
         if kind in ("relay", "relay_rate"):
             require(self.relay_theta_d_deg > 0.0, "relay_theta_d_deg", "must be > 0",
                     self.relay_theta_d_deg)
@@ -192,6 +202,8 @@ class ControllerConfig:
         the error polynomial ``(s + w)^3``: ``-beta0i * k_i = (3w, 3w^2, w^3)`` (Gao's
         bandwidth rule applied to Han's fal, docs/MATH.md section 4)."""
         w = self.neso_omega_o_rad_s
+        if self.output_mode == "relay" and self.pulse_omega_o_rad_s > 0.0:
+            w = self.pulse_omega_o_rad_s
         if w <= 0.0:
             return (self.beta01, self.beta02, self.beta03)
         k = [self.delta_deg ** (a - 1.0) for a in (self.fal_alpha1, self.fal_alpha2,

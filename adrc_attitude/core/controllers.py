@@ -58,6 +58,11 @@ def params(cfg: ControllerConfig) -> np.ndarray:
         p[K.P_TAU] = 0.0 if kind == "literal" else cfg.switching_tau_s
         p[K.P_RELOUT] = cfg.output_mode == "relay"
         p[K.P_COMP] = bool(cfg.compensate)
+        # the designed-pulse stage drives the on/off actuator (the literal paper: its trigger)
+        relay_out = cfg.output_mode == "relay" and kind == "enhanced"
+        p[K.P_PBAND] = cfg.pulse_band_deg if relay_out else 0.0
+        tf = cfg.pulse_filter_s
+        p[K.P_PFILT] = 1.0 - math.exp(-dt / tf) if tf > 0.0 else 1.0
     if kind in ("relay", "relay_rate", "pid"):
         p[K.P_RFA] = math.exp(-2.0 * math.pi * cfg.rate_filter_hz * dt)
     if kind in ("relay", "relay_rate"):

@@ -27,16 +27,16 @@ ENHANCED, LITERAL, RELAY, RELAY_RATE, LADRC, PID = range(6)
 (P_KIND, P_DT, P_UMAX, P_AC, P_INVAC, P_R, P_SIGN,
  P_B1, P_B2, P_B3, P_DELTA, P_A1, P_A2, P_A3, P_K1, P_K2, P_K3,
  P_TH0, P_KTH, P_THMAX, P_H0, P_EMAX, P_TAU, P_RELOUT, P_COMP,
- P_RFA, P_RTH, P_RH, P_KP, P_KD, P_KI, P_L1, P_L2, P_L3) = range(34)
-NP = 34
+ P_RFA, P_RTH, P_RH, P_KP, P_KD, P_KI, P_L1, P_L2, P_L3, P_PBAND, P_PFILT) = range(36)
+NP = 36
 
 # --- state --------------------------------------------------------------------------------
 (S_STARTED, S_U, S_REL, S_X1, S_X2, S_Z1, S_Z2, S_Z3, S_TH, S_H, S_S,
- S_PREV, S_RATE, S_INT, S_C1, S_C2, S_C3) = range(17)
-NS = 17
+ S_PREV, S_RATE, S_INT, S_C1, S_C2, S_C3, S_Z3F) = range(18)
+NS = 18
 
 STATE_FIELDS = ("x1_deg", "x2_deg_s", "z1_deg", "z2_deg_s", "z3_deg_s2", "theta_d_deg", "h",
-                "s_deg", "relay", "u")
+                "s_deg", "relay", "u", "z3f_deg_s2")
 
 
 # --- blocks -------------------------------------------------------------------------------
@@ -115,6 +115,50 @@ def relay(state, e, theta_d, hyst):
 
 
 @_jit()
+def pulse(state, q, w, d, a_c, band, h):
+    """The next state (-1, 0, +1) of the designed-pulse relay stage (docs/MATH.md section
+    5b) for an on/off actuator of authority ``a_c``. ``q`` and ``w`` are the axis's
+    deviation from its reference profile and the rate of it, ``d`` the acceleration that
+    acts with the relay off (the estimated disturbance less the profile's own
+    acceleration), ``band`` the half-width the deviation is held in, ``h`` the step.
+
+    Off, the stage fires when the axis, braked from now at full authority, would stop at
+    or past an edge of the band and is not already coming back. On, it holds the pulse
+    until the axis coasting under ``d`` alone would turn short of the far edge, at
+    ``0.75 band`` (or, with ``d`` pushing the same way as the pulse, until the rate has
+    reversed): each pulse is sized to the band and the disturbance, and the far side need
+    not fire. The pulse ends on the step after which one more would carry the turn past
+    that point: a whole-sample pulse errs short, and the far side stays off."""
+    outer = 1.25 * band
+    far = 0.75 * band                         # where the coast should turn: short of the
+    if state == 0.0:                          # far edge, so that the far side stays off
+        if w >= 0.0 or q >= outer:
+            brake = a_c - d
+            brake = brake if brake > 0.1 * a_c else 0.1 * a_c
+            if q + w * abs(w) / (2.0 * brake) >= band:
+                return -1.0
+        if w <= 0.0 or q <= -outer:
+            brake = a_c + d
+            brake = brake if brake > 0.1 * a_c else 0.1 * a_c
+            if q + w * abs(w) / (2.0 * brake) <= -band:
+                return 1.0
+        return 0.0
+    if state < 0.0:
+        if w >= 0.0 or q >= outer:
+            return -1.0
+        w1 = w - (a_c - d) * h                # the rate after one more step on
+        if d <= 0.0 or q - w1 * w1 / (2.0 * d) <= -far:
+            return 0.0
+        return -1.0
+    if w <= 0.0 or q <= -outer:
+        return 1.0
+    w1 = w + (a_c + d) * h
+    if d >= 0.0 or q - w1 * w1 / (2.0 * d) >= far:
+        return 0.0
+    return 1.0
+
+
+@_jit()
 def shape(z3, e, theta_d0, k_d, theta_d_max, h0, e_max):
     """The adaptive deadband and hysteresis (docs/MATH.md section 5): ``(theta_D, h)``."""
     th = theta_d0 + k_d * abs(z3)
@@ -151,6 +195,7 @@ def step(p, s, sp, y, fresh):
     h = p[P_DT]
     if kind == ENHANCED or kind == LITERAL:
         x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_SIGN] != 0.0)
+        a_ref = (x2 - s[S_X2]) / h
         if not fresh:
             y = s[S_Z1]                            # innovation zero
         z1, z2, z3 = neso(s[S_Z1], s[S_Z2], s[S_Z3], y, s[S_U], p[P_B1], p[P_B2], p[P_B3],
@@ -158,8 +203,13 @@ def step(p, s, sp, y, fresh):
                           p[P_AC], h)
         e = x1 - z1
         th, hy = shape(z3, e, p[P_TH0], p[P_KTH], p[P_THMAX], p[P_H0], p[P_EMAX])
-        sw = e + p[P_TAU] * (x2 - z2)
-        rel = relay(s[S_REL], sw, th, hy)
+        z3f = s[S_Z3F] + p[P_PFILT] * (z3 - s[S_Z3F])
+        if p[P_PBAND] > 0.0:                     # the on/off actuator's pulses
+            th, sw = p[P_PBAND], e
+            rel = pulse(s[S_REL], -e, z2 - x2, z3f - a_ref, p[P_AC], th, h)
+        else:
+            sw = e + p[P_TAU] * (x2 - z2)
+            rel = relay(s[S_REL], sw, th, hy)
         if p[P_RELOUT] != 0.0:
             u = rel * p[P_UMAX]
         else:
@@ -167,6 +217,7 @@ def step(p, s, sp, y, fresh):
             u = clip(u, p[P_UMAX])
         s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3] = x1, x2, z1, z2, z3
         s[S_TH], s[S_H], s[S_S], s[S_REL], s[S_U] = th, hy, sw, rel, u
+        s[S_Z3F] = z3f
         return u
     if kind == RELAY or kind == RELAY_RATE:
         if not fresh:
@@ -237,6 +288,7 @@ def reset(p, s, y, keep_disturbance, keep_rate):
     if adrc:
         s[S_TH], s[S_H] = p[P_TH0], p[P_H0]
     s[S_Z3] = z3
+    s[S_Z3F] = z3
     s[S_C3] = z3
     if keep_r:
         if filt:
@@ -279,12 +331,13 @@ def state_fields(p, s, out):
     """The internal signals in the order of :data:`STATE_FIELDS` (0.0 where a controller
     does not have one) into ``out``."""
     kind = int(p[P_KIND])
-    for i in range(10):
+    for i in range(11):
         out[i] = 0.0
     out[9] = s[S_U]
     if kind == ENHANCED or kind == LITERAL:
         out[0], out[1], out[2], out[3], out[4] = s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3]
         out[5], out[6], out[7], out[8] = s[S_TH], s[S_H], s[S_S], s[S_REL]
+        out[10] = s[S_Z3F]
     elif kind == RELAY or kind == RELAY_RATE:
         out[3], out[5], out[6], out[7], out[8] = s[S_RATE], p[P_RTH], p[P_RH], s[S_S], s[S_REL]
     elif kind == LADRC:
@@ -301,6 +354,7 @@ def restore(p, s, f):
     s[S_STARTED] = 1.0
     s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3] = f[0], f[1], f[2], f[3], f[4]
     s[S_TH], s[S_H], s[S_S], s[S_REL], s[S_U] = f[5], f[6], f[7], float(int(f[8])), f[9]
+    s[S_Z3F] = f[10]
 
 
 @_jit()
@@ -363,6 +417,7 @@ def warm():
     neso(0.0, 0.0, 0.0, 0.0, 0.0, -1.0, -1.0, -1.0, 0.01, 1.0, 0.5, 0.25, 1.0, 1.0, 1.0, 1.0,
          0.002)
     relay(0.0, 0.0, 1.0, 0.1)
+    pulse(0.0, 0.0, 0.0, 0.0, 1.0, 0.01, 0.002)
     shape(0.0, 0.0, 1.0, 0.0, 1.0, 0.1, 1.0)
     fal(0.0, 0.5, 0.01)
     return time.perf_counter() - t0

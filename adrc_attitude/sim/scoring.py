@@ -221,3 +221,17 @@ def switching(phase, axis, t, relay, dist_deg_s2, target_times_s):
                      "over_floor": rate / floor if floor and math.isfinite(floor) else math.nan,
                      "pulses": len(ps), "pulse_width_hist": [int(x) for x in hist]})
     return rows
+
+
+def switching_table(rows) -> list:
+    """Markdown lines of :func:`switching` rows: transitions/s once settled, the floor, the
+    ratio, the pulse count and the pulse-width histogram (``report`` and ``simulate``)."""
+    bins = [f"{lo:g}-{hi:g}" if hi != float("inf") else f">{lo:g}"
+            for lo, hi in zip(PULSE_BINS_MS[:-1], PULSE_BINS_MS[1:])]
+    md = ["| axis | from [s] | transitions/s | mean abs disturbance [deg/s^2] | floor [/s] "
+          "| over the floor | pulses | pulse widths [ms]: " + ", ".join(bins) + " |",
+          "|---|---|---|---|---|---|---|---|"]
+    return md + [f"| {r['axis']} | {r['t_start_s']:g} | {r['transitions_per_s']:.1f} | "
+                 f"{r['disturbance_deg_s2']:.3f} | {r['floor_per_s']:.2f} | "
+                 f"{r['over_floor']:.1f} | {r['pulses']} | "
+                 f"{' / '.join(str(x) for x in r['pulse_width_hist'])} |" for r in rows]

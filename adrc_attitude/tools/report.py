@@ -55,23 +55,14 @@ def write_report(out_dir, phase, scores, ser, counts, gaps):
         pub, lost, dup = (q["published"], q["lost"], q["duplicates"]) if q else ("-",) * 3
         md.append(f"| `{t}` | {n} | {pub} | {lost} | {dup} | {g.get('median_period_ms')} | "
                   f"{g.get('gaps')} | {g.get('longest_gap_ms')} |")
-    from adrc_attitude.sim.scoring import PULSE_BINS_MS, switching
+    from adrc_attitude.sim.scoring import switching, switching_table
     rows = [r for a, d in ser.items()
             for r in switching(phase, a, d["t"], d["relay"], d["dist_deg_s2"], d["times_s"])]
     if rows:
-        bins = [f"{lo:g}-{hi:g}" if hi != float("inf") else f">{lo:g}"
-                for lo, hi in zip(PULSE_BINS_MS[:-1], PULSE_BINS_MS[1:])]
         md += ["", "Relay switching once settled (from each step plus the settling limit to "
                "the next; the floor is the ideal one-sided limit cycle for the segment's "
                "mean |disturbance| on the tolerance band, docs/CHATTER.md; pulse widths on "
-               "the recording's truth time base):", "",
-               "| axis | from [s] | transitions/s | mean abs disturbance [deg/s^2] | floor [/s] "
-               "| over the floor | pulses | pulse widths [ms]: " + ", ".join(bins) + " |",
-               "|---|---|---|---|---|---|---|---|"]
-        md += [f"| {r['axis']} | {r['t_start_s']:g} | {r['transitions_per_s']:.1f} | "
-               f"{r['disturbance_deg_s2']:.3f} | {r['floor_per_s']:.2f} | "
-               f"{r['over_floor']:.1f} | {r['pulses']} | "
-               f"{' / '.join(str(x) for x in r['pulse_width_hist'])} |" for r in rows]
+               "the recording's truth time base):", ""] + switching_table(rows)
     md += [""] + [f"![{f.name}]({f.name})" for f in figs]
     (out / "report.md").write_text("\n".join(md) + "\n")
     return out / "report.md"

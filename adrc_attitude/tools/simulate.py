@@ -16,7 +16,7 @@ import sys
 from adrc_attitude.cli import parse_overrides, run_main
 from adrc_attitude.core.config import CONTROLLER_TYPES
 from adrc_attitude.sim.phase import load_phase
-from adrc_attitude.sim.scoring import format_table
+from adrc_attitude.sim.scoring import format_table, switching, switching_table
 from adrc_attitude.sim.simulation import run_phase, score_run, with_actuator, with_controller
 
 
@@ -121,9 +121,13 @@ def main(argv=None):
     scores = score_run(phase, logs)
     ok = all(s.passed for s in scores)
     ctype = phase.controller.core.controller_type
+    sw = [r for a, lg in logs.items()
+          for r in switching(phase, a, lg.t, lg.col("relay"), lg.dist_deg_s2,
+                             phase.schedule.times_s)]
     if args.json:
         print(json.dumps({"phase": phase.name, "controller": ctype, "passed": ok,
-                          "steps": [s.as_dict() for s in scores]}, indent=1))
+                          "steps": [s.as_dict() for s in scores], "switching": sw},
+                         indent=1))
     else:
         how = f"timing of {args.timing}" if args.timing else "ideal timing"
         print(format_table(scores, f"phase {phase.name}, controller {ctype}, offline simulator, "
@@ -131,6 +135,10 @@ def main(argv=None):
         print(f"acceptance (settle < {phase.scoring.settle_limit_s} s, overshoot <= "
               f"{phase.scoring.overshoot_limit_deg} deg, |ss error| <= "
               f"{phase.scoring.tolerance_deg} deg): {'PASS' if ok else 'FAIL'}")
+        if any(r["pulses"] for r in sw):
+            print("relay switching once settled (the floor: docs/CHATTER.md, on the "
+                  "tolerance band):")
+            print("\n".join(switching_table(sw)))
     if args.plot:
         from adrc_attitude.sim.plots import plot_axis
         for a, lg in logs.items():
