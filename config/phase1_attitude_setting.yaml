@@ -1,7 +1,7 @@
 # Phase 1: conventional attitude setting (paper Table 2; docs/SCENARIOS.md "Phase 1").
 # The enhanced controller's gains are the ones `tune` found (each line marked "tuned",
 # with the value of the paper's file, config/paper/phase1_attitude_setting.yaml, beside it):
-#   tune config/paper/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
+#   tune config/paper/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json --set observer_input=applied --wide 32 --max-switching 5 --min-wide 0.5
 # Why they ship: docs/tools.md "Tuning" and results/LIVE.md. Everything else is the
 # paper's file.
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -16,18 +16,18 @@ controller:
     setpoint_max_deg: 30.0
     controller_type: enhanced
     a_c_deg_s2: 5.0                     # Table 2
-    r_deg_s2: 3.62013  # tuned; the paper's file: 3.0 (Table 2 gives 5 (= a_c): r < a_c - |a_d| is needed to follow the profile; braking margin (README, "Test phases"))
-    h0: 0.642817  # tuned; the paper's file: 0.1 (Table 2)
+    r_deg_s2: 2.87599  # tuned; the paper's file: 3.0 (Table 2 gives 5 (= a_c): r < a_c - |a_d| is needed to follow the profile; braking margin (README, "Test phases"))
+    h0: 0.556214  # tuned; the paper's file: 0.1 (Table 2)
     e_max_deg: 0.01                     # Table 2
-    theta_d0_deg: 0.00338334  # tuned; the paper's file: 0.001 (Table 2)
+    theta_d0_deg: 0.0026344  # tuned; the paper's file: 0.001 (Table 2)
     k_d_deg_per_deg_s2: 0.01            # Table 2
     theta_d_max_deg: 0.004              # project's clamp (docs/MATH.md s5, adaptive.py)
     beta01: -20.0                       # Table 2
     beta02: -300.0                      # Table 2
     beta03: -20.0                       # Table 2
-    delta_deg: 0.00262365  # tuned; the paper's file: 0.01 (not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README))
-    switching_tau_s: 0.0868335  # tuned; the paper's file: 0.12 (s = e + tau*e_dot (docs/MATH.md s5))
-    neso_omega_o_rad_s: 14.873  # tuned; not in the paper (0: the Table betas)
+    delta_deg: 0.0257611  # tuned; the paper's file: 0.01 (not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README))
+    switching_tau_s: 0.0720641  # tuned; the paper's file: 0.12 (s = e + tau*e_dot (docs/MATH.md s5))
+    neso_omega_o_rad_s: 16.3048  # tuned; not in the paper (0: the Table betas)
     observer_input: applied   # not in the paper (which integrates the command as computed:
     #                           sent): the drive's report in JointState.effort; docs/MATH.md 4
 plant:

@@ -1,7 +1,7 @@
 # Phase 2: separation test, hold the connector's yaw (paper Table 3; docs/SCENARIOS.md "Phase 2").
 # The enhanced controller's gains are the ones `tune` found (each line marked "tuned",
 # with the value of the paper's file, config/paper/phase2_separation_hold.yaml, beside it):
-#   tune config/paper/phase2_separation_hold.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
+#   tune config/paper/phase2_separation_hold.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json --set observer_input=applied --wide 32 --max-switching 5 --min-wide 0.45
 # Why they ship: docs/tools.md "Tuning" and results/LIVE.md. Everything else is the
 # paper's file.
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -15,18 +15,18 @@ controller:
     setpoint_max_deg: 30.0
     controller_type: enhanced
     a_c_deg_s2: 14.0                    # Table 3
-    r_deg_s2: 5.25998  # tuned; the paper's file: 1.0 (Table 3)
-    h0: 0.22083  # tuned; the paper's file: 0.1 (Table 3)
+    r_deg_s2: 5.69898  # tuned; the paper's file: 1.0 (Table 3)
+    h0: 0.0622503  # tuned; the paper's file: 0.1 (Table 3)
     e_max_deg: 0.01                     # Table 3
-    theta_d0_deg: 0.00202251  # tuned; the paper's file: 0.001 (Table 3)
+    theta_d0_deg: 0.0036509  # tuned; the paper's file: 0.001 (Table 3)
     k_d_deg_per_deg_s2: 0.01            # Table 3
     theta_d_max_deg: 0.004              # project's clamp
     beta01: -60.0                       # Table 3
     beta02: -1000.0                     # Table 3
     beta03: -60.0                       # Table 3
-    delta_deg: 0.00274953  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
-    switching_tau_s: 0.0217223  # tuned; the paper's file: 0.12
-    neso_omega_o_rad_s: 30.1885  # tuned; not in the paper (0: the Table betas)
+    delta_deg: 0.0114399  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
+    switching_tau_s: 0.0360679  # tuned; the paper's file: 0.12
+    neso_omega_o_rad_s: 40.1292  # tuned; not in the paper (0: the Table betas)
     pulse_omega_o_rad_s: 60.0           # not in the paper: with --actuator relay, the
     pulse_filter_s: 0.1                 # on/off actuator's observer and pulse sizing (docs/MATH.md 2b)
     observer_input: applied   # not in the paper (which integrates the command as computed:

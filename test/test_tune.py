@@ -119,6 +119,43 @@ def test_choose_orders_pass_share_then_switching_then_cost():
     assert tuning.choose(ev)[0] == "d"
 
 
+def test_design_draws_wide_runs_apart_and_evaluation_scores_them_apart():
+    from adrc_attitude.sim.campaign import JOINT
+    d = tuning.design(2, 1, 7, n_wide=3)
+    assert [r.wide for r in d] == [False, False, False, True, True, True]
+    assert tuning.design(2, 1, 7)[:3] == d[:3]                 # the rest is unchanged
+    for r in d[3:]:
+        assert all(lo <= r.factors[k] <= hi for k, (lo, hi) in JOINT.items())
+    phase = with_controller(load_phase(PHASE3), "ladrc")
+    e = tuning.evaluate(phase, [phase.controller.core], d)[0]
+    assert (e.runs, e.wide_runs) == (3, 3)
+    # the wide runs, one at a time in the scalar simulator, give the wide pass share
+    from dataclasses import replace
+    from adrc_attitude.sim.batch_sim import scalar_phase
+    from adrc_attitude.sim.campaign import plant_for, ticks_for
+    ok = []
+    for r in d[3:]:
+        p = scalar_phase(phase, plant_for(phase, r.factors, r.seed), phase.controller.core)
+        ok.append(all(s.passed for s in score_run(p, run_phase(
+            p, tick_steps=ticks_for(phase, r.factors, r.seed)))))
+    assert e.wide_pass_share == pytest.approx(sum(ok) / 3)
+    assert e.objectives()[1] == pytest.approx(1.0 - e.wide_pass_share)
+    assert math.isfinite(e.nominal_switches_per_s)
+    assert replace(e, wide_runs=0, wide_pass_share=math.nan).objectives()[1] == 0.0
+
+
+def test_choose_caps_the_nominal_switching_then_asks_for_the_wide_share():
+    def E(pass_share, sof, wide, nominal_sw, effort=1.0, settle=1.0):
+        return tuning.Evaluation(pass_share, sof, sof, effort, settle, 10, wide, nominal_sw, 8)
+    ev = [("fast", E(1.0, 2.0, 0.8, 9.0)), ("calm", E(1.0, 1.0, 0.3, 3.0)),
+          ("both", E(1.0, 1.5, 0.55, 4.0)), ("fails", E(0.9, 0.5, 1.0, 1.0))]
+    assert tuning.choose(ev)[0] == "fast"                       # the most robust
+    assert tuning.choose(ev, max_switching=5.0)[0] == "both"    # the most robust under 5 /s
+    assert tuning.choose(ev, max_switching=5.0, min_wide=0.2)[0] == "calm"
+    assert tuning.choose(ev, max_switching=1.0)[0] == "fast"    # none meets it: no cap
+    assert tuning.choose(ev, min_wide=0.9)[0] == "fast"         # none meets it: the best
+
+
 def test_tuned_file_sets_the_gains_and_leaves_the_input_alone(tmp_path):
     out = tmp_path / "t.yaml"
     before = _sha(PHASE3)
@@ -150,6 +187,17 @@ def test_tune_writes_a_loadable_file_and_refuses_to_overwrite(tmp_path):
     ph = load_phase(out)
     for k, v in summary["params"].items():
         assert getattr(ph.controller.core, k) == pytest.approx(v, rel=1e-5)
+    fixed = _run([str(PHASE3), "--controller", "ladrc", "--out", str(tmp_path / "f.yaml"),
+                  *SMALL, "--run-dir", str(tmp_path / "runs2"), "--set", "r_deg_s2=2.5",
+                  "--set", "observer_input=sent", "--wide", "1", "--max-switching", "5",
+                  "--min-wide", "0.5"], tmp_path)
+    assert fixed.returncode == 0, fixed.stderr
+    assert "r_deg_s2" not in json.loads(fixed.stdout)["params"]      # fixed, not searched
+    ph = load_phase(tmp_path / "f.yaml")
+    assert ph.controller.core.r_deg_s2 == 2.5 and ph.controller.core.observer_input == "sent"
+    head = (tmp_path / "f.yaml").read_text()
+    assert "--set r_deg_s2=2.5 --set observer_input=sent --wide 1" in head
+    assert "set by tune --set" in head and "+ 1 wide-joint runs" in head
     again = _run([str(PHASE3), "--controller", "ladrc", "--out", str(out), *SMALL,
                   "--run-dir", str(tmp_path / "runs")], tmp_path)
     assert again.returncode == 2 and "exists" in again.stderr
@@ -162,6 +210,9 @@ def test_tune_writes_a_loadable_file_and_refuses_to_overwrite(tmp_path):
     (["--controller", "pid", "--trials", "0"], "--trials must be at least 1"),
     (["--controller", "pid", "--storage", "nosuchdb://x"], "cannot open storage"),
     (["--controller", "pid", "--out", "PHASE"], "never changed"),
+    (["--controller", "pid", "--wide", "-1"], "--mild and --wide must be >= 0"),
+    (["--controller", "pid", "--max-switching", "0"], "--max-switching must be > 0"),
+    (["--controller", "pid", "--min-wide", "2"], "--min-wide must be in [0, 1]"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, args, needle):
     args = [str(PHASE3) if a == "PHASE" else a for a in args]

@@ -5,17 +5,22 @@ of candidate gains on the batch simulator, the choice of the best trial and the 
 phase file.
 
 - A **design** is a fixed list of runs ``(factors, seed)``: nominal runs that differ in
-  their noise seed, and runs with every factor of the campaign's mild joint design
+  their noise seed, runs with every factor of the campaign's mild joint design
   (:data:`adrc_attitude.sim.campaign.JOINT_MILD`: inertia, authority, noise, quantisation,
-  delay, saturation, disturbance, late ticks) drawn at once. Every candidate meets the same
-  runs (common random numbers), so two candidates differ by their gains only.
+  delay, saturation, disturbance, late ticks) drawn at once, and optionally runs of its
+  wide joint design (:data:`adrc_attitude.sim.campaign.JOINT`, where many runs cannot pass:
+  they measure robustness, not acceptance). Every candidate meets the same runs (common
+  random numbers), so two candidates differ by their gains only.
 - :func:`evaluate` runs every candidate on every run of the design in one lockstep batch
-  and returns, per candidate, the four objectives in their order of importance: the share
-  of runs that fail the phase's acceptance, relay transitions per second (settled, worst
-  axis) over the floor of an ideal limit cycle for the phase's disturbance
+  and returns, per candidate, the objectives in their order of importance: the share of
+  nominal and mild runs that fail the phase's acceptance, the share of wide runs that fail
+  it, relay transitions per second (settled, worst axis; nominal and mild runs) over the
+  floor of an ideal limit cycle for the phase's disturbance
   (:func:`adrc_attitude.sim.scoring.switching_floor_per_s`), the effort ``int |u| dt``, and
   the worst settling time.
-- :func:`choose` picks one trial from the evaluated ones in that order.
+- :func:`choose` picks one trial from the evaluated ones in that order; a cap on the
+  nominal runs' switching (``max_switching``, a test procedure's limit) comes before the
+  wide runs.
 """
 from dataclasses import dataclass
 import math
@@ -28,29 +33,36 @@ from adrc_attitude.sim.batch_sim import run_batch, score_batch
 from adrc_attitude.core.config import ControllerConfig, search_space
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.sim.phase import load_phase
-from adrc_attitude.sim.campaign import JOINT_MILD, plant_for, summarise, ticks_for
+from adrc_attitude.sim.campaign import JOINT, JOINT_MILD, plant_for, summarise, ticks_for
 from adrc_attitude.sim.scoring import switching_floor_per_s
 
 HELD_OUT_OFFSET = 50_000          # held-out designs draw from seeds this far away
-OBJECTIVES = ("fail_share", "switching_over_floor", "effort_u_s", "settle_s")
+OBJECTIVES = ("fail_share", "wide_fail_share", "switching_over_floor", "effort_u_s",
+              "settle_s")
 
 
 @dataclass(frozen=True)
 class DesignRun:
     factors: dict
     seed: int
+    wide: bool = False          #: drawn from the wide joint design (robustness)
 
 
-def design(n_nominal: int, n_mild: int, seed: int):
-    """``n_nominal`` nominal runs (seeds ``seed, seed+1, ..``) and ``n_mild`` runs drawn
-    from the mild joint design (factors from ``default_rng(seed)``, seeds from
-    ``seed + 1000``). The held-out design of a study is ``design(.., seed +
+def design(n_nominal: int, n_mild: int, seed: int, n_wide: int = 0):
+    """``n_nominal`` nominal runs (seeds ``seed, seed+1, ..``), ``n_mild`` runs drawn from
+    the mild joint design (factors from ``default_rng(seed)``, seeds from ``seed + 1000``)
+    and ``n_wide`` from the wide one (factors from ``default_rng(seed + 1)``, seeds from
+    ``seed + 2000``). The held-out design of a study is ``design(.., seed +
     HELD_OUT_OFFSET)``: other seeds, other draws."""
     runs = [DesignRun({}, seed + i) for i in range(n_nominal)]
     rng = np.random.default_rng(seed)
     for j in range(n_mild):
         runs.append(DesignRun({k: float(rng.uniform(lo, hi)) for k, (lo, hi)
                                in JOINT_MILD.items()}, seed + 1000 + j))
+    rng = np.random.default_rng(seed + 1)
+    for j in range(n_wide):
+        runs.append(DesignRun({k: float(rng.uniform(lo, hi)) for k, (lo, hi)
+                               in JOINT.items()}, seed + 2000 + j, wide=True))
     return runs
 
 
@@ -65,16 +77,24 @@ def phase_floor(phase) -> float:
 
 @dataclass
 class Evaluation:
+    """One candidate on a design. ``pass_share``, the switching, the effort and the
+    settling are over the nominal and mild runs; ``wide_pass_share`` over the wide runs
+    (NaN without any), ``nominal_switches_per_s`` over the nominal runs alone."""
+
     pass_share: float
     switches_per_s: float
     switching_over_floor: float
     effort_u_s: float
     settle_s: float
     runs: int
+    wide_pass_share: float = math.nan
+    nominal_switches_per_s: float = math.nan
+    wide_runs: int = 0
 
     def objectives(self):
         """The values the study minimises, in :data:`OBJECTIVES` order."""
-        return (1.0 - self.pass_share, self.switching_over_floor, self.effort_u_s,
+        wide = 1.0 - self.wide_pass_share if self.wide_runs else 0.0
+        return (1.0 - self.pass_share, wide, self.switching_over_floor, self.effort_u_s,
                 self.settle_s)
 
 
@@ -89,6 +109,7 @@ class Prepared:
 
     plants: list
     ticks: np.ndarray        # (steps, runs) core steps per period, or None: ideal timing
+    kinds: tuple = ()        # per run: "nominal", "mild" or "wide"
 
 
 def prepare(phase, runs, timing=None) -> Prepared:
@@ -106,7 +127,8 @@ def prepare(phase, runs, timing=None) -> Prepared:
     if any(t is not None for t in ticks):
         one = np.stack([np.ones(steps, dtype=np.int64) if t is None else t for t in ticks],
                        axis=1)
-    return Prepared(plants, one)
+    kinds = tuple("wide" if r.wide else ("mild" if r.factors else "nominal") for r in runs)
+    return Prepared(plants, one, kinds)
 
 
 def evaluate(phase, candidates, runs, progress=None, timing=None):
@@ -116,6 +138,7 @@ def evaluate(phase, candidates, runs, progress=None, timing=None):
     :func:`prepare`."""
     prep = runs if isinstance(runs, Prepared) else prepare(phase, runs, timing)
     plants = prep.plants
+    kinds = prep.kinds
     n = len(plants)
     ts = None if prep.ticks is None else np.tile(prep.ticks, (1, len(candidates)))
     ctrls = [c for c in candidates for _ in range(n)]
@@ -126,10 +149,13 @@ def evaluate(phase, candidates, runs, progress=None, timing=None):
     limit = phase.scoring.settle_limit_s
     out = []
     for i in range(len(candidates)):
-        mine = scores[i * n:(i + 1) * n]
+        every = scores[i * n:(i + 1) * n]
+        wide = [sc for sc, k in zip(every, kinds) if k == "wide"]
+        mine = [sc for sc, k in zip(every, kinds) if k != "wide"]
         summ = [summarise(sc) for sc in mine]
         sw = [max((_finite(s.switches_per_s_settled, 0.0) for s in sc), default=0.0)
               for sc in mine]
+        nominal = [r for r, k in zip(sw, (k for k in kinds if k != "wide")) if k == "nominal"]
         eff = [sum(_finite(s.effort_u_s, 0.0) for s in sc) for sc in mine]
         settle = [_finite(s["settle_s"], 2.0 * limit) if not math.isnan(s["settle_s"])
                   else 0.0 for s in summ]
@@ -138,7 +164,11 @@ def evaluate(phase, candidates, runs, progress=None, timing=None):
             pass_share=float(np.mean([s["passed"] for s in summ])),
             switches_per_s=rate,
             switching_over_floor=rate / floor if floor > 0.0 else rate,
-            effort_u_s=float(np.mean(eff)), settle_s=float(np.mean(settle)), runs=n))
+            effort_u_s=float(np.mean(eff)), settle_s=float(np.mean(settle)), runs=len(mine),
+            wide_pass_share=float(np.mean([summarise(sc)["passed"] for sc in wide]))
+            if wide else math.nan,
+            nominal_switches_per_s=float(np.mean(nominal)) if nominal else math.nan,
+            wide_runs=len(wide)))
     return out
 
 
@@ -155,14 +185,26 @@ def space(phase, controller_type: str) -> dict:
     return {k: (*s.bounds(base), s.log) for k, s in search_space(controller_type).items()}
 
 
-def choose(evaluated):
-    """The best of ``[(key, Evaluation)]``: the highest pass share; of those, switching
-    within 10 % (or 0.1 of the floor) of the lowest; of those, the least
-    ``effort / min effort + settle / min settle``. Returns ``(key, Evaluation)``."""
+def choose(evaluated, max_switching=None, min_wide=None):
+    """The best of ``[(key, Evaluation)]``: the highest pass share; of those, the ones
+    whose nominal runs switch at most ``max_switching`` times a second (if any does); of
+    those, the ones that pass at least ``min_wide`` of the wide runs (if any does; without
+    ``min_wide``, or if none does, the highest share); then switching within 10 % (or 0.1
+    of the floor) of the lowest; then the least ``effort / min effort + settle / min
+    settle``. Returns ``(key, Evaluation)``."""
     if not evaluated:
         raise ValueError("no evaluated trial to choose from")
     top = max(e.pass_share for _, e in evaluated)
     pool = [(k, e) for k, e in evaluated if e.pass_share >= top - 1e-12]
+    if max_switching is not None:
+        pool = [(k, e) for k, e in pool if e.nominal_switches_per_s <= max_switching] or pool
+    if any(e.wide_runs for _, e in pool):
+        wide = [(k, e) for k, e in pool if min_wide is not None
+                and _finite(e.wide_pass_share, 0.0) >= min_wide]
+        if not wide:
+            best = max(_finite(e.wide_pass_share, 0.0) for _, e in pool)
+            wide = [(k, e) for k, e in pool if _finite(e.wide_pass_share, 0.0) >= best - 1e-12]
+        pool = wide
     low = min(e.switching_over_floor for _, e in pool)
     pool = [(k, e) for k, e in pool if e.switching_over_floor <= 1.1 * low + 0.1]
     eff = max(min(e.effort_u_s for _, e in pool), 1e-9)
@@ -178,6 +220,15 @@ def yaml_number(v: float) -> str:
     elif "." not in text:
         text += ".0"
     return text
+
+
+def _scalar(v) -> str:
+    """A YAML scalar's text for a ``--set`` value."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return yaml_number(v)
+    return str(v)
 
 
 _TOP = re.compile(r"^\S")
@@ -203,10 +254,11 @@ def _set_in_section(lines, section, todo, note, src):
 
 
 def write_tuned(src, out, controller_type: str, values: dict, header, note: str,
-                actuator: str = None):
+                actuator: str = None, fixed: dict = None):
     """Write ``out``: the phase file ``src`` with the controller section's
     ``controller_type`` and ``values`` set (a line each, marked ``note``; with
-    ``actuator``, the controller's ``output_mode`` and the plant's ``actuator_mode`` too),
+    ``actuator``, the controller's ``output_mode`` and the plant's ``actuator_mode`` too;
+    ``fixed``, the parameters the study held fixed, each marked ``set by tune --set``),
     ``header`` comment lines first; every other line as it was. The result is loaded back
     before it is kept; ``src`` is never written."""
     src, out = pathlib.Path(src), pathlib.Path(out)
@@ -219,6 +271,9 @@ def write_tuned(src, out, controller_type: str, values: dict, header, note: str,
         ctrl["output_mode"] = actuator
         _set_in_section(lines, "plant", {"actuator_mode": actuator}, note, src)
     _set_in_section(lines, "controller", ctrl, note, src)
+    if fixed:
+        _set_in_section(lines, "controller", {k: _scalar(v) for k, v in fixed.items()},
+                        "set by tune --set", src)
     text = "\n".join([f"# {h}" if h else "#" for h in header] + lines) + "\n"
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp")

@@ -32,6 +32,7 @@ import sys
 import time
 import warnings
 
+from adrc_attitude.cli import parse_overrides
 from adrc_attitude.core.config import CONTROLLER_TYPES
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.sim.phase import PhaseFileError, load_phase
@@ -82,8 +83,21 @@ def build_parser():
                    help="nominal runs in the design (noise seeds)")
     p.add_argument("--mild", type=int, default=16, metavar="N",
                    help="runs drawn from the campaign's mild joint design")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="fix a controller parameter for the study (repeatable; not searched, "
+                        "written to the tuned file)")
+    p.add_argument("--wide", type=int, default=0, metavar="N",
+                   help="runs drawn from the campaign's wide joint design: robustness, an "
+                        "objective after the acceptance (default 0)")
+    p.add_argument("--max-switching", type=float, default=None, metavar="X",
+                   help="choose among the trials whose nominal runs switch at most X "
+                        "times a second (if any does), before the wide runs count")
+    p.add_argument("--min-wide", type=float, default=None, metavar="P",
+                   help="then among those that pass at least this share of the wide runs "
+                        "(if any does; default: the highest share)")
     p.add_argument("--held-out", type=int, default=48, metavar="N",
-                   help="runs of the held-out design (half nominal, half mild)")
+                   help="runs of the held-out design (half nominal, half mild; and as many "
+                        "wide runs as --wide)")
     p.add_argument("--actuator", choices=("torque", "relay"), default=None,
                    help="tune for this actuator (relay: the plant's on/off actuator and the "
                         "controller's relay output; default: the file's)")
@@ -103,8 +117,12 @@ def _check(args):
     for name in ("trials", "workers", "population", "nominal"):
         if getattr(args, name) < 1:
             raise TuneError(f"--{name} must be at least 1, got {getattr(args, name)}")
-    if args.mild < 0 or args.held_out < 2:
-        raise TuneError("--mild must be >= 0 and --held-out >= 2")
+    if args.mild < 0 or args.wide < 0 or args.held_out < 2:
+        raise TuneError("--mild and --wide must be >= 0 and --held-out >= 2")
+    if args.max_switching is not None and not args.max_switching > 0:
+        raise TuneError(f"--max-switching must be > 0, got {args.max_switching}")
+    if args.min_wide is not None and not 0.0 <= args.min_wide <= 1.0:
+        raise TuneError(f"--min-wide must be in [0, 1], got {args.min_wide}")
 
 
 def _settings(args, phase_text: str, timing_text: str = ""):
@@ -117,7 +135,8 @@ def _settings(args, phase_text: str, timing_text: str = ""):
             if timing_text else None,
             "controller": args.controller, "actuator": args.actuator,
             "seed": args.seed, "nominal": args.nominal,
-            "mild": args.mild, "population": args.population}
+            "mild": args.mild, "wide": args.wide, "population": args.population,
+            "fixed": {k: v for k, v in sorted(parse_overrides(args.set).items())}}
 
 
 def _storage(url):
@@ -165,13 +184,14 @@ def _alive(study):
                                                     TrialState.WAITING))
 
 
-def _phase(phase_file, controller, actuator):
-    phase = with_controller(load_phase(phase_file), controller)
+def _phase(phase_file, controller, actuator, fixed=None):
+    phase = with_controller(load_phase(phase_file), controller, **(fixed or {}))
     return with_actuator(phase, actuator) if actuator else phase
 
 
 def work(url, name, settings, phase_file, controller, target, population, seed, nominal,
-         mild, timing=None, actuator=None, quiet=True, worker=0, threads=None):
+         mild, timing=None, actuator=None, quiet=True, worker=0, threads=None, wide=0,
+         max_switching=None, min_wide=None, fixed=None):
     """One worker: ask up to a population of trials, evaluate them in one batch, tell,
     until the study holds ``target`` complete trials. Returns the trials it evaluated.
     ``threads``: the batch kernels' threads in this worker (default: every core)."""
@@ -181,10 +201,11 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
     from optuna.trial import TrialState
     study = _open_study(url, name, settings, population, seed + worker)
     storage = study._storage
-    phase = _phase(phase_file, controller, actuator)
-    ranges = tuning.space(phase, controller)
+    phase = _phase(phase_file, controller, actuator, fixed)
+    ranges = _space(phase, controller, fixed)
     # the design's plants and ticks do not depend on the candidates: built once
-    runs = tuning.prepare(phase, tuning.design(nominal, mild, seed), _timing_model(timing))
+    runs = tuning.prepare(phase, tuning.design(nominal, mild, seed, wide),
+                          _timing_model(timing))
     done = []
     t0 = time.monotonic()
     while not _STOP:
@@ -201,7 +222,7 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
         if finished:
             break
         if not quiet:
-            _progress(study, target, time.monotonic() - t0)
+            _progress(study, target, time.monotonic() - t0, max_switching, min_wide)
     if not quiet:
         print(file=sys.stderr)
     return done
@@ -239,7 +260,7 @@ def _generation(study, storage, phase, runs, ranges, target, population, batch, 
     for t, _c in batch:
         e = by_trial.get(t.number)
         if e is None:                      # broke a rule: fails every run
-            values = (1.0, 1e6, 1e6, 1e6)
+            values = (1.0, 1.0, 1e6, 1e6, 1e6)
         else:
             t.set_user_attr("evaluation", e.__dict__)
             values = e.objectives()
@@ -260,7 +281,12 @@ def evaluated(study):
     return out
 
 
-def _progress(study, target, elapsed):
+def _space(phase, controller, fixed):
+    """The search ranges, less the parameters ``--set`` fixes."""
+    return {k: v for k, v in tuning.space(phase, controller).items() if k not in (fixed or {})}
+
+
+def _progress(study, target, elapsed, max_switching=None, min_wide=None):
     from optuna.trial import TrialState
     n = len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
     width = 30
@@ -268,9 +294,10 @@ def _progress(study, target, elapsed):
     ev = evaluated(study)
     best = ""
     if ev:
-        t, e = tuning.choose(ev)
+        t, e = tuning.choose(ev, max_switching, min_wide)
         best = (f"  best #{t.number}: pass {100 * e.pass_share:.0f} %, "
-                f"{e.switching_over_floor:.1f}x floor, effort {e.effort_u_s:.2f}, "
+                + (f"wide {100 * e.wide_pass_share:.0f} %, " if e.wide_runs else "")
+                + f"{e.switching_over_floor:.1f}x floor, effort {e.effort_u_s:.2f}, "
                 f"settle {e.settle_s:.2f} s")
     end = "\r" if sys.stderr.isatty() else "\n"
     print(f"tune [{bar:<{width}}] {n}/{target} trials, {elapsed:.0f} s{best}", end=end,
@@ -301,7 +328,8 @@ def main(argv=None):
     phase_path = pathlib.Path(args.phase_file)
     if not phase_path.is_file():
         raise PhaseFileError(f"{phase_path}: no such phase file")
-    phase = _phase(phase_path, args.controller, args.actuator)
+    fixed = parse_overrides(args.set)
+    phase = _phase(phase_path, args.controller, args.actuator, fixed)
     stem = phase_path.stem
     name = args.study or (f"{stem}-{args.controller}"
                           + (f"-{args.actuator}" if args.actuator else "") + f"-s{args.seed}")
@@ -322,12 +350,13 @@ def main(argv=None):
                          pathlib.Path(args.timing).read_text() if args.timing else "")
     base = phase.controller.core
     start = {k: min(hi, max(lo, getattr(base, k)))
-             for k, (lo, hi, _log) in tuning.space(phase, args.controller).items()}
+             for k, (lo, hi, _log) in _space(phase, args.controller, fixed).items()}
     study = _open_study(url, name, settings, args.population, args.seed, start)  # fails early
     kw = dict(url=url, name=name, settings=settings, phase_file=str(phase_path),
               controller=args.controller, target=args.trials, population=args.population,
               seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
-              actuator=args.actuator,
+              actuator=args.actuator, wide=args.wide, max_switching=args.max_switching,
+              min_wide=args.min_wide, fixed=fixed,
               threads=max(1, (os.cpu_count() or 1) // args.workers))   # the cores, shared
     t0 = time.monotonic()
     signal.signal(signal.SIGINT, _on_interrupt)
@@ -350,41 +379,58 @@ def main(argv=None):
     ev = evaluated(study)
     if not ev:
         raise TuneError(f"study {name!r}: no candidate passed the parameter rules")
-    best, e = tuning.choose(ev)
+    best, e = tuning.choose(ev, args.max_switching, args.min_wide)
     # as written to the file (6 significant digits), so the held-out figures are its own
     values = {k: float(tuning.yaml_number(best.params[k]))
-              for k in tuning.space(phase, args.controller)}
+              for k in _space(phase, args.controller, fixed)}
     held = tuning.evaluate(phase, [tuning.candidate(phase, values)],
                            tuning.design(args.held_out // 2, args.held_out - args.held_out // 2,
-                                         args.seed + tuning.HELD_OUT_OFFSET),
+                                         args.seed + tuning.HELD_OUT_OFFSET, args.wide),
                            timing=model)[0]
     n_asked = len(study.get_trials(deepcopy=False))
     header = [
         f"Tuned by: tune {phase_path} --controller {args.controller} --trials {args.trials} "
         f"--seed {args.seed}" + (f" --actuator {args.actuator}" if args.actuator else "")
-        + (f" --timing {args.timing}" if args.timing else ""),
+        + (f" --timing {args.timing}" if args.timing else "")
+        + "".join(f" --set {s}" for s in args.set or ())
+        + (f" --wide {args.wide}" if args.wide else "")
+        + (f" --max-switching {args.max_switching:g}" if args.max_switching else "")
+        + (f" --min-wide {args.min_wide:g}" if args.min_wide is not None else ""),
         f"study {name!r} (NSGA-II, population {args.population}), {args.trials} complete "
         f"trials ({n_asked} asked), chosen trial #{best.number}",
         f"design: {args.nominal} nominal + {args.mild} mild-joint runs"
+        + (f" + {args.wide} wide-joint runs" if args.wide else "")
         + (f", controller ticks from the timing model {args.timing}" if args.timing else "")
         + "; objectives of "
-        f"the chosen trial: pass {e.pass_share:.3f}, switching {e.switches_per_s:.2f} /s "
-        f"({e.switching_over_floor:.2f}x floor), effort {e.effort_u_s:.3f}, "
-        f"settle {e.settle_s:.3f} s",
-        f"held-out design ({held.runs} runs, other seeds and draws): pass "
-        f"{held.pass_share:.3f}, switching {held.switches_per_s:.2f} /s, settle "
-        f"{held.settle_s:.3f} s",
+        f"the chosen trial: pass {e.pass_share:.3f}"
+        + (f", wide pass {e.wide_pass_share:.3f}" if e.wide_runs else "")
+        + f", switching {e.switches_per_s:.2f} /s "
+        f"({e.switching_over_floor:.2f}x floor; nominal {e.nominal_switches_per_s:.2f} /s), "
+        f"effort {e.effort_u_s:.3f}, settle {e.settle_s:.3f} s",
+        f"held-out design ({held.runs + held.wide_runs} runs, other seeds and draws): pass "
+        f"{held.pass_share:.3f}"
+        + (f", wide pass {held.wide_pass_share:.3f}" if held.wide_runs else "")
+        + f", switching {held.switches_per_s:.2f} /s (nominal "
+        f"{held.nominal_switches_per_s:.2f} /s), settle {held.settle_s:.3f} s",
         f"search wall time {wall:.0f} s with {args.workers} worker(s)",
         "",
     ]
     tuning.write_tuned(phase_path, out, args.controller, values, header,
-                       f"tuned ({name} #{best.number})", actuator=args.actuator)
+                       f"tuned ({name} #{best.number})", actuator=args.actuator, fixed=fixed)
     summary = {"study": name, "storage": url, "out": str(out), "trial": best.number,
                "params": values, "design": e.__dict__, "held_out": held.__dict__,
                "wall_s": round(wall, 1), "workers": args.workers}
-    print(json.dumps(summary, indent=1, default=lambda x: None if isinstance(x, float)
-                     and not math.isfinite(x) else x))
+    print(json.dumps(_finite_json(summary), indent=1))
     return 0
+
+
+def _finite_json(x):
+    """``x`` with every non-finite float as None: the summary stays valid JSON."""
+    if isinstance(x, dict):
+        return {k: _finite_json(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite_json(v) for v in x]
+    return None if isinstance(x, float) and not math.isfinite(x) else x
 
 
 def entry():

@@ -1,8 +1,8 @@
-# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
-# study 'phase1_attitude_setting-enhanced-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #132
-# design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 3.47 /s (1.14x floor), effort 7.999, settle 2.267 s
-# held-out design (48 runs, other seeds and draws): pass 1.000, switching 3.55 /s, settle 2.268 s
-# search wall time 0 s with 1 worker(s)
+# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json --set observer_input=applied --wide 32 --max-switching 5 --min-wide 0.5
+# study 'phase1_attitude_setting-enhanced-s0' (NSGA-II, population 10), 200 complete trials (200 asked), chosen trial #165
+# design: 8 nominal + 16 mild-joint runs + 32 wide-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, wide pass 0.562, switching 3.17 /s (1.04x floor; nominal 2.94 /s), effort 7.296, settle 2.545 s
+# held-out design (80 runs, other seeds and draws): pass 1.000, wide pass 0.469, switching 3.43 /s (nominal 3.28 /s), settle 2.545 s
+# search wall time 117 s with 1 worker(s)
 #
 # Phase 1: conventional attitude setting (paper Table 2; docs/SCENARIOS.md "Phase 1").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -15,20 +15,21 @@ controller:
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
-    controller_type: enhanced  # tuned (phase1_attitude_setting-enhanced-s0 #132); was enhanced
+    controller_type: enhanced  # tuned (phase1_attitude_setting-enhanced-s0 #165); was enhanced
     a_c_deg_s2: 5.0                     # Table 2
-    r_deg_s2: 3.62013  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 3.0
-    h0: 0.642817  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 0.1
+    r_deg_s2: 2.87599  # tuned (phase1_attitude_setting-enhanced-s0 #165); was 3.0
+    h0: 0.556214  # tuned (phase1_attitude_setting-enhanced-s0 #165); was 0.1
     e_max_deg: 0.01                     # Table 2
-    theta_d0_deg: 0.00338334  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 0.001
+    theta_d0_deg: 0.0026344  # tuned (phase1_attitude_setting-enhanced-s0 #165); was 0.001
     k_d_deg_per_deg_s2: 0.01            # Table 2
     theta_d_max_deg: 0.004              # project's clamp (docs/MATH.md s5, adaptive.py)
     beta01: -20.0                       # Table 2
     beta02: -300.0                      # Table 2
     beta03: -20.0                       # Table 2
-    delta_deg: 0.00262365  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 0.01
-    switching_tau_s: 0.0868335  # tuned (phase1_attitude_setting-enhanced-s0 #132); was 0.12
-    neso_omega_o_rad_s: 14.873  # tuned (phase1_attitude_setting-enhanced-s0 #132)
+    delta_deg: 0.0257611  # tuned (phase1_attitude_setting-enhanced-s0 #165); was 0.01
+    switching_tau_s: 0.0720641  # tuned (phase1_attitude_setting-enhanced-s0 #165); was 0.12
+    observer_input: applied  # set by tune --set; was sent
+    neso_omega_o_rad_s: 16.3048  # tuned (phase1_attitude_setting-enhanced-s0 #165)
 plant:
   ros__parameters:
     axes: [rx, rz]
