@@ -61,25 +61,47 @@ else:                                             # pragma: no cover
 
 
 @_jit()
+def read_sensor(q, x, bases, hist, i, k, slots, m):
+    """Axis ``i``'s sensor reading after substep ``k`` (sample number ``m``): the angle and
+    rate ``delay`` substeps ago, plus noise, the angle quantised."""
+    back = k - int(q[Q_DELAY])
+    if back < 0:
+        back = 0
+    j = back % slots
+    a = hist[j, i, 0]
+    r = hist[j, i, 1]
+    if q[Q_S_NOISE] != 0.0:
+        a += q[Q_S_NOISE] * normal(bases[1], m)
+    if q[Q_S_QUANT] != 0.0:
+        a = q[Q_S_QUANT] * math.floor(a / q[Q_S_QUANT] + 0.5)
+    if q[Q_R_NOISE] != 0.0:
+        r += q[Q_R_NOISE] * normal(bases[2], m)
+    x[X_MANGLE] = a
+    x[X_MRATE] = r
+
+
+@_jit()
 def sample(PP, SS, BASES, HIST, k, slots, m):
-    """The sensor's reading of one row after substep ``k`` (sample number ``m``): the
-    angle and rate ``delay`` substeps ago, plus noise, the angle quantised."""
+    """The sensor's reading of one row after substep ``k`` (sample number ``m``)."""
     for i in range(PP.shape[0]):
-        q = PP[i]
-        back = k - int(q[Q_DELAY])
-        if back < 0:
-            back = 0
-        j = back % slots
-        a = HIST[j, i, 0]
-        r = HIST[j, i, 1]
-        if q[Q_S_NOISE] != 0.0:
-            a += q[Q_S_NOISE] * normal(BASES[i, 1], m)
-        if q[Q_S_QUANT] != 0.0:
-            a = q[Q_S_QUANT] * math.floor(a / q[Q_S_QUANT] + 0.5)
-        if q[Q_R_NOISE] != 0.0:
-            r += q[Q_R_NOISE] * normal(BASES[i, 2], m)
-        SS[i, X_MANGLE] = a
-        SS[i, X_MRATE] = r
+        read_sensor(PP[i], SS[i], BASES[i], HIST, i, k, slots, m)
+
+
+@_jit()
+def disturbance(q, x, ev, base, t, k):
+    """Axis disturbance acceleration over substep ``k`` (at ``t``), the injected torque
+    aside: bias, sine, the Gauss-Markov noise (advanced here) and the events."""
+    a = q[Q_BIAS]
+    if q[Q_AMP] != 0.0:
+        a += q[Q_AMP] * math.sin(q[Q_W] * t)
+    if q[Q_NRMS] != 0.0:
+        a += x[X_NOISE]
+        x[X_NOISE] = q[Q_NA] * x[X_NOISE] + q[Q_NB] * q[Q_NRMS] * normal(base, k + 1)
+    for e in range(ev.shape[0]):
+        t0, d = ev[e, 0], ev[e, 1]
+        if t >= t0 and (d <= 0.0 or t < t0 + d):
+            a += ev[e, 2]
+    return a
 
 
 @_jit()
@@ -105,8 +127,37 @@ def actuator(q, x, h, relay_mode):
 
 
 @_jit()
+def move(q, x, acc, h):
+    """One substep of one axis under the acceleration ``acc`` (friction aside): Coulomb
+    friction with stiction, the axis stopping inside the substep where its rate crosses
+    zero. Returns the friction's acceleration."""
+    c = q[Q_COUL]
+    w0 = x[X_RATE]
+    fr = 0.0
+    if c > 0.0:
+        if w0 == 0.0 and abs(acc) <= c:
+            fr = -acc                        # stiction holds the axis
+        elif w0 > 0.0 or (w0 == 0.0 and acc > 0.0):
+            fr = -c
+        else:
+            fr = c
+    a_tot = acc + fr
+    w1 = w0 + a_tot * h
+    if c > 0.0 and w0 != 0.0 and (w1 > 0.0) != (w0 > 0.0):
+        # the rate crosses zero inside the substep: friction stops it there
+        ts = -w0 / a_tot
+        x[X_ANGLE] += w0 * ts + 0.5 * a_tot * ts * ts
+        x[X_RATE] = 0.0
+    else:
+        x[X_ANGLE] += w0 * h + 0.5 * a_tot * h * h
+        x[X_RATE] = w1
+    return fr
+
+
+@_jit()
 def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scratch):
-    """Substep ``k`` (from ``t = k h`` to ``(k+1) h``) of one row (``scratch``: 3 x axes)."""
+    """Substep ``k`` (from ``t = k h`` to ``(k+1) h``) of one row (``scratch``: 3 x axes),
+    every axis at once (the coupled rigid body needs all rates)."""
     n = PP.shape[0]
     t = k * h
     ext = scratch[0]
@@ -115,17 +166,7 @@ def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scr
     for i in range(n):
         q = PP[i]
         x = SS[i]
-        a = q[Q_BIAS]
-        if q[Q_AMP] != 0.0:
-            a += q[Q_AMP] * math.sin(q[Q_W] * t)
-        if q[Q_NRMS] != 0.0:
-            a += x[X_NOISE]
-            x[X_NOISE] = q[Q_NA] * x[X_NOISE] + q[Q_NB] * q[Q_NRMS] * normal(BASES[i, 0], k + 1)
-        for e in range(EV.shape[1]):
-            t0, d = EV[i, e, 0], EV[i, e, 1]
-            if t >= t0 and (d <= 0.0 or t < t0 + d):
-                a += EV[i, e, 2]
-        ext[i] = a + x[X_INJ] / q[Q_INERTIA]
+        ext[i] = disturbance(q, x, EV[i], BASES[i, 0], t, k) + x[X_INJ] / q[Q_INERTIA]
         tq[i] = actuator(q, x, h, relay_mode)
     for i in range(n):
         extra[i] = 0.0
@@ -139,27 +180,7 @@ def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scr
     for i in range(n):
         q = PP[i]
         x = SS[i]
-        acc = tq[i] / q[Q_INERTIA] + extra[i] + ext[i]
-        c = q[Q_COUL]
-        w0 = x[X_RATE]
-        fr = 0.0
-        if c > 0.0:
-            if w0 == 0.0 and abs(acc) <= c:
-                fr = -acc                        # stiction holds the axis
-            elif w0 > 0.0 or (w0 == 0.0 and acc > 0.0):
-                fr = -c
-            else:
-                fr = c
-        a_tot = acc + fr
-        w1 = w0 + a_tot * h
-        if c > 0.0 and w0 != 0.0 and (w1 > 0.0) != (w0 > 0.0):
-            # the rate crosses zero inside the substep: friction stops it there
-            ts = -w0 / a_tot
-            x[X_ANGLE] += w0 * ts + 0.5 * a_tot * ts * ts
-            x[X_RATE] = 0.0
-        else:
-            x[X_ANGLE] += w0 * h + 0.5 * a_tot * h * h
-            x[X_RATE] = w1
+        fr = move(q, x, tq[i] / q[Q_INERTIA] + extra[i] + ext[i], h)
         x[X_DACC] = ext[i] + extra[i] + fr
         j = (k + 1) % slots
         HIST[j, i, 0] = x[X_ANGLE]
@@ -167,9 +188,35 @@ def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scr
 
 
 @_jit()
+def axis_run(q, x, ev, bases, hist, i, k0, steps, h, relay_mode, every):
+    """Axis ``i`` of a decoupled row alone through ``steps`` substeps: the blocks of
+    :func:`substep` and :func:`sample` in the same order, on one axis's state while it is
+    in the registers (the axes do not interact). Twice as fast per substep."""
+    slots = hist.shape[0]
+    inertia = q[Q_INERTIA]
+    for j in range(steps):
+        k = k0 + j
+        ext = disturbance(q, x, ev, bases[0], k * h, k) + x[X_INJ] / inertia
+        tq = actuator(q, x, h, relay_mode)
+        fr = move(q, x, tq / inertia + 0.0 + ext, h)
+        x[X_DACC] = ext + 0.0 + fr
+        jj = (k + 1) % slots
+        hist[jj, i, 0] = x[X_ANGLE]
+        hist[jj, i, 1] = x[X_RATE]
+        if (k + 1) % every == 0:
+            read_sensor(q, x, bases, hist, i, k + 1, slots, (k + 1) // every)
+            x[X_APPLIED] = x[X_SETSUM] / (every * h)
+            x[X_SETSUM] = 0.0
+
+
+@_jit()
 def advance_row(pp, ss, ev, bases, hist, k0, steps, h, coupled, relay_mode, body, every):
     """Advance one row from substep ``k0`` by ``steps`` substeps, sampling the sensor after
-    each ``every``-th."""
+    each ``every``-th: axis by axis where the dynamics are decoupled."""
+    if not coupled:
+        for i in range(pp.shape[0]):
+            axis_run(pp[i], ss[i], ev[i], bases[i], hist, i, k0, steps, h, relay_mode, every)
+        return
     slots = hist.shape[0]
     scratch = np.empty((3, pp.shape[0]))
     for j in range(steps):

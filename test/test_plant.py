@@ -150,3 +150,38 @@ def test_coupled_torque_free_motion_conserves_energy_and_momentum():
     assert e1 == pytest.approx(e0, rel=1e-4)
     assert h1 == pytest.approx(h0, rel=1e-4)
     assert p.rate[1] != 0.05                          # the coupling did move the rates
+
+
+def test_the_axis_by_axis_path_is_the_all_axes_substep_bit_for_bit():
+    """Decoupled rows advance axis by axis (``kernel.axis_run``, the state of one axis
+    while it is in the registers); the all-axes ``kernel.substep`` (what the coupled body
+    needs) with the gyroscopic term off must give the same numbers exactly: same blocks,
+    same order. Every feature on: noise, sine, an event, friction, delay, quantisation,
+    rate noise, relay and torque actuators."""
+    import numpy as np
+    from dataclasses import replace
+    from sim_plant import kernel as K
+    from sim_plant.batch import BatchPlant
+    base = PlantConfig(axes=("rx", "ry"), disturbance_axes=("rx", "ry"), seed=4,
+                       noise_rms_deg_s2=0.2, sine_amp_deg_s2=0.3,
+                       coulomb_deg_s2=0.1, sensor_delay_s=0.003, sensor_noise_deg=0.002,
+                       sensor_quantisation_deg=0.001, rate_noise_deg_s=0.01,
+                       event_times_s=(0.05,), event_durations_s=(0.05,),
+                       event_magnitudes_deg_s2=(2.0,))
+    for cfg in (base, replace(base, actuator_mode="relay")):
+        a, b = BatchPlant([cfg]), BatchPlant([cfg])
+        for p in (a, b):
+            p.command(np.array([[0.3, -0.7]]) if cfg.actuator_mode == "torque"
+                      else np.array([[1.0, -1.0]]))
+        a.run(400)                                  # axis by axis
+        slots = b.HIST.shape[1]
+        scratch = np.empty((3, b.n))
+        for k in range(400):                        # every axis at once, substep by substep
+            K.substep(b.PP[0], b.SS[0], b.EV[0], b.BASES[0], b.HIST[0], k, b.h, False,
+                      b.relay_mode, b.body, slots, scratch)
+            if (k + 1) % b.sensor_every == 0:
+                K.sample(b.PP[0], b.SS[0], b.BASES[0], b.HIST[0], k + 1, slots,
+                         (k + 1) // b.sensor_every)
+                b.SS[0, :, K.X_APPLIED] = b.SS[0, :, K.X_SETSUM] / (b.sensor_every * b.h)
+                b.SS[0, :, K.X_SETSUM] = 0.0
+        assert np.array_equal(a.SS, b.SS) and np.array_equal(a.HIST, b.HIST)
