@@ -3,8 +3,8 @@
 # (trials, population, design, seed) under the live timing model config/timing_live_2core.json
 # (pooled by live-acceptance from 30 recorded runs of the phase files), from the paper's
 # phase files (config/paper/, never changed), written to config/tuned/<controller>/<phase
-# file>. The shipped config/<phase file> carries the enhanced controller's tuned gains. Two
-# studies run at a time; the studies stay in runs/tune/ (running it again resumes them).
+# file>. The shipped config/<phase file> carries the enhanced controller's tuned gains. The
+# studies stay in runs/tune/ (running it again resumes them).
 #   scripts/tune_all.sh [--trials N] [--controllers a,b]   (default 200, all six)
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/enter.sh"
@@ -18,15 +18,27 @@ while [ $# -gt 0 ]; do
   esac
 done
 mkdir -p runs/tune
-jobs=()
+# the enhanced controller's phases 1 and 2 also weigh the wide joint design (README,
+# "Tuning"; docs/measurements.md, "Robustness"), with the observer input their shipped
+# files use; phase 3 passed the wide design more often than linear ADRC without it
+extra() {
+  case "$1 $(basename "$2" .yaml)" in
+    "enhanced phase1_attitude_setting") echo "--population 10 --set observer_input=applied \
+      --wide 32 --max-switching 5 --min-wide 0.5" ;;
+    "enhanced phase2_separation_hold") echo "--population 10 --set observer_input=applied \
+      --wide 32 --max-switching 5 --min-wide 0.45" ;;
+    *) echo "--population 20" ;;
+  esac
+}
+# one study at a time: two at once, each with a thread per core, ran several times slower
+# than one after the other on this 2-core machine
 for c in ${controllers//,/ }; do
   for f in config/paper/phase1_attitude_setting.yaml config/paper/phase2_separation_hold.yaml \
            config/paper/phase3_docking_initial.yaml; do
-    jobs+=("$c $f")
+    # shellcheck disable=SC2046
+    python -m adrc_attitude.tools.tune "$f" --controller "$c" --trials "$trials" \
+      --timing config/timing_live_2core.json --quiet --force $(extra "$c" "$f") \
+      --out "config/tuned/$c/$(basename "$f")" > "runs/tune/$c-$(basename "$f" .yaml).json"
   done
 done
-printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
-  'python -m adrc_attitude.tools.tune "$1" --controller "$0" --trials '"$trials"' --population 20 \
-     --timing config/timing_live_2core.json --quiet --force \
-     --out "config/tuned/$0/$(basename "$1")" > "runs/tune/$0-$(basename "$1" .yaml).json"'
 echo "wrote config/tuned/ (summaries in runs/tune/)"
