@@ -3,6 +3,8 @@
 """The offline simulator's command line: table, JSON, comparator choice, figures."""
 import json
 
+import pytest
+
 from adrc_attitude.tools import simulate
 from conftest import PHASE_FILES
 
@@ -74,5 +76,8 @@ def test_relay_actuator_sets_the_plant_and_the_controller_together(capsys):
     u = logs["rx"].col("u")
     assert set(abs(float(x)) for x in u) <= {0.0, phase.controller.core.u_max}
     assert simulate.main([PHASE3, "--actuator", "relay", "--json"]) in (0, 1)
-    out = json.loads(capsys.readouterr().out)
+    out = json.loads(capsys.readouterr().out, parse_constant=lambda c: pytest.fail(c))
     assert sum(s["relay_switches"] for s in out["steps"]) > 0
+    # the switching once settled, per segment, against the floor (docs/CHATTER.md)
+    assert {r["axis"] for r in out["switching"]} == {"rx", "rz"}
+    assert all(r["floor_per_s"] > 0 and r["pulses"] > 0 for r in out["switching"])

@@ -11,6 +11,7 @@ as docs/SCENARIOS.md defines and print a table with pass/fail against the paper'
 """
 import argparse
 import json
+import math
 import sys
 
 from adrc_attitude.cli import parse_overrides, run_main
@@ -126,7 +127,9 @@ def main(argv=None):
                              phase.schedule.times_s)]
     if args.json:
         print(json.dumps({"phase": phase.name, "controller": ctype, "passed": ok,
-                          "steps": [s.as_dict() for s in scores], "switching": sw},
+                          "steps": [s.as_dict() for s in scores],
+                          "switching": [{k: (None if isinstance(v, float) and not math.isfinite(v)
+                                             else v) for k, v in r.items()} for r in sw]},
                          indent=1))
     else:
         how = f"timing of {args.timing}" if args.timing else "ideal timing"
