@@ -281,3 +281,24 @@ def test_pulse_ends_a_step_early_rather_than_a_step_late():
     assert K.pulse(-1.0, 0.0061, -0.100, 0.5, 5.0, 0.006, 0.002) == 0.0
     assert K.pulse(1.0, -0.0061, 0.100, -0.5, 5.0, 0.006, 0.002) == 0.0
     assert K.pulse(-1.0, 0.0061, -0.080, 0.5, 5.0, 0.006, 0.002) == -1.0  # -0.0018: on
+
+
+@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
+def test_hold_then_step_in_one_pass_is_the_two_calls(kind):
+    """``hold_step_rows`` (the batch simulator's held report and step, one parallel pass)
+    leaves every row's state as ``hold_rows`` then ``step_rows`` do, bit for bit."""
+    rng = np.random.default_rng(3)
+    P = np.ascontiguousarray(np.array([params(c) for c in configs(kind, "plain", 6)]))
+    n = P.shape[0]
+    S1 = np.zeros((n, K.NS))
+    K.reset_rows(P, S1, rng.normal(0, 0.01, n))
+    S2 = S1.copy()
+    o1, o2 = np.zeros(n), np.zeros(n)
+    for k in range(40):
+        sp, y = np.full(n, 1.0), rng.normal(0.5, 0.01, n)
+        mask, held = rng.random(n) < 0.5, rng.uniform(-1, 1, n)
+        act, fresh = rng.random(n) < 0.8, rng.random(n) < 0.7
+        K.hold_rows(P, S1, mask, held)
+        K.step_rows(P, S1, sp, y, act, fresh, o1)
+        K.hold_step_rows(P, S2, mask, held, sp, y, act, fresh, o2)
+        assert np.array_equal(S1, S2) and np.array_equal(o1, o2), k

@@ -50,12 +50,18 @@ class BatchController:
     def relay_state(self):
         return self.S[:, K.S_REL].reshape(self.shape).copy()
 
-    def step_masked(self, sp, y, active, fresh):
+    def step_masked(self, sp, y, active, fresh, hold_mask=None, held=None):
         """One step of the runs where ``active`` (shape ``(runs, 1)`` or ``(runs, axes)``);
         where ``fresh`` is false the step takes no measurement and only predicts (the
-        scalar controllers' ``step(sp, None)``). The other runs keep their state."""
-        K.step_rows(self.P, self.S, self._rows(sp), self._rows(y), self._rows(active, bool),
-                    self._rows(fresh, bool), self._out)
+        scalar controllers' ``step(sp, None)``). The other runs keep their state. With
+        ``hold_mask``, :meth:`hold_masked` of ``held`` first, in the same kernel pass."""
+        args = (self._rows(sp), self._rows(y), self._rows(active, bool),
+                self._rows(fresh, bool), self._out)
+        if hold_mask is None:
+            K.step_rows(self.P, self.S, *args)
+        else:
+            K.hold_step_rows(self.P, self.S, self._rows(hold_mask, bool), self._rows(held),
+                             *args)
         return self._out.reshape(self.shape).copy()
 
     def hold_masked(self, mask, held):
@@ -63,6 +69,6 @@ class BatchController:
         the command just computed (the scalar controllers' ``hold``)."""
         K.hold_rows(self.P, self.S, self._rows(mask, bool), self._rows(held))
 
-    def step(self, sp, y):
+    def step(self, sp, y, hold_mask=None, held=None):
         """One control step of every run; returns ``u`` (shape ``(runs, axes)``)."""
-        return self.step_masked(sp, y, True, True)
+        return self.step_masked(sp, y, True, True, hold_mask, held)

@@ -374,6 +374,19 @@ def step_rows(P, S, sp, y, active, fresh, out):
         out[i] = S[i, S_U]
 
 
+@_jit(parallel=True)
+def hold_step_rows(P, S, mask, held, sp, y, active, fresh, out):
+    """:func:`hold_rows` then :func:`step_rows` in one parallel pass: where ``mask`` the
+    row first holds ``held`` (the drive's report the step integrates), then steps where
+    ``active``. Row by row the same operations in the same order as the two calls."""
+    for i in prange(P.shape[0]):
+        if mask[i]:
+            hold(P[i], S[i], held[i])
+        if active[i]:
+            step(P[i], S[i], sp[i], y[i], fresh[i])
+        out[i] = S[i, S_U]
+
+
 @_jit()
 def reset_rows(P, S, y):
     """:func:`reset` of every row on its measurement (a batch's bumpless start)."""
@@ -411,6 +424,7 @@ def warm():
     restore(P[0], S[0], out)
     step_axes(P, S, one, one, flag, one)
     step_rows(P, S, one, one, flag, flag, one)
+    hold_step_rows(P, S, flag, one, one, one, flag, flag, one)
     reset_rows(P, S, one)
     hold_rows(P, S, flag, one)
     ntd(0.0, 0.0, 0.0, 1.0, 0.002, False)
