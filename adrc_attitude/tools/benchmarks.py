@@ -169,6 +169,9 @@ def batch_section(phase, runs):
     """Per variant: scalar and batch axis-steps/s on ``phase``, measured one after the
     other in this process, and their ratio."""
     out = []
+    # the first batch of a process pays for loading the kernels, the thread pool's start
+    # and the first touch of its arrays: a small one first, so no variant carries that
+    batch_rate(phase, 16, CONTROLLER_TYPES[0])
     for kind in CONTROLLER_TYPES:
         s_rate, _ = scalar_rate(phase, kind)
         b_rate, _el = batch_rate(phase, runs, kind)
