@@ -169,8 +169,10 @@ def batch_section(phase, runs):
     """Per variant: scalar and batch axis-steps/s on ``phase``, measured one after the
     other in this process, and their ratio."""
     out = []
-    # the first batch of a process pays for loading the kernels, the thread pool's start
-    # and the first touch of its arrays: a small one first, so no variant carries that
+    # the first run of a process pays for loading the kernels, the thread pool's start
+    # and the first touch of its arrays: a scalar run and a small batch first, so that no
+    # variant carries that
+    scalar_rate(phase, CONTROLLER_TYPES[0])
     batch_rate(phase, 16, CONTROLLER_TYPES[0])
     for kind in CONTROLLER_TYPES:
         s_rate, _ = scalar_rate(phase, kind)
