@@ -195,7 +195,6 @@ def step(p, s, sp, y, fresh):
     h = p[P_DT]
     if kind == ENHANCED or kind == LITERAL:
         x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_SIGN] != 0.0)
-        a_ref = (x2 - s[S_X2]) / h
         if not fresh:
             y = s[S_Z1]                            # innovation zero
         z1, z2, z3 = neso(s[S_Z1], s[S_Z2], s[S_Z3], y, s[S_U], p[P_B1], p[P_B2], p[P_B3],
@@ -206,6 +205,7 @@ def step(p, s, sp, y, fresh):
         z3f = s[S_Z3F] + p[P_PFILT] * (z3 - s[S_Z3F])
         if p[P_PBAND] > 0.0:                     # the on/off actuator's pulses
             th, sw = p[P_PBAND], e
+            a_ref = (x2 - s[S_X2]) / h            # the profile's acceleration this step
             rel = pulse(s[S_REL], -e, z2 - x2, z3f - a_ref, p[P_AC], th, h)
         else:
             sw = e + p[P_TAU] * (x2 - z2)

@@ -92,17 +92,14 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
         if k == 0:
             bc.reset(y)
         if tick_steps is None:
-            u = bc.step(sp, y, by_applied, applied) if any_applied else bc.step(sp, y)
+            u = bc.step(sp, y, by_applied if any_applied else None, applied)
             cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
         else:
             n = tick_steps[k][:, None]
             held = bc.u            # what the actuator holds: the command last sent
             for i in range(int(n.max())):
-                if any_applied:
-                    bc.step_masked(sp, y, i < n, i == n - 1, by_applied & (i == n - 1),
-                                   applied)
-                else:
-                    bc.step_masked(sp, y, i < n, i == n - 1)
+                bc.step_masked(sp, y, i < n, i == n - 1,
+                               by_applied & (i == n - 1) if any_applied else None, applied)
                 bc.hold_masked(i < n - 1, held)
             u = bc.u
             ticking = np.flatnonzero(n[:, 0] > 0)

@@ -37,9 +37,17 @@ class SegmentScore:
     passed: bool
 
     def as_dict(self):
-        d = asdict(self)
-        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-                for k, v in d.items()}
+        return json_safe(asdict(self))
+
+
+def json_safe(x):
+    """``x`` (dicts, lists and numbers) with every non-finite float as None, so that it
+    prints as valid JSON (scores, switching rows, summaries)."""
+    if isinstance(x, dict):
+        return {k: json_safe(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [json_safe(v) for v in x]
+    return None if isinstance(x, float) and not math.isfinite(x) else x
 
 
 def _last_entry(t, inside, t0):

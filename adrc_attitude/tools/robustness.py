@@ -34,6 +34,7 @@ from adrc_attitude.sim.campaign import (COMPARATORS, JOINT, JOINT_MILD, JOINTS, 
 from adrc_attitude.tools.benchmarks import machine
 from adrc_attitude.cli import run_main
 from adrc_attitude.sim.phase import GAINS, PhaseFileError, comparator_file, config_dir, load_phase
+from adrc_attitude.sim.scoring import json_safe
 from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
 
 CONFIG = config_dir()
@@ -285,8 +286,7 @@ def main(argv=None):
                         in zip(sources.items(), plan)},
         "runs": [dict(id=r.id, phase=r.phase, controller=r.controller, design=r.design,
                       factors=r.factors, seed=r.seed,
-                      result={k: (v if not isinstance(v, float) or math.isfinite(v) else None)
-                              for k, v in s.items()}) for r, s in results]}, indent=0).encode(),
+                      result=json_safe(s)) for r, s in results]}, indent=0).encode(),
         mtime=0))
     pathlib.Path(args.out).write_text("\n".join(md))
     print(f"wrote {args.out}, {out_dir}/runs.json.gz and {len(phases) * 2} figures "

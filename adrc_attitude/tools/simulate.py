@@ -11,13 +11,12 @@ as docs/SCENARIOS.md defines and print a table with pass/fail against the paper'
 """
 import argparse
 import json
-import math
 import sys
 
 from adrc_attitude.cli import parse_overrides, run_main
 from adrc_attitude.core.config import CONTROLLER_TYPES
 from adrc_attitude.sim.phase import load_phase
-from adrc_attitude.sim.scoring import format_table, switching, switching_table
+from adrc_attitude.sim.scoring import format_table, json_safe, switching, switching_table
 from adrc_attitude.sim.simulation import run_phase, score_run, with_actuator, with_controller
 
 
@@ -128,8 +127,7 @@ def main(argv=None):
     if args.json:
         print(json.dumps({"phase": phase.name, "controller": ctype, "passed": ok,
                           "steps": [s.as_dict() for s in scores],
-                          "switching": [{k: (None if isinstance(v, float) and not math.isfinite(v)
-                                             else v) for k, v in r.items()} for r in sw]},
+                          "switching": json_safe(sw)},
                          indent=1))
     else:
         how = f"timing of {args.timing}" if args.timing else "ideal timing"

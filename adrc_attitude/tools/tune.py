@@ -23,7 +23,6 @@ interrupted one. The output is a phase file; the input file is never changed.
 import argparse
 import hashlib
 import json
-import math
 import multiprocessing
 import os
 import pathlib
@@ -38,6 +37,7 @@ from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.sim.phase import PhaseFileError, load_phase
 from adrc_attitude.sim.simulation import with_actuator, with_controller
 from adrc_attitude.sim import tuning
+from adrc_attitude.sim.scoring import json_safe
 from sim_plant.compiled import set_threads
 
 HEARTBEAT_S = 10
@@ -125,7 +125,7 @@ def _check(args):
         raise TuneError(f"--min-wide must be in [0, 1], got {args.min_wide}")
 
 
-def _settings(args, phase_text: str, timing_text: str = ""):
+def _settings(args, phase_text: str, timing_text: str = "", fixed=None):
     """What a study is: resuming it with other settings would mix two designs. The phase
     file counts by its values, so a comment edited in it does not orphan its studies."""
     import yaml
@@ -136,7 +136,7 @@ def _settings(args, phase_text: str, timing_text: str = ""):
             "controller": args.controller, "actuator": args.actuator,
             "seed": args.seed, "nominal": args.nominal,
             "mild": args.mild, "wide": args.wide, "population": args.population,
-            "fixed": {k: v for k, v in sorted(parse_overrides(args.set).items())}}
+            "fixed": dict(sorted((fixed or {}).items()))}
 
 
 def _storage(url):
@@ -347,7 +347,7 @@ def main(argv=None):
         url = f"sqlite:///{(run_dir / 'study.db').resolve()}"
     model = _timing_model(args.timing)                          # fails early
     settings = _settings(args, phase_path.read_text(),
-                         pathlib.Path(args.timing).read_text() if args.timing else "")
+                         pathlib.Path(args.timing).read_text() if args.timing else "", fixed)
     base = phase.controller.core
     start = {k: min(hi, max(lo, getattr(base, k)))
              for k, (lo, hi, _log) in _space(phase, args.controller, fixed).items()}
@@ -420,17 +420,8 @@ def main(argv=None):
     summary = {"study": name, "storage": url, "out": str(out), "trial": best.number,
                "params": values, "design": e.__dict__, "held_out": held.__dict__,
                "wall_s": round(wall, 1), "workers": args.workers}
-    print(json.dumps(_finite_json(summary), indent=1))
+    print(json.dumps(json_safe(summary), indent=1))
     return 0
-
-
-def _finite_json(x):
-    """``x`` with every non-finite float as None: the summary stays valid JSON."""
-    if isinstance(x, dict):
-        return {k: _finite_json(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_finite_json(v) for v in x]
-    return None if isinstance(x, float) and not math.isfinite(x) else x
 
 
 def entry():
