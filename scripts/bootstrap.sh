@@ -29,3 +29,7 @@ warm='from adrc_attitude.core import kernel as c; from sim_plant import kernel a
 print(f"kernels compiled or loaded: control laws {c.warm():.2f} s, plant {p.warm():.2f} s")'
 python -c "$warm"
 (set +u; . install/setup.bash; cd /; python -c "$warm")
+# The batch simulator's loop (tests, tune, robustness, campaigns from the source tree):
+# about 20 s to compile on an empty cache.
+python -c 'from adrc_attitude.sim import batch_kernel as b
+print(f"batch simulator loop compiled or loaded: {b.warm():.2f} s")'

@@ -3,9 +3,21 @@
 """How the kernels (:mod:`sim_plant.kernel`, :mod:`adrc_attitude.core.kernel`) are compiled:
 numba's ``njit`` with ``cache=True`` (the machine code is kept beside the source, so a
 process after the first loads it), ``nogil``, and ``parallel`` where asked. Without numba
-the same functions run as Python, slower and identical in what they compute."""
+the same functions run as Python, slower and identical in what they compute.
+
+A cached kernel's machine code holds the code of every kernel it calls and every table it
+reads, but numba checks only the caller's own source file before loading it: after an
+edit of a callee in another file the caller would run the old callee. A kernel that
+calls into other files names them (``jit(depends=...)``), and its cache is valid only
+while their contents are what they were when it was compiled.
+"""
+import functools
+import hashlib
+import os
+
 try:                                              # pragma: no cover - which one is installed
     import numba
+    from numba.core import caching as _caching
 except ImportError:                               # pragma: no cover
     numba = None
 
@@ -13,13 +25,65 @@ HAVE_NUMBA = numba is not None
 prange = numba.prange if numba is not None else range
 
 
-def jit(parallel=False):
-    """The decorator of a kernel function."""
+_DEPENDS = {}          # a kernel's Python function -> the other source files it is built of
+
+
+@functools.lru_cache(maxsize=None)
+def _content(path, mtime, size):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def source_stamp(paths):
+    """What a cache built from the files ``paths`` is valid for: their contents' hashes."""
+    out = []
+    for p in paths:
+        st = os.stat(p)
+        out.append((os.path.basename(p), _content(p, st.st_mtime_ns, st.st_size)))
+    return tuple(out)
+
+
+if numba is not None:
+    def _dependent(base):
+        class Locator(base):
+            """numba's locator ``base`` for a kernel with ``depends``: the stamp covers them."""
+
+            def get_source_stamp(self):
+                return (super().get_source_stamp(), source_stamp(self._depends))
+
+            @classmethod
+            def from_function(cls, py_func, py_file):
+                depends = _DEPENDS.get(py_func)
+                if depends is None:
+                    return None
+                self = super().from_function(py_func, py_file)
+                if self is not None:
+                    self._depends = depends
+                return self
+        Locator.__name__ = "Dependent" + base.__name__
+        return Locator
+
+    _caching.CacheImpl._locator_classes[:0] = [
+        _dependent(_caching.UserProvidedCacheLocator), _dependent(_caching.InTreeCacheLocator)]
+
+
+def jit(parallel=False, inline=False, depends=()):
+    """The decorator of a kernel function. ``inline``: numba inlines it into its callers;
+    ``depends``: the other source files whose kernels or tables it uses."""
     def wrap(f):
         if numba is None:
             return f
-        return numba.njit(cache=True, nogil=True, parallel=parallel)(f)
+        if depends:
+            _DEPENDS[f] = tuple(os.path.abspath(p) for p in depends)
+        return numba.njit(cache=True, nogil=True, parallel=parallel,
+                          inline="always" if inline else "never")(f)
     return wrap
+
+
+def inlined(kernel, depends=()):
+    """``kernel`` compiled again to be inlined where it is called (the same source, not a
+    copy): its callers in another module then optimise across the call."""
+    return jit(inline=True, depends=depends)(getattr(kernel, "py_func", kernel))
 
 
 def set_threads(n: int) -> None:

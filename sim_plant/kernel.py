@@ -26,48 +26,81 @@ import math
 
 import numpy as np
 
-from .compiled import HAVE_NUMBA, jit as _jit, prange
-from .noise import TWO32, normal as _normal_py
+from . import noise
+from .compiled import HAVE_NUMBA, jit, prange
+from .noise import R as ZIG_R, TWO53, ZIG_F, ZIG_X, normal as _normal_py
+
+
+def _jit(parallel=False, inline=False):
+    """Every kernel here reads the ziggurat's tables (:mod:`sim_plant.noise`)."""
+    return jit(parallel, inline, depends=(noise.__file__,))
+
 
 (Q_INERTIA, Q_LIMIT, Q_RELAY_T, Q_GAIN, Q_BIAS, Q_AMP, Q_W, Q_NRMS, Q_NA, Q_NB, Q_COUL,
- Q_S_NOISE, Q_S_QUANT, Q_R_NOISE, Q_ALPHA, Q_MIN_ON, Q_DELAY) = range(17)
-NQ = 17
+ Q_S_NOISE, Q_S_QUANT, Q_R_NOISE, Q_ALPHA, Q_MIN_ON, Q_DELAY, Q_SW, Q_CW) = range(19)
+NQ = 19                 # Q_SW, Q_CW: sin and cos of the sine's phase step, w h
 (X_ANGLE, X_RATE, X_DACC, X_TORQUE, X_INJ, X_CMD, X_ASTATE, X_AHELD, X_NOISE, X_MANGLE,
- X_MRATE, X_SETSUM, X_APPLIED) = range(13)
-NX = 13
+ X_MRATE, X_SETSUM, X_APPLIED, X_SLOT, X_PHASE, X_SAMPLE, X_SIN, X_COS) = range(18)
+NX = 18
+# X_SIN, X_COS: sin and cos of the sine disturbance's phase w k h at the coming substep k,
+# advanced by a rotation each substep and computed afresh every SINE_RESYNC substeps (a
+# sine per substep was a fifth of the plant's time); a pure function of k still, so
+# however the substeps are grouped into calls the value is the same
+# X_SLOT, X_PHASE, X_SAMPLE: after substep k, k mod slots (the delay line's slot), k mod
+# sensor_every and the samples taken, k // sensor_every: counted, not divided (an integer
+# division per substep and sample cost the batch's period a quarter of its time)
 
 _C1 = np.uint64(0xBF58476D1CE4E5B9)
 _C2 = np.uint64(0x94D049BB133111EB)
-_S30, _S27, _S31, _S32 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(32)
-_LOW = np.uint64(0xFFFFFFFF)
-_TWO_PI = 2.0 * math.pi
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_S30, _S27, _S31 = np.uint64(30), np.uint64(27), np.uint64(31)
+_S8, _S11, _LAYER, _ONE = np.uint64(8), np.uint64(11), np.uint64(0xFF), np.uint64(1)
+SINE_RESYNC = 4096       # substeps between exact sines of the disturbance's phase
+SINE_RESYNC_MASK = SINE_RESYNC - 1
+_ZX = np.array(ZIG_X)
+_ZF = np.array(ZIG_F)
 
 
 if HAVE_NUMBA:
     @_jit()
-    def normal(base, k):
-        """Draw ``k`` of the stream whose hash is ``base`` (:func:`sim_plant.noise.normal`,
-        compiled)."""
-        z = base + np.uint64(k)
+    def _mix(z):
         z = (z ^ (z >> _S30)) * _C1
         z = (z ^ (z >> _S27)) * _C2
-        z = z ^ (z >> _S31)
-        u1 = (float(z >> _S32) + 0.5) * TWO32
-        u2 = float(z & _LOW) * TWO32
-        return math.sqrt(-2.0 * math.log(u1)) * math.cos(_TWO_PI * u2)
+        return z ^ (z >> _S31)
+
+    @_jit()
+    def normal(base, k):
+        """Draw ``k`` of the stream whose hash is ``base``: :func:`sim_plant.noise.normal`
+        (the ziggurat), compiled, step for step."""
+        z = _mix(base + np.uint64(k))
+        while True:
+            i = int(z & _LAYER)
+            neg = (z >> _S8) & _ONE
+            x = float(z >> _S11) * TWO53 * _ZX[i]
+            if x < _ZX[i + 1]:
+                return -x if neg else x
+            if i == 0:
+                while True:
+                    z = _mix(z + _GOLDEN)
+                    a = -math.log((float(z >> _S11) + 0.5) * TWO53) / ZIG_R
+                    z = _mix(z + _GOLDEN)
+                    b = -math.log((float(z >> _S11) + 0.5) * TWO53)
+                    if b + b > a * a:
+                        return -(ZIG_R + a) if neg else ZIG_R + a
+            z = _mix(z + _GOLDEN)
+            y = _ZF[i + 1] + float(z >> _S11) * TWO53 * (_ZF[i] - _ZF[i + 1])
+            if y < math.exp(-0.5 * x * x):
+                return -x if neg else x
+            z = _mix(z + _GOLDEN)
 else:                                             # pragma: no cover
     def normal(base, k):
         return _normal_py(int(base), int(k))
 
 
-@_jit()
-def read_sensor(q, x, bases, hist, i, k, slots, m):
-    """Axis ``i``'s sensor reading after substep ``k`` (sample number ``m``): the angle and
-    rate ``delay`` substeps ago, plus noise, the angle quantised."""
-    back = k - int(q[Q_DELAY])
-    if back < 0:
-        back = 0
-    j = back % slots
+@_jit(inline=True)
+def read_sensor(q, x, bases, hist, i, j, m):
+    """Axis ``i``'s sensor reading (sample number ``m``) from the delay line's slot ``j``
+    (the one ``delay`` substeps ago): the angle and rate plus noise, the angle quantised."""
     a = hist[j, i, 0]
     r = hist[j, i, 1]
     if q[Q_S_NOISE] != 0.0:
@@ -84,55 +117,61 @@ def read_sensor(q, x, bases, hist, i, k, slots, m):
 def sample(PP, SS, BASES, HIST, k, slots, m):
     """The sensor's reading of one row after substep ``k`` (sample number ``m``)."""
     for i in range(PP.shape[0]):
-        read_sensor(PP[i], SS[i], BASES[i], HIST, i, k, slots, m)
+        back = k - int(PP[i, Q_DELAY])
+        read_sensor(PP[i], SS[i], BASES[i], HIST, i, (back if back > 0 else 0) % slots, m)
 
 
-@_jit()
-def disturbance(q, x, ev, base, t, k):
+@_jit(inline=True)
+def disturbance(q, noise, sn, cs, ev, base, t, k):
     """Axis disturbance acceleration over substep ``k`` (at ``t``), the injected torque
-    aside: bias, sine, the Gauss-Markov noise (advanced here) and the events."""
+    aside: bias, sine (``sn``, ``cs``: its phase's sine and cosine), the Gauss-Markov noise
+    ``noise`` and the events. Returns the acceleration, and the noise and the phase
+    advanced to the next substep."""
     a = q[Q_BIAS]
     if q[Q_AMP] != 0.0:
-        a += q[Q_AMP] * math.sin(q[Q_W] * t)
+        if (k & SINE_RESYNC_MASK) == 0:
+            sn = math.sin(q[Q_W] * t)
+            cs = math.cos(q[Q_W] * t)
+        a += q[Q_AMP] * sn
+        sn, cs = sn * q[Q_CW] + cs * q[Q_SW], cs * q[Q_CW] - sn * q[Q_SW]
     if q[Q_NRMS] != 0.0:
-        a += x[X_NOISE]
-        x[X_NOISE] = q[Q_NA] * x[X_NOISE] + q[Q_NB] * q[Q_NRMS] * normal(base, k + 1)
+        a += noise
+        noise = q[Q_NA] * noise + q[Q_NB] * q[Q_NRMS] * normal(base, k + 1)
     for e in range(ev.shape[0]):
         t0, d = ev[e, 0], ev[e, 1]
         if t >= t0 and (d <= 0.0 or t < t0 + d):
             a += ev[e, 2]
-    return a
+    return a, noise, sn, cs
 
 
-@_jit()
-def actuator(q, x, h, relay_mode):
-    """Delivered torque after one substep of one axis's actuator."""
+@_jit(inline=True)
+def actuator(q, cmd, state, held, torque, setsum, h, relay_mode):
+    """One substep of one axis's actuator on the command ``cmd``: ``(torque, state, held,
+    setsum)`` after it (the delivered torque, the relay's state and how long it has held
+    it, the sum of the drive's setpoint over the sample)."""
     if relay_mode:
-        c = x[X_CMD]
-        want = 1.0 if c > 0.5 else (-1.0 if c < -0.5 else 0.0)
-        x[X_AHELD] += h
-        if want != x[X_ASTATE] and (x[X_ASTATE] == 0.0 or x[X_AHELD] >= q[Q_MIN_ON]):
-            x[X_ASTATE] = want
-            x[X_AHELD] = 0.0
-        target = x[X_ASTATE] * q[Q_RELAY_T]
+        want = 1.0 if cmd > 0.5 else (-1.0 if cmd < -0.5 else 0.0)
+        held += h
+        if want != state and (state == 0.0 or held >= q[Q_MIN_ON]):
+            state = want
+            held = 0.0
+        target = state * q[Q_RELAY_T]
     else:
-        target = x[X_CMD]
+        target = cmd
     lim = q[Q_LIMIT]
     # what the drive reports: its setpoint after its limit (it cannot see its gain error)
-    x[X_SETSUM] += (lim if target > lim else (-lim if target < -lim else target)) * h
+    setsum += (lim if target > lim else (-lim if target < -lim else target)) * h
     target = q[Q_GAIN] * target
     target = lim if target > lim else (-lim if target < -lim else target)
-    x[X_TORQUE] += q[Q_ALPHA] * (target - x[X_TORQUE])
-    return x[X_TORQUE]
+    torque += q[Q_ALPHA] * (target - torque)
+    return torque, state, held, setsum
 
 
-@_jit()
-def move(q, x, acc, h):
-    """One substep of one axis under the acceleration ``acc`` (friction aside): Coulomb
-    friction with stiction, the axis stopping inside the substep where its rate crosses
-    zero. Returns the friction's acceleration."""
-    c = q[Q_COUL]
-    w0 = x[X_RATE]
+@_jit(inline=True)
+def move(c, angle, w0, acc, h):
+    """One substep of one axis under the acceleration ``acc`` (friction aside), Coulomb
+    friction ``c`` with stiction, the axis stopping inside the substep where its rate
+    crosses zero: ``(angle, rate, friction's acceleration)`` after it."""
     fr = 0.0
     if c > 0.0:
         if w0 == 0.0 and abs(acc) <= c:
@@ -146,12 +185,8 @@ def move(q, x, acc, h):
     if c > 0.0 and w0 != 0.0 and (w1 > 0.0) != (w0 > 0.0):
         # the rate crosses zero inside the substep: friction stops it there
         ts = -w0 / a_tot
-        x[X_ANGLE] += w0 * ts + 0.5 * a_tot * ts * ts
-        x[X_RATE] = 0.0
-    else:
-        x[X_ANGLE] += w0 * h + 0.5 * a_tot * h * h
-        x[X_RATE] = w1
-    return fr
+        return angle + (w0 * ts + 0.5 * a_tot * ts * ts), 0.0, fr
+    return angle + (w0 * h + 0.5 * a_tot * h * h), w1, fr
 
 
 @_jit()
@@ -166,8 +201,12 @@ def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scr
     for i in range(n):
         q = PP[i]
         x = SS[i]
-        ext[i] = disturbance(q, x, EV[i], BASES[i, 0], t, k) + x[X_INJ] / q[Q_INERTIA]
-        tq[i] = actuator(q, x, h, relay_mode)
+        d, x[X_NOISE], x[X_SIN], x[X_COS] = disturbance(q, x[X_NOISE], x[X_SIN], x[X_COS],
+                                                        EV[i], BASES[i, 0], t, k)
+        ext[i] = d + x[X_INJ] / q[Q_INERTIA]
+        x[X_TORQUE], x[X_ASTATE], x[X_AHELD], x[X_SETSUM] = actuator(
+            q, x[X_CMD], x[X_ASTATE], x[X_AHELD], x[X_TORQUE], x[X_SETSUM], h, relay_mode)
+        tq[i] = x[X_TORQUE]
     for i in range(n):
         extra[i] = 0.0
     if coupled:
@@ -180,33 +219,54 @@ def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scr
     for i in range(n):
         q = PP[i]
         x = SS[i]
-        fr = move(q, x, tq[i] / q[Q_INERTIA] + extra[i] + ext[i], h)
+        x[X_ANGLE], x[X_RATE], fr = move(q[Q_COUL], x[X_ANGLE], x[X_RATE],
+                                         tq[i] / q[Q_INERTIA] + extra[i] + ext[i], h)
         x[X_DACC] = ext[i] + extra[i] + fr
         j = (k + 1) % slots
         HIST[j, i, 0] = x[X_ANGLE]
         HIST[j, i, 1] = x[X_RATE]
 
 
-@_jit()
+@_jit(inline=True)
 def axis_run(q, x, ev, bases, hist, i, k0, steps, h, relay_mode, every):
     """Axis ``i`` of a decoupled row alone through ``steps`` substeps: the blocks of
-    :func:`substep` and :func:`sample` in the same order, on one axis's state while it is
-    in the registers (the axes do not interact). Twice as fast per substep."""
+    :func:`substep` and :func:`sample` in the same order, on one axis's state kept in
+    local variables meanwhile (the axes do not interact). Twice as fast per substep."""
     slots = hist.shape[0]
-    inertia = q[Q_INERTIA]
+    inertia, coul, base = q[Q_INERTIA], q[Q_COUL], bases[0]
+    angle, rate, noise, torque = x[X_ANGLE], x[X_RATE], x[X_NOISE], x[X_TORQUE]
+    state, held, setsum, dacc = x[X_ASTATE], x[X_AHELD], x[X_SETSUM], x[X_DACC]
+    cmd, inj, sn, cs = x[X_CMD], x[X_INJ], x[X_SIN], x[X_COS]
+    jj, phase, m = int(x[X_SLOT]), int(x[X_PHASE]), int(x[X_SAMPLE])
+    delay = int(q[Q_DELAY])
+    inj_acc = inj / inertia
     for j in range(steps):
         k = k0 + j
-        ext = disturbance(q, x, ev, bases[0], k * h, k) + x[X_INJ] / inertia
-        tq = actuator(q, x, h, relay_mode)
-        fr = move(q, x, tq / inertia + 0.0 + ext, h)
-        x[X_DACC] = ext + 0.0 + fr
-        jj = (k + 1) % slots
-        hist[jj, i, 0] = x[X_ANGLE]
-        hist[jj, i, 1] = x[X_RATE]
-        if (k + 1) % every == 0:
-            read_sensor(q, x, bases, hist, i, k + 1, slots, (k + 1) // every)
-            x[X_APPLIED] = x[X_SETSUM] / (every * h)
-            x[X_SETSUM] = 0.0
+        d, noise, sn, cs = disturbance(q, noise, sn, cs, ev, base, k * h, k)
+        ext = d + inj_acc
+        torque, state, held, setsum = actuator(q, cmd, state, held, torque, setsum, h,
+                                               relay_mode)
+        angle, rate, fr = move(coul, angle, rate, torque / inertia + 0.0 + ext, h)
+        dacc = ext + 0.0 + fr
+        jj += 1                     # (k + 1) % slots
+        if jj == slots:
+            jj = 0
+        hist[jj, i, 0] = angle
+        hist[jj, i, 1] = rate
+        phase += 1                  # (k + 1) % every, as every
+        if phase == every:
+            phase = 0
+            m += 1
+            # the slot of substep k + 1 - delay; before the line has run that long, a slot
+            # not yet written, which holds the start's angle as slot 0 does (sample())
+            back = jj - delay
+            read_sensor(q, x, bases, hist, i, back if back >= 0 else back + slots, m)
+            x[X_APPLIED] = setsum / (every * h)
+            setsum = 0.0
+    x[X_ANGLE], x[X_RATE], x[X_NOISE], x[X_TORQUE] = angle, rate, noise, torque
+    x[X_ASTATE], x[X_AHELD], x[X_SETSUM], x[X_DACC] = state, held, setsum, dacc
+    x[X_SLOT], x[X_PHASE], x[X_SAMPLE] = jj, phase, m
+    x[X_SIN], x[X_COS] = sn, cs
 
 
 @_jit()
@@ -227,6 +287,9 @@ def advance_row(pp, ss, ev, bases, hist, k0, steps, h, coupled, relay_mode, body
             for i in range(pp.shape[0]):
                 ss[i, X_APPLIED] = ss[i, X_SETSUM] / (every * h)
                 ss[i, X_SETSUM] = 0.0
+    k = k0 + steps
+    for i in range(pp.shape[0]):
+        ss[i, X_SLOT], ss[i, X_PHASE], ss[i, X_SAMPLE] = k % slots, k % every, k // every
 
 
 @_jit(parallel=True)
@@ -252,6 +315,8 @@ def start_rows(PP, SS, BASES, HIST):
                 HIST[b, j, i, 1] = 0.0
             x[X_NOISE] = (PP[b, i, Q_NRMS] * normal(BASES[b, i, 0], 0)
                           if PP[b, i, Q_NRMS] != 0.0 else 0.0)
+            x[X_SLOT] = x[X_PHASE] = x[X_SAMPLE] = 0.0
+            x[X_SIN], x[X_COS] = 0.0, 1.0
         sample(PP[b], SS[b], BASES[b], HIST[b], 0, slots, 0)
 
 

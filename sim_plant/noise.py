@@ -8,11 +8,16 @@ it. Because a draw depends on nothing but its key and its index, a run of a batc
 numbers it would see alone, so it can be replayed alone in the scalar simulator from its
 seed.
 
-Draw ``k``: the splitmix64 finaliser of ``hash(key) + k`` (mod 2^64) gives 64 bits; the
-high 32 make ``u1`` in (0, 1), the low 32 ``u2`` in [0, 1), then Box-Muller (cosine
-branch); 32-bit uniforms cut the tail at 6.7 sigma, which a noise model does not miss.
-:func:`normal` is the plain-Python statement of the formula: the reference the tests check
-the kernel's compiled draw against, and the draw itself where numba is absent.
+Draw ``k``: the splitmix64 finaliser of ``hash(key) + k`` (mod 2^64) gives 64 bits, from
+which Marsaglia and Tsang's ziggurat (256 layers of equal area ``V`` under ``exp(-x^2/2)``,
+the tail beyond ``R`` sampled exactly) makes one standard normal: the low 8 bits choose
+the layer, bit 8 the sign, the top 53 the abscissa. About 99 % of draws end there, with a
+comparison and a product; the rest (a wedge or the tail) take further 64-bit words from
+the same finaliser applied to the word before plus the golden-ratio increment, so a draw
+stays a pure function of ``(key, k)``. Box-Muller (a logarithm, a root and a cosine per
+draw) cost the plant's substep most of its time. :func:`normal` is the plain-Python
+statement of the method: the reference the tests check the kernel's compiled draw
+against, and the draw itself where numba is absent.
 """
 import math
 
@@ -21,8 +26,6 @@ _M = (1 << 64) - 1
 _GOLDEN = 0x9E3779B97F4A7C15
 _C1 = 0xBF58476D1CE4E5B9
 _C2 = 0x94D049BB133111EB
-TWO32 = _TWO32 = 2.0 ** -32
-_TWO_PI = 2.0 * math.pi
 
 
 def _mix(z: int) -> int:
@@ -36,9 +39,46 @@ def key_hash(key: int) -> int:
     return _mix((int(key) * _GOLDEN) & _M)
 
 
+def _layers():
+    """The ziggurat's abscissae ``X[0..256]`` (``X[0] = V / f(R)`` the base strip's width,
+    ``X[1] = R``, ``X[256] = 0``) and ``F = f(X)``, ``f(x) = exp(-x^2/2)``: layer ``i`` is the
+    box ``[0, X[i]] x [F[i], F[i+1]]`` (the base, layer 0, the box below ``f(R)`` and the
+    tail)."""
+    def f(x):
+        return math.exp(-0.5 * x * x)
+    xs = [V / f(R), R]
+    for _ in range(2, N_LAYERS):
+        xs.append(math.sqrt(-2.0 * math.log(V / xs[-1] + f(xs[-1]))))
+    xs.append(0.0)
+    return tuple(xs), tuple(f(x) for x in xs)
+
+
+N_LAYERS = 256
+R = 3.6541528853610088           # where the tail starts, for 256 layers
+V = 0.00492867323399             # each layer's area
+ZIG_X, ZIG_F = _layers()
+TWO53 = 2.0 ** -53
+
+
 def normal(base: int, k: int) -> float:
     """Draw ``k`` (>= 0) of the stream whose :func:`key_hash` is ``base``."""
     z = _mix((base + k) & _M)
-    u1 = ((z >> 32) + 0.5) * _TWO32                  # in (0, 1): log is finite
-    u2 = (z & 0xFFFFFFFF) * _TWO32
-    return math.sqrt(-2.0 * math.log(u1)) * math.cos(_TWO_PI * u2)
+    while True:
+        i = z & 0xFF
+        neg = (z >> 8) & 1
+        x = (z >> 11) * TWO53 * ZIG_X[i]
+        if x < ZIG_X[i + 1]:                          # inside the box under the curve
+            return -x if neg else x
+        if i == 0:                                    # the tail beyond R
+            while True:
+                z = _mix((z + _GOLDEN) & _M)
+                a = -math.log(((z >> 11) + 0.5) * TWO53) / R
+                z = _mix((z + _GOLDEN) & _M)
+                b = -math.log(((z >> 11) + 0.5) * TWO53)
+                if b + b > a * a:
+                    return -(R + a) if neg else R + a
+        z = _mix((z + _GOLDEN) & _M)                  # the wedge: under the curve?
+        y = ZIG_F[i + 1] + (z >> 11) * TWO53 * (ZIG_F[i] - ZIG_F[i + 1])
+        if y < math.exp(-0.5 * x * x):
+            return -x if neg else x
+        z = _mix((z + _GOLDEN) & _M)                  # no: a new draw

@@ -92,6 +92,8 @@ class Rows:
                 q[K.Q_BIAS] = c.bias_deg_s2 * k
                 q[K.Q_AMP] = c.sine_amp_deg_s2 * k
                 q[K.Q_W] = 2.0 * math.pi * c.sine_freq_hz
+                q[K.Q_SW] = math.sin(q[K.Q_W] * h)
+                q[K.Q_CW] = math.cos(q[K.Q_W] * h)
                 q[K.Q_NRMS] = c.noise_rms_deg_s2 * k
                 q[K.Q_NA] = math.exp(-2.0 * math.pi * c.noise_bandwidth_hz * h)
                 q[K.Q_NB] = math.sqrt(1.0 - q[K.Q_NA] * q[K.Q_NA])

@@ -64,6 +64,32 @@ def test_every_controller_matches_the_scalar_simulator(kind):
     compare(phase, variants(phase.plant))
 
 
+VARIANTS = {"sign_ntd": {"ntd_mode": "sign"}, "relay_out": {"output_mode": "relay"},
+            "no_compensation": {"compensate": False}, "sent_input": {"observer_input": "sent"}}
+
+
+@pytest.mark.parametrize("variant", sorted(VARIANTS))
+@pytest.mark.parametrize("kind", ["enhanced", "literal", "ladrc", "pid"])
+def test_every_variant_of_a_law_matches_the_scalar_simulator(kind, variant):
+    """The NTD's sign mode, the relay output, no compensation and the observer on the
+    command sent: each run's own gains too (a tuner's batch), late ticks included."""
+    from adrc_attitude.sim.timing import TimingModel, tick_steps
+    phase = short(with_controller(load_phase(CONFIG / "phase1_attitude_setting.yaml"), kind), 1.5)
+    core = phase.controller.core.from_mapping(VARIANTS[variant], base=phase.controller.core)
+    cfgs = [core, core.from_mapping({"r_deg_s2": 0.8 * core.r_deg_s2,
+                                     "theta_d0_deg": 1.5 * core.theta_d0_deg}, base=core)]
+    dt = core.dt_s
+    n = int(round(phase.schedule.duration_s / dt))
+    ts = np.stack([tick_steps(TimingModel(late_share=0.1, late_max_periods=3.5), n, dt, seed=s)
+                   for s in range(2)], axis=1)
+    lg = run_batch(phase, [phase.plant], cfgs, record_u=True, tick_steps=ts)
+    for b, c in enumerate(cfgs):
+        ref = run_phase(scalar_phase(phase, phase.plant, c), tick_steps=ts[:, b])
+        for j, a in enumerate(lg.axes):
+            assert np.max(np.abs(ref[a].angle_deg - lg.angle_deg[:, b, j])) <= TOL, (b, a)
+            assert np.max(np.abs(ref[a].col("u") - lg.u[:, b, j])) <= TOL, (b, a)
+
+
 def test_impulse_events_and_the_hold_phase_match():
     phase = short(load_phase(CONFIG / "phase2_separation_hold.yaml"), 12.0)
     lg = compare(phase, variants(phase.plant)[:2])

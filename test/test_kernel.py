@@ -2,10 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The one kernel (``adrc_attitude.core.kernel``) and the three ways it is driven.
 
-- One axis (``AxisController``, the node's and the scalar simulator's) against a batch of
-  rows (``BatchController``, the campaign's and the tuner's), for every controller and every
-  variant of it (NTD sign mode, relay output, no compensation), with steps that predict,
-  runs that sit a step out and held commands: bit for bit, since both drive the same code.
+- (The batch simulator's rows against the scalar simulator, every controller and every
+  variant of it: ``test/test_batch.py``.)
 - The compiled kernel against its own Python source (numba's ``py_func``): compiling changes
   nothing.
 - One step of each law from a known state against the step computed by hand from the
@@ -19,63 +17,7 @@ import pytest
 
 from adrc_attitude.core import CONTROLLER_TYPES, ControllerConfig, make_axis_controller
 from adrc_attitude.core import kernel as K
-from adrc_attitude.core.batch import BatchController
 from adrc_attitude.core.controllers import params
-
-VARIANTS = {"plain": {}, "sign_ntd": {"ntd_mode": "sign"}, "relay_out": {"output_mode": "relay"},
-            "no_compensation": {"compensate": False}}
-
-
-def configs(kind, variant, n):
-    """``n`` configs of one kind that differ in their gains (as a tuner's batch does)."""
-    base = ControllerConfig(controller_type=kind, rate_hz=500.0, **VARIANTS[variant])
-    out = []
-    for i in range(n):
-        f = 1.0 + 0.1 * i
-        out.append(replace(base, r_deg_s2=base.r_deg_s2 * min(f, 1.2),
-                           theta_d0_deg=base.theta_d0_deg * f, relay_h=0.1 + 0.05 * i,
-                           ladrc_omega_c_rad_s=base.ladrc_omega_c_rad_s * f,
-                           pid_omega_rad_s=base.pid_omega_rad_s * f))
-    return out
-
-
-@pytest.mark.parametrize("variant", sorted(VARIANTS))
-@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
-def test_a_batch_is_its_axes_bit_for_bit(kind, variant):
-    runs, axes, steps = 3, 2, 600
-    cfgs = configs(kind, variant, runs)
-    rng = np.random.default_rng(7)
-    scalar = [[make_axis_controller(c) for _ in range(axes)] for c in cfgs]
-    batch = BatchController(cfgs)
-    y = rng.normal(0.0, 0.05, (runs, axes))
-    for r in range(runs):
-        for a in range(axes):
-            scalar[r][a].reset(y[r, a])
-    batch.reset(y)
-    sp = np.zeros((runs, axes))
-    for k in range(steps):
-        if k % 150 == 0:
-            sp = rng.uniform(-1.0, 1.0, (runs, axes))
-        y = y + rng.normal(0.0, 0.01, (runs, axes))
-        active = rng.random((runs, 1)) > 0.1
-        fresh = rng.random((runs, 1)) > 0.2
-        held = rng.uniform(-1.0, 1.0, (runs, axes))
-        hold = rng.random((runs, 1)) > 0.9
-        batch.step_masked(sp, y, active, fresh)
-        batch.hold_masked(hold, held)
-        for r in range(runs):
-            for a in range(axes):
-                c = scalar[r][a]
-                if active[r, 0]:
-                    c.step(sp[r, a], y[r, a] if fresh[r, 0] else None)
-                if hold[r, 0]:
-                    c.hold(held[r, a])
-        u = np.array([[c.u for c in row] for row in scalar])
-        rel = np.array([[c.relay_state for c in row] for row in scalar])
-        assert np.array_equal(batch.u, u), (k, batch.u, u)
-        assert np.array_equal(batch.relay_state, rel)
-    st = np.array([[c.s for c in row] for row in scalar]).reshape(runs * axes, K.NS)
-    assert np.array_equal(batch.S, st)
 
 
 @pytest.mark.skipif(not K.HAVE_NUMBA, reason="numba is not installed: the kernel runs as Python")
@@ -281,24 +223,3 @@ def test_pulse_ends_a_step_early_rather_than_a_step_late():
     assert K.pulse(-1.0, 0.0061, -0.100, 0.5, 5.0, 0.006, 0.002) == 0.0
     assert K.pulse(1.0, -0.0061, 0.100, -0.5, 5.0, 0.006, 0.002) == 0.0
     assert K.pulse(-1.0, 0.0061, -0.080, 0.5, 5.0, 0.006, 0.002) == -1.0  # -0.0018: on
-
-
-@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
-def test_hold_then_step_in_one_pass_is_the_two_calls(kind):
-    """``hold_step_rows`` (the batch simulator's held report and step, one parallel pass)
-    leaves every row's state as ``hold_rows`` then ``step_rows`` do, bit for bit."""
-    rng = np.random.default_rng(3)
-    P = np.ascontiguousarray(np.array([params(c) for c in configs(kind, "plain", 6)]))
-    n = P.shape[0]
-    S1 = np.zeros((n, K.NS))
-    K.reset_rows(P, S1, rng.normal(0, 0.01, n))
-    S2 = S1.copy()
-    o1, o2 = np.zeros(n), np.zeros(n)
-    for k in range(40):
-        sp, y = np.full(n, 1.0), rng.normal(0.5, 0.01, n)
-        mask, held = rng.random(n) < 0.5, rng.uniform(-1, 1, n)
-        act, fresh = rng.random(n) < 0.8, rng.random(n) < 0.7
-        K.hold_rows(P, S1, mask, held)
-        K.step_rows(P, S1, sp, y, act, fresh, o1)
-        K.hold_step_rows(P, S2, mask, held, sp, y, act, fresh, o2)
-        assert np.array_equal(S1, S2) and np.array_equal(o1, o2), k

@@ -339,16 +339,34 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     """test/data/timing_docking_slip.npz is the timing (timer ticks, sample and command
     transport, lead; microseconds) of a recorded live phase-3 run of the docking test whose
     offline replay once failed (rx 0.0121 deg), with about one tick in five finding no new
-    sample and one in five two. Replayed with each sample's own mean (the match patched
-    out) the worst overshoot is about twice the matched one (measured: 0.0065 against
-    0.0035 deg)."""
+    sample and one in five two. Replayed under it, the run passes with the shipped seed, and
+    the matched input keeps the observer's disturbance estimate closer to the true
+    disturbance than each sample's own mean does (the match patched out): the mean over
+    plant seeds 1-8 of the worst axis's z3 RMS error after the first second, measured 0.084
+    against 0.108 deg/s^2 (0.78). The overshoot itself is no measure of it: over 24 seeds
+    the matched replay overshot less in 18 with one noise generator and in 7 with another
+    of the same statistics (the recorded slips dominate it, not the estimate)."""
+    from dataclasses import replace
+    from conftest import CONFIG
+    from adrc_attitude.core import loop as L
+    from adrc_attitude.sim.phase import load_phase
+    from adrc_attitude.sim.simulation import run_phase
     tl = _recorded_timeline("timing_docking_slip.npz")
-    match, mean = _docking_scores(tl), _docking_scores(tl, mean=True)
-    print([(s.axis, round(s.overshoot_deg, 4)) for s in match],
-          [(s.axis, round(s.overshoot_deg, 4)) for s in mean])
-    assert all(s.passed for s in match)
-    assert (max(s.overshoot_deg for s in match)
-            < 0.7 * max(s.overshoot_deg for s in mean))
+    assert all(s.passed for s in _docking_scores(tl))
+    phase = load_phase(CONFIG / "phase3_docking_initial.yaml")
+    err = {False: [], True: []}
+    for seed in range(1, 9):
+        ph = replace(phase, plant=replace(phase.plant, seed=seed))
+        for mean in (False, True):
+            with pytest.MonkeyPatch.context() as mp:
+                if mean:
+                    mp.setattr(L.InputMatch, "input_for", lambda self, a: a)
+                r = run_phase(ph, timeline=tl)
+            err[mean].append(max(
+                np.sqrt(np.mean((r[a].col("z3_deg_s2") - r[a].dist_deg_s2)[500:] ** 2))
+                for a in r))
+    print(np.mean(err[False]), np.mean(err[True]))
+    assert np.mean(err[False]) < 0.85 * np.mean(err[True])
 
 
 def test_the_plan_carries_the_docking_run_through_a_stall_while_braking():

@@ -184,4 +184,12 @@ def test_the_axis_by_axis_path_is_the_all_axes_substep_bit_for_bit():
                          (k + 1) // b.sensor_every)
                 b.SS[0, :, K.X_APPLIED] = b.SS[0, :, K.X_SETSUM] / (b.sensor_every * b.h)
                 b.SS[0, :, K.X_SETSUM] = 0.0
-        assert np.array_equal(a.SS, b.SS) and np.array_equal(a.HIST, b.HIST)
+        # the path driven by hand here keeps no counters; the axis-by-axis path counts the
+        # delay line's slot, the sensor's phase and the samples (k mod slots, k mod every,
+        # k // every after k = 400 substeps)
+        counters = [K.X_SLOT, K.X_PHASE, K.X_SAMPLE]
+        cols = [c for c in range(K.NX) if c not in counters]
+        assert np.array_equal(a.SS[..., cols], b.SS[..., cols])
+        assert np.array_equal(a.HIST, b.HIST)
+        assert (a.SS[0, :, counters] == np.array(
+            [[400 % slots], [400 % b.sensor_every], [400 // b.sensor_every]])).all()

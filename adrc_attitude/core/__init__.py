@@ -4,8 +4,9 @@
 
 Every law is written once, as a compiled kernel over a flat per-axis state
 (:mod:`.kernel`), driven for one axis (:class:`AxisController`) or for many runs at once
-(:class:`.batch.BatchController`); the blocks are also small objects with ``step(...)`` and
-``reset(...)`` over the same kernel functions. Time comes in as the fixed step ``dt_s``.
+(the parameter rows of :func:`.batch.batch_params`, stepped by the batch simulator); the
+blocks are also small objects with ``step(...)`` and ``reset(...)`` over the same kernel
+functions. Time comes in as the fixed step ``dt_s``.
 Angles are in degrees, accelerations in deg/s^2,
 the units the paper's gains were tuned in (docs/MATH.md section 4); the ROS nodes convert
 to SI at their boundary.

@@ -7,8 +7,9 @@ built once from a :class:`ControllerConfig` by :func:`adrc_attitude.core.control
 and its state ``s`` (``S_*`` indices). The law is :func:`step`; :func:`reset` and
 :func:`hold` are the bumpless start and the held command of docs/MATH.md section 7. The
 node and the scalar simulator call them for one axis (:class:`AxisController`); the batch
-simulator calls :func:`step_rows` over a ``(rows, P)`` and a ``(rows, S)`` array, one row
-per run and axis, in parallel. The blocks (``fhan``, ``ntd``, ``neso``, ``relay``,
+simulator's loop (:mod:`adrc_attitude.sim.batch_kernel`) calls :func:`step` on a
+``(rows, P)`` and a ``(rows, S)`` array, one row per run and axis, in parallel over the
+runs. The blocks (``fhan``, ``ntd``, ``neso``, ``relay``,
 ``shape``, ``rate_filter``) are plain functions of numbers, tested one by one.
 
 numba compiles the kernels (``cache=True``: the machine code is kept beside this file, so
@@ -17,7 +18,7 @@ functions run as Python, slower and identical in result.
 """
 import math
 
-from sim_plant.compiled import HAVE_NUMBA, jit as _jit, prange  # noqa: F401 (HAVE_NUMBA: said)
+from sim_plant.compiled import HAVE_NUMBA, jit as _jit  # noqa: F401 (HAVE_NUMBA: said)
 
 # --- the controller kinds, as the kernel's numbers ---------------------------------------
 KINDS = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
@@ -357,52 +358,6 @@ def restore(p, s, f):
     s[S_Z3F] = f[10]
 
 
-@_jit()
-def step_axes(P, S, sp, y, fresh, out):
-    """:func:`step` of every row (an axis each) in turn: one call for a whole node."""
-    for i in range(P.shape[0]):
-        out[i] = step(P[i], S[i], sp[i], y[i], fresh[i])
-
-
-@_jit(parallel=True)
-def step_rows(P, S, sp, y, active, fresh, out):
-    """:func:`step` of every row where ``active``, in parallel; the others keep their
-    state. ``out`` receives every row's ``u``."""
-    for i in prange(P.shape[0]):
-        if active[i]:
-            step(P[i], S[i], sp[i], y[i], fresh[i])
-        out[i] = S[i, S_U]
-
-
-@_jit(parallel=True)
-def hold_step_rows(P, S, mask, held, sp, y, active, fresh, out):
-    """:func:`hold_rows` then :func:`step_rows` in one parallel pass: where ``mask`` the
-    row first holds ``held`` (the drive's report the step integrates), then steps where
-    ``active``. Row by row the same operations in the same order as the two calls."""
-    for i in prange(P.shape[0]):
-        if mask[i]:
-            hold(P[i], S[i], held[i])
-        if active[i]:
-            step(P[i], S[i], sp[i], y[i], fresh[i])
-        out[i] = S[i, S_U]
-
-
-@_jit()
-def reset_rows(P, S, y):
-    """:func:`reset` of every row on its measurement (a batch's bumpless start)."""
-    for i in range(P.shape[0]):
-        S[i, S_STARTED] = 0.0
-        reset(P[i], S[i], y[i], False, False)
-
-
-@_jit()
-def hold_rows(P, S, mask, held):
-    """:func:`hold` of every row where ``mask``."""
-    for i in range(P.shape[0]):
-        if mask[i]:
-            hold(P[i], S[i], held[i])
-
-
 def warm():
     """Compile (or load from the cache) every kernel now, with the types the drivers pass,
     so a process pays for it at start and not on its first control period. Returns the
@@ -414,7 +369,6 @@ def warm():
     P = np.zeros((1, NP))
     P[0, P_DT], P[0, P_R], P[0, P_AC], P[0, P_INVAC], P[0, P_EMAX] = 0.002, 1.0, 1.0, 1.0, 1.0
     S = np.zeros((1, NS))
-    one, flag = np.zeros(1), np.ones(1, dtype=np.bool_)
     out = np.zeros(len(STATE_FIELDS))
     step(P[0], S[0], 0.0, 0.0, True)
     reset(P[0], S[0], 0.0, False, False)
@@ -422,11 +376,6 @@ def warm():
     predict(P[0], S[0], 0.0, np.zeros(2))
     state_fields(P[0], S[0], out)
     restore(P[0], S[0], out)
-    step_axes(P, S, one, one, flag, one)
-    step_rows(P, S, one, one, flag, flag, one)
-    hold_step_rows(P, S, flag, one, one, one, flag, flag, one)
-    reset_rows(P, S, one)
-    hold_rows(P, S, flag, one)
     ntd(0.0, 0.0, 0.0, 1.0, 0.002, False)
     neso(0.0, 0.0, 0.0, 0.0, 0.0, -1.0, -1.0, -1.0, 0.01, 1.0, 0.5, 0.25, 1.0, 1.0, 1.0, 1.0,
          0.002)

@@ -3,10 +3,12 @@
 """The offline simulator of :mod:`adrc_attitude.sim.simulation`, for many runs at once.
 
 ``run_batch(phase, plant_cfgs, controller_cfgs)`` runs one phase's schedule on every pair
-``(plant_cfgs[i], controller_cfgs[i])`` in lockstep, with :class:`BatchPlant` and
-:class:`BatchController`. The loop is :func:`run_phase`'s, step for step: read the latest
-sensor sample, step the controllers, command torque (or the relay state), advance the plant
-by one control period. Run ``i`` is therefore the scalar run of
+``(plant_cfgs[i], controller_cfgs[i])``: the plant rows of :class:`BatchPlant`, the
+controller rows of :func:`batch_params`, and every run's control periods in one compiled
+loop (:func:`adrc_attitude.sim.batch_kernel.run_periods`, in parallel over the runs). The
+loop is :func:`run_phase`'s, step for step: read the latest sensor sample, step the
+controllers, command torque (or the relay state), advance the plant by one control period.
+Run ``i`` is therefore the scalar run of
 ``replace(phase, plant=plant_cfgs[i])`` with ``controller_cfgs[i]``; :func:`scalar_phase`
 builds that phase so any run of a campaign can be replayed alone.
 """
@@ -15,8 +17,10 @@ import math
 
 import numpy as np
 
-from adrc_attitude.core.batch import BatchController
+from adrc_attitude.core import kernel
+from adrc_attitude.core.batch import batch_params
 from adrc_attitude.core.controllers import uses_applied
+from adrc_attitude.sim.batch_kernel import run_periods
 from adrc_attitude.sim.phase import Phase
 from adrc_attitude.sim.scoring import score_axis
 from sim_plant.batch import BatchPlant
@@ -58,62 +62,56 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     controller_cfgs = controller_cfgs * (B // len(controller_cfgs))
     ctrl = phase.controller
     plant = BatchPlant(plant_cfgs)
-    idx = [plant.axes.index(a) for a in ctrl.axes]
+    idx = np.array([plant.axes.index(a) for a in ctrl.axes], dtype=np.int64)
     na = len(idx)
-    bc = BatchController(controller_cfgs)
+    rows = batch_params(controller_cfgs)
     dt = controller_cfgs[0].dt_s
     n_steps = int(round(phase.schedule.duration_s / dt))
+    substeps = int(round(dt / plant.h))
     per_u = np.array([[i * math.radians(c.a_c_deg_s2) for i in ctrl.inertia_kgm2]
                       for c in controller_cfgs])
-    relay_mode = plant.relay_mode
     # the runs whose observers integrate the drive's reported torque (observer_input)
-    by_applied = np.array([[uses_applied(c)] for c in controller_cfgs])
-    any_applied = bool(by_applied.any())
+    by_applied = np.array([uses_applied(c) for c in controller_cfgs], dtype=np.bool_)
     lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
     sched = phase.schedule
     initial = plant.angle[:, idx] * RAD2DEG
+    sp0 = np.ascontiguousarray(np.minimum(hi, np.maximum(lo, initial)))
     targets = np.array([[sched.targets_deg[a][k] for a in ctrl.axes]
                         for k in range(len(sched.times_s))]).reshape(len(sched.times_s), na)
+    spk = np.ascontiguousarray(np.minimum(hi, np.maximum(lo, targets)))
+    # seg[k]: the schedule entry in force in period k (-1: none yet, the start's setpoint)
+    seg = np.empty(n_steps, dtype=np.int64)
+    nxt = 0
+    for k in range(n_steps):
+        while nxt < len(sched.times_s) and k * dt >= sched.times_s[nxt]:
+            nxt += 1
+        seg[k] = nxt - 1
     T = np.arange(n_steps) * dt
     ANG = np.empty((n_steps, B, na), dtype=dtype)
-    U = np.empty((n_steps, B, na)) if record_u else None
-    REL = np.empty((n_steps, B, na), dtype=np.int8) if record_relay else None
-    cmd = np.zeros((B, plant.n))
-    sp = sp0 = np.minimum(hi, np.maximum(lo, initial))
-    nxt = 0
-    every = max(1, n_steps // 20)
-    for k in range(n_steps):
-        t = k * dt
-        while nxt < len(sched.times_s) and t >= sched.times_s[nxt]:
-            sp = np.minimum(hi, np.maximum(lo, np.broadcast_to(targets[nxt], (B, na))))
-            nxt += 1
-        y = plant.measured[:, idx] * RAD2DEG
-        applied = plant.applied[:, idx] / per_u if any_applied else None
-        if k == 0:
-            bc.reset(y)
-        if tick_steps is None:
-            u = bc.step(sp, y, by_applied if any_applied else None, applied)
-            cmd[:, idx] = bc.relay_state if relay_mode else u * per_u
-        else:
-            n = tick_steps[k][:, None]
-            held = bc.u            # what the actuator holds: the command last sent
-            for i in range(int(n.max())):
-                bc.step_masked(sp, y, i < n, i == n - 1,
-                               by_applied & (i == n - 1) if any_applied else None, applied)
-                bc.hold_masked(i < n - 1, held)
-            u = bc.u
-            ticking = np.flatnonzero(n[:, 0] > 0)
-            new = bc.relay_state if relay_mode else u * per_u
-            cmd[np.ix_(ticking, idx)] = new[ticking]
-        ANG[k] = plant.angle[:, idx] * RAD2DEG
-        if record_u:
-            U[k] = u
-        if record_relay:
-            REL[k] = bc.relay_state
-        plant.command(cmd)
-        plant.advance(dt)
-        if progress is not None and (k + 1) % every == 0:
-            progress(k + 1, n_steps)
+    U = np.empty((n_steps, B, na)) if record_u else np.empty((1, 1, 1))
+    REL = np.empty((n_steps, B, na), dtype=np.int8) if record_relay else \
+        np.empty((1, 1, 1), dtype=np.int8)
+    P = np.ascontiguousarray(np.repeat(rows, na, axis=0))   # run b's axis j: row b na + j
+    S = np.zeros((P.shape[0], kernel.NS))
+    has_ticks = tick_steps is not None
+    ticks = (np.ascontiguousarray(tick_steps, dtype=np.int64) if has_ticks
+             else np.zeros((1, 1), dtype=np.int64))
+    if has_ticks and ticks.shape != (n_steps, B):
+        raise ValueError(f"run_batch: tick_steps has shape {ticks.shape}, expected "
+                         f"{(n_steps, B)} (steps, runs)")
+    spans = [0, n_steps] if progress is None else \
+        sorted(set([0, n_steps] + list(range(max(1, n_steps // 20), n_steps,
+                                             max(1, n_steps // 20)))))
+    for k0, k1 in zip(spans[:-1], spans[1:]):
+        run_periods(P, S, plant.PP, plant.SS, plant.EV, plant.BASES, plant.HIST, idx, per_u,
+                    by_applied, sp0, spk, seg, k0, k1, substeps, plant.h, plant.coupled,
+                    plant.relay_mode, plant.body, plant.sensor_every, ticks, has_ticks,
+                    ANG, U, REL, bool(record_u), bool(record_relay))
+        if progress is not None:
+            progress(k1, n_steps)
+    plant.k = n_steps * substeps
+    U = U if record_u else None
+    REL = REL if record_relay else None
     return BatchLog(tuple(ctrl.axes), T, ANG, U, REL, sp0)
 
 

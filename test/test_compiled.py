@@ -1,0 +1,74 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""How the kernels are compiled (:mod:`sim_plant.compiled`): a cached kernel that calls a
+kernel of another file is rebuilt when that file changes.
+
+Reference: what a fresh process computes after the edit (the callee's new value), against
+numba's own behaviour for a kernel that does not name the file (it keeps the old machine
+code, the hazard ``depends`` exists for).
+"""
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from sim_plant.compiled import HAVE_NUMBA, source_stamp
+
+from conftest import ROOT
+
+pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba is what caches")
+
+CALLEE = """
+from sim_plant.compiled import jit
+
+@jit()
+def g():
+    return {value}
+"""
+
+CALLERS = """
+import callee
+from sim_plant.compiled import jit
+
+@jit(depends=(callee.__file__,))
+def follows():
+    return callee.g()
+
+@jit()
+def stale():
+    return callee.g()
+
+print(follows(), stale())
+"""
+
+
+def run(folder):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(folder), str(ROOT)]))
+    env.pop("NUMBA_CACHE_DIR", None)                 # the caches beside the two files
+    out = subprocess.run([sys.executable, str(folder / "callers.py")], env=env,
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    return out.stdout.split()
+
+
+def test_a_kernel_naming_its_callees_file_is_rebuilt_when_that_file_changes(tmp_path):
+    (tmp_path / "callee.py").write_text(textwrap.dedent(CALLEE.format(value="1.0")))
+    (tmp_path / "callers.py").write_text(textwrap.dedent(CALLERS))
+    assert run(tmp_path) == ["1.0", "1.0"]
+    assert run(tmp_path) == ["1.0", "1.0"]           # from the cache
+    (tmp_path / "callee.py").write_text(textwrap.dedent(CALLEE.format(value="2.0")))
+    # numba checks the caller's own file only: the kernel that does not name the callee's
+    # keeps the machine code built with the old callee
+    assert run(tmp_path) == ["2.0", "1.0"]
+
+
+def test_the_stamp_follows_the_content_not_the_time(tmp_path):
+    f = tmp_path / "k.py"
+    f.write_text("a = 1\n")
+    first = source_stamp([f])
+    os.utime(f, (1.0, 1.0))
+    assert source_stamp([f]) == first
+    f.write_text("a = 2\n")
+    assert source_stamp([f]) != first
