@@ -182,6 +182,19 @@ def test_setpoint_outside_the_range_is_clamped_and_counted(ros_context):
     node.destroy_node()
 
 
+def test_with_no_setpoint_yet_the_hold_stays_within_the_setpoint_range(ros_context):
+    """Before any setpoint the node holds the measured attitude; measured outside the
+    allowed range (a mock-up left at 45 deg), the hold is the range's limit, as a setpoint
+    there would be (the fuzz target found the unclamped hold)."""
+    node = make_node(ros_context, PHASE_FILES[-1])
+    Capture(node)
+    node.on_feedback(feedback(["rx", "rz"], [math.radians(45.0), math.radians(-0.5)]))
+    node.on_tick()
+    assert node.setpoint["rx"] == node.section.setpoint_max_deg
+    assert node.setpoint["rz"] == pytest.approx(-0.5)
+    node.destroy_node()
+
+
 def test_refused_runtime_change_leaves_the_old_parameters_in_force(ros_context):
     node = make_node(ros_context, PHASE_FILES[-1])
     old = node.section
