@@ -18,10 +18,12 @@ from sim_plant import kernel as K, noise
 from sim_plant.compiled import inlined, jit, prange
 
 RAD2DEG = 180.0 / math.pi
-# the kernels this loop is built of (its cache follows their files), and the two it calls
-# once per period inlined here: a call per period of each cost the loop a third of its time
+# the kernels this loop is built of (its cache follows their files), and the ones it calls
+# every period inlined here: a call per period of the plant's row and the controller's
+# step cost the loop a third of its time
 DEPENDS = (C.__file__, K.__file__, noise.__file__)
 _step = inlined(C.step, DEPENDS)
+_hold = inlined(C.hold, DEPENDS)
 _advance_row = inlined(K.advance_row, DEPENDS)
 
 
@@ -56,10 +58,10 @@ def run_periods(P, S, PP, SS, EV, BASES, HIST, idx, per_u, by_applied, sp0, SPK,
                 for i in range(n):
                     last = i == n - 1
                     if last and by_applied[b]:
-                        C.hold(p, s, x[K.X_APPLIED] / per_u[b, j])
+                        _hold(p, s, x[K.X_APPLIED] / per_u[b, j])
                     _step(p, s, sp, y, last)
                     if not last:
-                        C.hold(p, s, held)
+                        _hold(p, s, held)
                 if n > 0:
                     x[K.X_CMD] = s[C.S_REL] if relay_mode else s[C.S_U] * per_u[b, j]
                 ANG[k, b, j] = x[K.X_ANGLE] * RAD2DEG
