@@ -134,6 +134,27 @@ def test_noise_streams_agree_with_the_plain_python_formula():
     assert abs(x.mean()) < 0.02 and abs(x.std() - 1.0) < 0.02   # 4.5 sigma of the estimate
 
 
+def test_the_draws_have_the_normal_distributions_moments_and_tails():
+    """The ziggurat's layers, wedges and tail (beyond R = 3.654, about one draw in 3,900)
+    against the standard normal: the fourth moment (3) and the share beyond 1, 2, 3 and R
+    sigma (erfc(z / sqrt 2)), each within 5 standard errors of 400,000 draws; and the
+    compiled draws are the plain-Python ones over the same span (the slow paths too)."""
+    import math
+    from sim_plant.noise import R
+    base = np.uint64(key_hash(99))
+    x = np.array([PK.normal(base, k) for k in range(400_000)])
+    n = len(x)
+    assert abs(x.mean()) < 5 / math.sqrt(n)
+    assert abs(x.var() - 1.0) < 5 * math.sqrt(2.0 / n)
+    assert abs(np.mean(x ** 4) - 3.0) < 5 * math.sqrt(96.0 / n)     # var(x^4) = 105 - 9
+    for z in (1.0, 2.0, 3.0, R):
+        p = math.erfc(z / math.sqrt(2.0))
+        assert abs(np.mean(np.abs(x) > z) - p) < 5 * math.sqrt(p * (1 - p) / n), z
+    slow = np.flatnonzero(np.abs(x) > R)[:20]
+    assert len(slow) > 10
+    assert all(x[k] == normal(key_hash(99), int(k)) for k in slow)
+
+
 def test_runs_that_cannot_share_a_batch_are_refused_by_name():
     p = load_phase(CONFIG / "phase1_attitude_setting.yaml").plant
     with pytest.raises(ValueError, match="plant_rate_hz"):

@@ -117,22 +117,27 @@ def _shorter(phase, seconds):
     return replace(phase, schedule=replace(phase.schedule, duration_s=seconds))
 
 
-def batch_rate(phase, runs, kind=None):
-    """Axis-steps per second of the batch simulator on ``runs`` seeds of ``phase``."""
+def batch_rate(phase, runs, kind=None, repeat=1):
+    """Axis-steps per second of the batch simulator on ``runs`` seeds of ``phase`` (the
+    best of ``repeat`` runs: the machine is shared, and a stall only ever slows one)."""
     ph = with_controller(phase, kind) if kind else phase
     cfgs = [replace(ph.plant, seed=i) for i in range(runs)]
-    t0 = time.perf_counter()
-    run_batch(ph, cfgs, dtype=np.float32)
-    el = time.perf_counter() - t0
+    el = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        run_batch(ph, cfgs, dtype=np.float32)
+        el = min(el, time.perf_counter() - t0)
     n = runs * len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
     return n / el, el
 
 
-def scalar_rate(phase, kind=None):
+def scalar_rate(phase, kind=None, repeat=1):
     ph = with_controller(phase, kind) if kind else phase
-    t0 = time.perf_counter()
-    run_phase(ph)
-    el = time.perf_counter() - t0
+    el = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        run_phase(ph)
+        el = min(el, time.perf_counter() - t0)
     n = len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
     return n / el, el
 
@@ -165,6 +170,9 @@ def profile_batch(phase, runs):
     return prof.output_text(unicode=False, color=False, show_all=False)
 
 
+REPEAT = 3                  # the simulators' timings: the best of three, each variant
+
+
 def batch_section(phase, runs):
     """Per variant: scalar and batch axis-steps/s on ``phase``, measured one after the
     other in this process, and their ratio."""
@@ -176,11 +184,11 @@ def batch_section(phase, runs):
     batch_rate(phase, 16, CONTROLLER_TYPES[0])
     from sim_plant.compiled import set_threads
     for kind in CONTROLLER_TYPES:
-        s_rate, _ = scalar_rate(phase, kind)
-        b_rate, _el = batch_rate(phase, runs, kind)
+        s_rate, _ = scalar_rate(phase, kind, REPEAT)
+        b_rate, _el = batch_rate(phase, runs, kind, REPEAT)
         set_threads(1)              # the same batch on one core: what a thread does
         try:
-            one, _el = batch_rate(phase, runs, kind)
+            one, _el = batch_rate(phase, runs, kind, REPEAT)
         finally:
             set_threads(os.cpu_count() or 1)
         out.append({"controller": kind, "scalar_axis_steps_s": s_rate,
@@ -409,7 +417,8 @@ def main(argv=None):
     best = max(r for _, _, _, r in per_kind)
     enh_b = dict((k, (s_, b_, r_)) for k, s_, b_, r_ in per_kind)["enhanced"]
     md += ["", "## Batch simulator against scalar, per variant (phase 1, "
-           f"{short.schedule.duration_s:g} s, {B} runs per batch, same run)", "",
+           f"{short.schedule.duration_s:g} s, {B} runs per batch, same run, each timing the "
+           f"best of {REPEAT})", "",
            "| controller | scalar [axis-steps/s] | batch [axis-steps/s] | batch / scalar | "
            "batch on one thread [axis-steps/s] | "
            "batch real-time factor (runs x sim s / wall s) |", "|---|---|---|---|---|---|"]
