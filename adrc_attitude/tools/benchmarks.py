@@ -117,27 +117,22 @@ def _shorter(phase, seconds):
     return replace(phase, schedule=replace(phase.schedule, duration_s=seconds))
 
 
-def batch_rate(phase, runs, kind=None, repeat=1):
-    """Axis-steps per second of the batch simulator on ``runs`` seeds of ``phase`` (the
-    best of ``repeat`` runs: the machine is shared, and a stall only ever slows one)."""
+def batch_rate(phase, runs, kind=None):
+    """Axis-steps per second of the batch simulator on ``runs`` seeds of ``phase``."""
     ph = with_controller(phase, kind) if kind else phase
     cfgs = [replace(ph.plant, seed=i) for i in range(runs)]
-    el = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        run_batch(ph, cfgs, dtype=np.float32)
-        el = min(el, time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    run_batch(ph, cfgs, dtype=np.float32)
+    el = time.perf_counter() - t0
     n = runs * len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
     return n / el, el
 
 
-def scalar_rate(phase, kind=None, repeat=1):
+def scalar_rate(phase, kind=None):
     ph = with_controller(phase, kind) if kind else phase
-    el = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        run_phase(ph)
-        el = min(el, time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    run_phase(ph)
+    el = time.perf_counter() - t0
     n = len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
     return n / el, el
 
@@ -170,31 +165,34 @@ def profile_batch(phase, runs):
     return prof.output_text(unicode=False, color=False, show_all=False)
 
 
-REPEAT = 3                  # the simulators' timings: the best of three, each variant
+REPEAT = 3       # rounds of the per-variant timings; each figure is its best round
 
 
 def batch_section(phase, runs):
-    """Per variant: scalar and batch axis-steps/s on ``phase``, measured one after the
-    other in this process, and their ratio."""
-    out = []
+    """Per variant: scalar and batch axis-steps/s on ``phase`` (and the batch on one
+    thread), measured in this process and their ratio. The variants are timed in turn,
+    :data:`REPEAT` rounds, each figure its best: a slow spell of the shared machine then
+    slows one round of every variant, not every round of one."""
+    from sim_plant.compiled import set_threads
     # the first run of a process pays for loading the kernels, the thread pool's start
     # and the first touch of its arrays: a scalar run and a small batch first, so that no
     # variant carries that
     scalar_rate(phase, CONTROLLER_TYPES[0])
     batch_rate(phase, 16, CONTROLLER_TYPES[0])
-    from sim_plant.compiled import set_threads
-    for kind in CONTROLLER_TYPES:
-        s_rate, _ = scalar_rate(phase, kind, REPEAT)
-        b_rate, _el = batch_rate(phase, runs, kind, REPEAT)
-        set_threads(1)              # the same batch on one core: what a thread does
-        try:
-            one, _el = batch_rate(phase, runs, kind, REPEAT)
-        finally:
-            set_threads(os.cpu_count() or 1)
-        out.append({"controller": kind, "scalar_axis_steps_s": s_rate,
-                    "batch_axis_steps_s": b_rate, "batch_over_scalar": b_rate / s_rate,
-                    "batch_one_thread_axis_steps_s": one})
-    return out
+    best = {k: [0.0, 0.0, 0.0] for k in CONTROLLER_TYPES}
+    for _ in range(REPEAT):
+        for kind in CONTROLLER_TYPES:
+            s_rate, _ = scalar_rate(phase, kind)
+            b_rate, _el = batch_rate(phase, runs, kind)
+            set_threads(1)          # the same batch on one core: what a thread does
+            try:
+                one, _el = batch_rate(phase, runs, kind)
+            finally:
+                set_threads(os.cpu_count() or 1)
+            best[kind] = [max(x, y) for x, y in zip(best[kind], (s_rate, b_rate, one))]
+    return [{"controller": k, "scalar_axis_steps_s": s, "batch_axis_steps_s": b,
+             "batch_over_scalar": b / s, "batch_one_thread_axis_steps_s": one}
+            for k, (s, b, one) in best.items()]
 
 
 def tune_section(quick=False, trials=40):
@@ -417,8 +415,8 @@ def main(argv=None):
     best = max(r for _, _, _, r in per_kind)
     enh_b = dict((k, (s_, b_, r_)) for k, s_, b_, r_ in per_kind)["enhanced"]
     md += ["", "## Batch simulator against scalar, per variant (phase 1, "
-           f"{short.schedule.duration_s:g} s, {B} runs per batch, same run, each timing the "
-           f"best of {REPEAT})", "",
+           f"{short.schedule.duration_s:g} s, {B} runs per batch, same run; every variant "
+           f"timed in turn, {REPEAT} rounds, each figure its best round)", "",
            "| controller | scalar [axis-steps/s] | batch [axis-steps/s] | batch / scalar | "
            "batch on one thread [axis-steps/s] | "
            "batch real-time factor (runs x sim s / wall s) |", "|---|---|---|---|---|---|"]
