@@ -100,6 +100,38 @@ def test_impulse_events_and_the_hold_phase_match():
     assert got[0].hold_error_deg == pytest.approx(ref[0].hold_error_deg, abs=TOL)
 
 
+def test_per_run_events_rate_noise_and_injected_torques_match():
+    """Runs of one batch with their own events (times, lengths, sizes) and rate noise
+    against the scalar simulator; and the plant rows with their own injected torques
+    against a plant alone with the same injection, bit for bit."""
+    from sim_plant.plant import Plant
+    phase = short(load_phase(CONFIG / "phase2_separation_hold.yaml"), 3.0)
+    p = replace(phase.plant, rate_noise_deg_s=0.01)
+    runs = [replace(p, event_times_s=(1.0,), event_durations_s=(0.2,),
+                    event_magnitudes_deg_s2=(5.0,)),
+            replace(p, seed=7, event_times_s=(1.7,), event_durations_s=(0.05,),
+                    event_magnitudes_deg_s2=(-3.0,))]
+    compare(phase, runs)
+    batch, plain = BatchPlant(runs), BatchPlant(runs)
+    alone = [Plant(c) for c in runs]
+    torques = np.array([[0.4], [-0.9]])
+    batch.inject(torques)
+    for a, tq in zip(alone, torques):
+        a.inject(tq)
+    for _ in range(50):
+        batch.advance(0.002)
+        plain.advance(0.002)
+        for a in alone:
+            a.advance(0.002)
+    for b, a in enumerate(alone):
+        assert np.array_equal(batch.SS[b], a.SS[0]) and np.array_equal(batch.HIST[b], a.HIST[0])
+    # the injection acts: torque / inertia more acceleration for 0.1 s, the axis drifting
+    # one way under the bias throughout (friction the same on both), 0.5 a t^2 of angle
+    moved = (batch.angle - plain.angle)[:, 0]
+    expect = 0.5 * torques[:, 0] / np.array([c.inertia_kgm2[0] for c in runs]) * 0.1 ** 2
+    assert moved == pytest.approx(expect, rel=0.02)
+
+
 def test_coupled_rigid_body_and_relay_actuator_match():
     phase = short(load_phase(CONFIG / "phase3_docking_initial.yaml"), 3.0)
     p = phase.plant
