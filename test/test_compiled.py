@@ -44,24 +44,31 @@ print(follows(), stale())
 """
 
 
-def run(folder):
+def run(folder, cache_dir=None):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(folder), str(ROOT)]))
-    env.pop("NUMBA_CACHE_DIR", None)                 # the caches beside the two files
+    env.pop("NUMBA_CACHE_DIR", None)                 # the caches beside the two files,
+    if cache_dir is not None:                        # or in the folder numba is told of
+        env["NUMBA_CACHE_DIR"] = str(cache_dir)
     out = subprocess.run([sys.executable, str(folder / "callers.py")], env=env,
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     return out.stdout.split()
 
 
-def test_a_kernel_naming_its_callees_file_is_rebuilt_when_that_file_changes(tmp_path):
-    (tmp_path / "callee.py").write_text(textwrap.dedent(CALLEE.format(value="1.0")))
-    (tmp_path / "callers.py").write_text(textwrap.dedent(CALLERS))
-    assert run(tmp_path) == ["1.0", "1.0"]
-    assert run(tmp_path) == ["1.0", "1.0"]           # from the cache
-    (tmp_path / "callee.py").write_text(textwrap.dedent(CALLEE.format(value="2.0")))
+@pytest.mark.parametrize("where", ["beside the source", "NUMBA_CACHE_DIR"])
+def test_a_kernel_naming_its_callees_file_is_rebuilt_when_that_file_changes(tmp_path, where):
+    src = tmp_path / "src"
+    src.mkdir()
+    cache = tmp_path / "cache" if where == "NUMBA_CACHE_DIR" else None
+    (src / "callee.py").write_text(textwrap.dedent(CALLEE.format(value="1.0")))
+    (src / "callers.py").write_text(textwrap.dedent(CALLERS))
+    assert run(src, cache) == ["1.0", "1.0"]
+    assert run(src, cache) == ["1.0", "1.0"]         # from the cache
+    assert cache is None or any(cache.rglob("*.nbi"))
+    (src / "callee.py").write_text(textwrap.dedent(CALLEE.format(value="2.0")))
     # numba checks the caller's own file only: the kernel that does not name the callee's
     # keeps the machine code built with the old callee
-    assert run(tmp_path) == ["2.0", "1.0"]
+    assert run(src, cache) == ["2.0", "1.0"]
 
 
 def test_the_stamp_follows_the_content_not_the_time(tmp_path):
