@@ -80,10 +80,11 @@ def jit(parallel=False, inline=False, depends=()):
     return wrap
 
 
-def inlined(kernel, depends=()):
+def inlined(kernel):
     """``kernel`` compiled again to be inlined where it is called (the same source, not a
-    copy): its callers in another module then optimise across the call."""
-    return jit(inline=True, depends=depends)(getattr(kernel, "py_func", kernel))
+    copy): its callers in another module then optimise across the call. Never compiled on
+    its own, it has no cache of its own: the caller's ``depends`` covers its file."""
+    return jit(inline=True)(getattr(kernel, "py_func", kernel))
 
 
 def set_threads(n: int) -> None:

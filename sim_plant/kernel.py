@@ -122,11 +122,11 @@ def sample(PP, SS, BASES, HIST, k, slots, m):
 
 
 @_jit(inline=True)
-def disturbance(q, noise, sn, cs, ev, base, t, k):
+def disturbance(q, gm, sn, cs, ev, base, t, k):
     """Axis disturbance acceleration over substep ``k`` (at ``t``), the injected torque
     aside: bias, sine (``sn``, ``cs``: its phase's sine and cosine), the Gauss-Markov noise
-    ``noise`` and the events. Returns the acceleration, and the noise and the phase
-    advanced to the next substep."""
+    ``gm`` and the events. Returns the acceleration, and the noise and the phase advanced
+    to the next substep."""
     a = q[Q_BIAS]
     if q[Q_AMP] != 0.0:
         if (k & SINE_RESYNC_MASK) == 0:
@@ -135,13 +135,13 @@ def disturbance(q, noise, sn, cs, ev, base, t, k):
         a += q[Q_AMP] * sn
         sn, cs = sn * q[Q_CW] + cs * q[Q_SW], cs * q[Q_CW] - sn * q[Q_SW]
     if q[Q_NRMS] != 0.0:
-        a += noise
-        noise = q[Q_NA] * noise + q[Q_NB] * q[Q_NRMS] * normal(base, k + 1)
+        a += gm
+        gm = q[Q_NA] * gm + q[Q_NB] * q[Q_NRMS] * normal(base, k + 1)
     for e in range(ev.shape[0]):
         t0, d = ev[e, 0], ev[e, 1]
         if t >= t0 and (d <= 0.0 or t < t0 + d):
             a += ev[e, 2]
-    return a, noise, sn, cs
+    return a, gm, sn, cs
 
 
 @_jit(inline=True)

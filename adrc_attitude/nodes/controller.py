@@ -307,10 +307,10 @@ class ControllerNode(Node):
                 del self.periods[:2500]
         self._last_tick = now
         n = len(self.axes)
-        lo, hi = self.section.setpoint_min_deg, self.section.setpoint_max_deg
         for a in self.axes:
             if a not in self.setpoint and a in self.measured:
                 # no setpoint yet: hold where we are, within the allowed range
+                lo, hi = self.section.setpoint_min_deg, self.section.setpoint_max_deg
                 self.setpoint[a] = min(hi, max(lo, self.measured[a]))
         if not self.enabled:
             self.stale = not self.loop.fresh(now)

@@ -22,9 +22,9 @@ RAD2DEG = 180.0 / math.pi
 # every period inlined here: a call per period of the plant's row and the controller's
 # step cost the loop a third of its time
 DEPENDS = (C.__file__, K.__file__, noise.__file__)
-_step = inlined(C.step, DEPENDS)
-_hold = inlined(C.hold, DEPENDS)
-_advance_row = inlined(K.advance_row, DEPENDS)
+_step = inlined(C.step)
+_hold = inlined(C.hold)
+_advance_row = inlined(K.advance_row)
 
 
 @jit(parallel=True, depends=DEPENDS)
@@ -50,8 +50,7 @@ def run_periods(P, S, PP, SS, EV, BASES, HIST, idx, per_u, by_applied, sp0, SPK,
             for j in range(na):
                 p, s, x = P[b * na + j], S[b * na + j], ss[idx[j]]
                 y = x[K.X_MANGLE] * RAD2DEG
-                if k == 0:
-                    s[C.S_STARTED] = 0.0
+                if k == 0:                       # a bumpless start on the first sample
                     C.reset(p, s, y, False, False)
                 sp = sp0[b, j] if g < 0 else SPK[g, j]
                 held = s[C.S_U]

@@ -20,12 +20,10 @@ import numpy as np
 from adrc_attitude.core import kernel
 from adrc_attitude.core.batch import batch_params
 from adrc_attitude.core.controllers import uses_applied
-from adrc_attitude.sim.batch_kernel import run_periods
+from adrc_attitude.sim.batch_kernel import RAD2DEG, run_periods
 from adrc_attitude.sim.phase import Phase
 from adrc_attitude.sim.scoring import score_axis
 from sim_plant.batch import BatchPlant
-
-RAD2DEG = 180.0 / math.pi
 
 
 @dataclass
@@ -99,9 +97,9 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
     if has_ticks and ticks.shape != (n_steps, B):
         raise ValueError(f"run_batch: tick_steps has shape {ticks.shape}, expected "
                          f"{(n_steps, B)} (steps, runs)")
-    spans = [0, n_steps] if progress is None else \
-        sorted(set([0, n_steps] + list(range(max(1, n_steps // 20), n_steps,
-                                             max(1, n_steps // 20)))))
+    # one call for the whole run, or twenty to report progress between them
+    step = max(1, n_steps if progress is None else n_steps // 20)
+    spans = list(range(0, n_steps, step)) + [n_steps]
     for k0, k1 in zip(spans[:-1], spans[1:]):
         run_periods(P, S, plant.PP, plant.SS, plant.EV, plant.BASES, plant.HIST, idx, per_u,
                     by_applied, sp0, spk, seg, k0, k1, substeps, plant.h, plant.coupled,
