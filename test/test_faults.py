@@ -96,7 +96,7 @@ class Graph:
         self.relayed = []                          # when it published feedback (monotonic)
         self.torque = []                           # (t, [torques])
         self.truth = []                            # (t, {axis: deg})
-        self.diag = []                             # (t, level, {key: value})
+        self.diag = []                             # (t sent, level, {key: value})
         self.pub_fb = self.node.create_publisher(JointState, "turntable/joint_states",
                                                  qos_profile_sensor_data)
         self.pub_sp = self.node.create_publisher(JointState, "attitude/setpoint",
@@ -189,10 +189,14 @@ class Graph:
                                               for n, p in zip(m.name, m.position)}))
 
     def on_diag(self, m):
+        # when the controller published it (its stamp, on this clock), not when this
+        # process got round to it: under load the listener can fall behind by a report
+        sent = (m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+                - (time.time() - time.monotonic()))
         for st in m.status:
             if st.name == "adrc_attitude: controller":
                 lv = st.level if isinstance(st.level, int) else int.from_bytes(st.level, "little")
-                self.diag.append((time.monotonic(), lv, {kv.key: kv.value for kv in st.values}))
+                self.diag.append((sent, lv, {kv.key: kv.value for kv in st.values}))
 
     def spin(self, seconds):
         t_end = time.monotonic() + seconds
@@ -279,6 +283,14 @@ class Graph:
 
     def levels(self, t0, t1):
         return {lv for t, lv, _ in self.diag if t0 <= t < t1}
+
+    def diag_report(self, t0, t1):
+        """The controller's reports received in [t0, t1): when (from t0), level and the
+        rates and counts that set it, for a failure message."""
+        keys = ("rejected_per_s", "clamped_per_s", "setpoints_per_s", "unknown_axis",
+                "out_of_order", "not_finite", "overruns")
+        return [(round(t - t0, 2), lv, {k: c.get(k) for k in keys})
+                for t, lv, c in self.diag if t0 <= t < t1]
 
     def last_counts(self):
         return self.diag[-1][2]
@@ -384,6 +396,22 @@ def ridden_through(g, w, fault):
     return err
 
 
+def assert_cleared(g, w, t1):
+    """After rejected feedback that ended at ``t1``: once the diagnostics window has passed,
+    every report says no rejections (``rejected_per_s`` 0) and OK. The one other level
+    allowed there is ERROR (stale) right after this process, the injector, stopped relaying
+    for longer than the timeout: that is the stale check reporting a gap this process made
+    (a stall of the machine), not a rejection that failed to clear."""
+    a, b = t1 + DIAG_WINDOW_S + 1.0, t1 + RECOVER
+    rows = [(t, lv, c) for t, lv, c in g.diag if a <= t < b]
+    why = (g.diag_report(t1, b), f"injector's longest relay gap {g.relay_gap(a - 0.5, b):.3f} s",
+           "canary: " + w["canary"])
+    assert len(rows) >= 2, why
+    for t, lv, c in rows:
+        assert float(c["rejected_per_s"]) == 0.0, why
+        assert lv == 0 or (lv == 2 and g.relay_gap(t - 0.5, t + 0.1) > TIMEOUT), why
+
+
 def test_dropped_feedback_gives_zero_torque_then_recovers(timeline_a):
     g, w = timeline_a
     t0, t1 = w["drop"]
@@ -434,7 +462,7 @@ def test_nan_bursts_never_reach_the_command(timeline_a):
     s0, s1 = w["nan_short"]                               # 20 ms: control carries on
     assert g.error(s0, s1 + 0.5) <= RIDE_THROUGH
     assert g.back_in_band(s1, s1 + RECOVER) < g.recovery_bound(s1)
-    assert g.levels(s1 + DIAG_WINDOW_S + 1.0, s1 + RECOVER) == {0}   # cleared after the burst
+    assert_cleared(g, w, s1)                              # the WARN clears after it
     n = int(g.last_counts()["not_finite"])
     print(f"nan: {g.sent['nan']} NaN messages published, {n} refused")
     assert 0.9 * g.sent["nan"] <= n <= g.sent["nan"]
@@ -447,8 +475,7 @@ def test_unknown_axis_names_are_refused(timeline_a):
     assert 0.9 * g.sent["unknown"] <= n <= g.sent["unknown"]
     assert g.zero_after(t0) <= TIMEOUT + 0.05            # nothing usable: stale
     assert g.levels(t0, t1 + 0.6) & {1, 2}               # WARN (rejected) / ERROR (stale)
-    # the level comes from the recent rate of rejections: it clears once they stop
-    assert g.levels(t1 + DIAG_WINDOW_S + 1.0, t1 + RECOVER) == {0}, g.levels(t1, t1 + RECOVER)
+    assert_cleared(g, w, t1)          # the level is the recent rate: it clears once they stop
     assert g.back_in_band(t1, t1 + RECOVER) < g.recovery_bound(t1)
 
 
