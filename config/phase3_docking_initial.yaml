@@ -1,7 +1,7 @@
 # Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
 # The enhanced controller's gains are the ones `tune` found (each line marked "tuned",
 # with the value of the paper's file, config/paper/phase3_docking_initial.yaml, beside it):
-#   tune config/paper/phase3_docking_initial.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json
+#   tune config/paper/phase3_docking_initial.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json --set observer_input=applied --wide 32 --max-switching 5 --min-wide 0.6
 # Why they ship: docs/tools.md "Tuning" and results/LIVE.md. Everything else is the
 # paper's file.
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -15,18 +15,19 @@ controller:
     setpoint_max_deg: 30.0
     controller_type: enhanced
     a_c_deg_s2: 10.0                    # Table 4
-    r_deg_s2: 2.95515  # tuned; the paper's file: 0.5 (Table 4)
-    h0: 0.179997  # tuned; the paper's file: 0.1 (Table 4)
+    r_deg_s2: 4.36412  # tuned; the paper's file: 0.5 (Table 4)
+    h0: 0.0918403  # tuned; the paper's file: 0.1 (Table 4)
     e_max_deg: 0.01                     # Table 4
-    theta_d0_deg: 0.00378098  # tuned; the paper's file: 0.001 (Table 4)
+    theta_d0_deg: 0.00390446  # tuned; the paper's file: 0.001 (Table 4)
     k_d_deg_per_deg_s2: 0.01            # Table 4
     theta_d_max_deg: 0.004              # project's clamp
     beta01: -40.0                       # Table 4
     beta02: -1000.0                     # Table 4
     beta03: -40.0                       # Table 4
-    delta_deg: 0.00820005  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
-    switching_tau_s: 0.140842  # tuned; the paper's file: 0.12
-    neso_omega_o_rad_s: 11.0039  # tuned; not in the paper (0: the Table betas)
+    delta_deg: 0.00655942  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
+    switching_tau_s: 0.0391766  # tuned; the paper's file: 0.12
+    neso_omega_o_rad_s: 13.9085  # tuned; not in the paper (0: the Table betas)
+    fine_omega_c_rad_s: 0.906562  # tuned; not in the paper (0: none, the relay alone; docs/MATH.md 5c)
     observer_input: applied   # not in the paper (which integrates the command as computed:
     #                           sent): the drive's report in JointState.effort; docs/MATH.md 4
 plant:

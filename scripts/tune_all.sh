@@ -18,15 +18,16 @@ while [ $# -gt 0 ]; do
   esac
 done
 mkdir -p runs/tune
-# the enhanced controller's phases 1 and 2 also weigh the wide joint design (README,
-# "Tuning"; docs/measurements.md, "Robustness"), with the observer input their shipped
-# files use; phase 3 passed the wide design more often than linear ADRC without it
+# the enhanced controller's studies also weigh the wide joint design (README, "Tuning";
+# docs/measurements.md, "Robustness"), with the observer input the shipped files use
 extra() {
   case "$1 $(basename "$2" .yaml)" in
     "enhanced phase1_attitude_setting") echo "--population 10 --set observer_input=applied \
       --wide 32 --max-switching 5 --min-wide 0.5" ;;
     "enhanced phase2_separation_hold") echo "--population 10 --set observer_input=applied \
       --wide 32 --max-switching 5 --min-wide 0.45" ;;
+    "enhanced phase3_docking_initial") echo "--population 10 --set observer_input=applied \
+      --wide 32 --max-switching 5 --min-wide 0.6" ;;
     *) echo "--population 20" ;;
   esac
 }

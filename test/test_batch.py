@@ -65,19 +65,26 @@ def test_every_controller_matches_the_scalar_simulator(kind):
 
 
 VARIANTS = {"sign_ntd": {"ntd_mode": "sign"}, "relay_out": {"output_mode": "relay"},
-            "no_compensation": {"compensate": False}, "sent_input": {"observer_input": "sent"}}
+            "no_compensation": {"compensate": False}, "sent_input": {"observer_input": "sent"},
+            "no_fine_stage": {"fine_omega_c_rad_s": 0.0},
+            "pulses": {"relay_stage": "pulses", "pulse_band_deg": 0.004}}
+# the pulses are the enhanced controller's stage (the others refuse relay_stage: pulses)
+CASES = [(k, v) for k in ("enhanced", "literal", "ladrc", "pid") for v in sorted(VARIANTS)
+         if v != "pulses" or k == "enhanced"]
 
 
-@pytest.mark.parametrize("variant", sorted(VARIANTS))
-@pytest.mark.parametrize("kind", ["enhanced", "literal", "ladrc", "pid"])
+@pytest.mark.parametrize("kind,variant", CASES)
 def test_every_variant_of_a_law_matches_the_scalar_simulator(kind, variant):
-    """The NTD's sign mode, the relay output, no compensation and the observer on the
-    command sent: each run's own gains too (a tuner's batch), late ticks included."""
+    """The NTD's sign mode, the relay output, no compensation, the observer on the command
+    sent, the enhanced law without its fine stage and with the pulses on the proportional
+    actuator: each run's own gains too (a tuner's batch), late ticks included."""
     from adrc_attitude.sim.timing import TimingModel, tick_steps
     phase = short(with_controller(load_phase(CONFIG / "phase1_attitude_setting.yaml"), kind), 1.5)
     core = phase.controller.core.from_mapping(VARIANTS[variant], base=phase.controller.core)
     cfgs = [core, core.from_mapping({"r_deg_s2": 0.8 * core.r_deg_s2,
-                                     "theta_d0_deg": 1.5 * core.theta_d0_deg}, base=core)]
+                                     "theta_d0_deg": 0.8 * core.theta_d0_deg,
+                                     "fine_omega_c_rad_s": 0.5 * core.fine_omega_c_rad_s},
+                                    base=core)]
     dt = core.dt_s
     n = int(round(phase.schedule.duration_s / dt))
     ts = np.stack([tick_steps(TimingModel(late_share=0.1, late_max_periods=3.5), n, dt, seed=s)

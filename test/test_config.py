@@ -19,7 +19,8 @@ BAD_CONTROLLER = [
     ("e_max_deg", 0.0), ("switching_tau_s", -1.0), ("relay_theta_d_deg", 0.0),
     ("relay_h", -0.1), ("rate_filter_hz", 600.0), ("ladrc_omega_o_rad_s", 2000.0),
     ("ladrc_omega_c_rad_s", 0.0), ("pid_omega_rad_s", -2.0), ("compensate", "yes"),
-    ("h0", "0.1"),
+    ("h0", "0.1"), ("fine_omega_c_rad_s", -1.0), ("fine_omega_c_rad_s", 2000.0),
+    ("pulse_band_deg", -0.001),
 ]
 
 
@@ -106,3 +107,28 @@ def test_a_relay_or_pid_at_200_hz_is_not_refused_for_the_observer():
         ControllerConfig.from_mapping({"rate_hz": 200.0, "controller_type": kind})
     with pytest.raises(ParameterError, match="too fast for rate_hz = 200"):
         ControllerConfig.from_mapping({"rate_hz": 200.0, "controller_type": "enhanced"})
+
+
+def test_relay_stage_is_refused_where_it_cannot_run():
+    with pytest.raises(ParameterError, match="relay_stage"):
+        ControllerConfig(relay_stage="pwpf")
+    with pytest.raises(ParameterError, match="relay_stage"):     # the paper's law as written
+        ControllerConfig(controller_type="literal", relay_stage="pulses")
+    with pytest.raises(ParameterError, match="pulse_band_deg"):
+        ControllerConfig(relay_stage="pulses", pulse_band_deg=0.0)
+    # a stage the selected controller does not run is not refused: a PID has no relay
+    ControllerConfig(controller_type="pid", relay_stage="pwpf")
+
+
+@pytest.mark.parametrize("kind,mode,stage,band,want", [
+    ("enhanced", "torque", "auto", 0.006, False),      # the shipped phases: the trigger
+    ("enhanced", "relay", "auto", 0.006, True),        # the on/off actuator: the pulses
+    ("enhanced", "relay", "auto", 0.0, False),         # band 0: the trigger on it too
+    ("enhanced", "torque", "pulses", 0.004, True),
+    ("enhanced", "relay", "trigger", 0.006, False),
+    ("literal", "relay", "auto", 0.006, False),        # the literal law keeps its trigger
+])
+def test_relay_stage_resolves_per_controller_and_actuator(kind, mode, stage, band, want):
+    cfg = ControllerConfig(controller_type=kind, output_mode=mode, relay_stage=stage,
+                           pulse_band_deg=band)
+    assert cfg.uses_pulses is want

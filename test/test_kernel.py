@@ -215,6 +215,67 @@ def test_pulse_stage_runs_only_for_the_enhanced_law_on_the_on_off_actuator():
     assert relay.neso_gains == replace(both, neso_omega_o_rad_s=40.0).neso_gains
 
 
+def _inside_the_deadband(cfg):
+    """An enhanced axis a little off its profile, the relay off, the observer settled on a
+    disturbance: one step from there with the measurement ``y`` = 0.1001."""
+    c = make_axis_controller(cfg)
+    c.reset(0.1)
+    c.s[[K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3, K.S_REL, K.S_U]] = [
+        0.1, 0.0, 0.1002, 0.001, 0.3, 0.0, -0.06]
+    return c, c.step(0.1, 0.1001)
+
+
+def test_the_fine_stage_adds_the_observer_error_fed_back_linearly():
+    """docs/MATH.md section 5c: ``u = relay - z3/a_c + (w^2 e + 2 w e_dot)/a_c`` with
+    ``e = x1 - z1``, ``e_dot = x2 - z2`` after the step; everything else the step computes
+    is the law without it (the stage only adds to the command)."""
+    base = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
+    w = 6.0
+    a, ua = _inside_the_deadband(base)
+    b, ub = _inside_the_deadband(replace(base, fine_omega_c_rad_s=w))
+    sa, sb = a.state(), b.state()
+    assert sa[:9] == sb[:9] and sa[10] == sb[10]
+    x1, x2, z1, z2 = sb[0], sb[1], sb[2], sb[3]
+    assert sb[8] == 0.0 and abs(ub) < base.u_max                   # inside, unclipped
+    assert ub - ua == pytest.approx((w * w * (x1 - z1) + 2 * w * (x2 - z2))
+                                    / base.a_c_deg_s2, rel=1e-9, abs=1e-15)
+    assert ub != ua
+    # the on/off actuator has no continuous command to add it to; the literal law none
+    relay = replace(base, output_mode="relay")
+    assert _inside_the_deadband(relay)[1] == \
+        _inside_the_deadband(replace(relay, fine_omega_c_rad_s=w))[1]
+    lit = replace(base, controller_type="literal")
+    assert params(replace(lit, fine_omega_c_rad_s=w))[K.P_FKP] == 0.0
+
+
+def test_pulses_on_the_proportional_actuator_see_what_the_compensation_leaves():
+    """``relay_stage: pulses`` with compensation on the proportional actuator: the stage is
+    given no disturbance (the command takes ``z3`` off itself), less the profile's own
+    acceleration; the command is the pulse less ``z3 / a_c``."""
+    cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0, relay_stage="pulses",
+                           pulse_band_deg=0.004)
+    c = make_axis_controller(cfg)
+    c.reset(0.0)
+    h = cfg.dt_s
+    # a double integrator (Euler) under a step push of 1.5 deg/s^2 the observer has to find
+    y = v = 0.0
+    fired = differs = False
+    for _ in range(1500):
+        prev_rel, prev_x2 = c.s[K.S_REL], c.s[K.S_X2]
+        u = c.step(0.0, y)
+        y, v = y + h * v, v + h * (cfg.a_c_deg_s2 * u + 1.5)
+        x1, x2, z1, z2, z3 = (c.s[i] for i in (K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3))
+        a_ref = (x2 - prev_x2) / h
+        want = K.pulse(prev_rel, z1 - x1, z2 - x2, -a_ref, cfg.a_c_deg_s2, 0.004, h)
+        assert c.s[K.S_REL] == want
+        assert u == pytest.approx(max(-1.0, min(1.0, want - z3 / cfg.a_c_deg_s2)), rel=1e-12)
+        fired = fired or want != 0.0
+        # what the on/off actuator's rule (d = z3) would have done: not always the same
+        differs = differs or want != K.pulse(prev_rel, z1 - x1, z2 - x2, z3 - a_ref,
+                                             cfg.a_c_deg_s2, 0.004, h)
+    assert fired and differs
+
+
 def test_pulse_ends_a_step_early_rather_than_a_step_late():
     """At 500 Hz one more step of -1 adds (a_c - d) h = 0.009 deg/s: from q = 0.0061 at
     w = -0.100 the coast would turn at 0.0061 - 0.1^2/1 = -0.0039 (short of -0.75 E), after

@@ -320,13 +320,14 @@ def _recorded_timeline(name):
     return Timeline(*(z[k] * 1e-6 for k in keys), lead_s=float(z["lead_us"]) * 1e-6)
 
 
-def _docking_scores(timeline, mean=False, plan_s=None):
+def _docking_scores(timeline, mean=False, plan_s=None, gains=None):
     from conftest import CONFIG
     from dataclasses import replace
     from adrc_attitude.core import loop as L
     from adrc_attitude.sim.phase import load_phase
-    from adrc_attitude.sim.simulation import run_phase, score_run
-    phase = load_phase(CONFIG / "phase3_docking_initial.yaml")
+    from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
+    phase = with_controller(load_phase(CONFIG / "phase3_docking_initial.yaml"), None,
+                            **(gains or {}))
     if plan_s is not None:
         phase = replace(phase, controller=replace(phase.controller, command_plan_s=plan_s))
     with pytest.MonkeyPatch.context() as mp:
@@ -369,19 +370,30 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     assert np.mean(err[False]) < 0.85 * np.mean(err[True])
 
 
+# the phase-3 gains that ran when the stall below was recorded and replayed (tune trial #148,
+# the law without its fine stage): the law the recording makes fail without the plan
+STALL_GAINS = {"r_deg_s2": 2.95515, "h0": 0.179997, "theta_d0_deg": 0.00378098,
+               "delta_deg": 0.00820005, "switching_tau_s": 0.140842,
+               "neso_omega_o_rad_s": 11.0039, "fine_omega_c_rad_s": 0.0}
+
+
 def test_the_plan_carries_the_docking_run_through_a_stall_while_braking():
     """test/data/timing_docking_stall.npz: a recorded live phase-3 run that failed (rx
     0.0325 deg) when the whole machine stalled while rx braked into its target: the plant's
     process for 62 and then 99 ms, the controller's for 37-56 ms. The drive, holding the
     last command for 20 ms and then zero, let the axis coast; replayed so
-    (``command_plan_s: 0``) rx fails again (measured 0.0109 deg). Following the plan each
-    tick sends (the shipped 0.05 s) it passes (0.0072 deg)."""
+    (``command_plan_s: 0``) with the gains of the time rx fails again (measured 0.0109
+    deg). Following the plan each tick sends (the shipped 0.05 s) it passes (0.0072 deg).
+    The shipped gains, with the fine stage, pass this run either way (measured 0.0046 deg
+    with the plan, 0.0042 without)."""
     tl = _recorded_timeline("timing_docking_stall.npz")
-    held, plan = _docking_scores(tl, plan_s=0.0), _docking_scores(tl)
+    held = _docking_scores(tl, plan_s=0.0, gains=STALL_GAINS)
+    plan = _docking_scores(tl, gains=STALL_GAINS)
     print([(s.axis, round(s.overshoot_deg, 4)) for s in held],
           [(s.axis, round(s.overshoot_deg, 4)) for s in plan])
     assert not all(s.passed for s in held)
     assert all(s.passed for s in plan)
+    assert all(s.passed for s in _docking_scores(tl))
 
 
 def test_a_late_tick_integrates_the_plan_the_drive_follows():

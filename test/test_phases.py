@@ -96,6 +96,20 @@ def test_same_phase_same_scores():
 
 @pytest.mark.parametrize("path", PHASE_FILES, ids=lambda p: p.stem)
 @pytest.mark.parametrize("seed", [None, 5])
+def test_shipped_phases_hold_with_at_most_5_transitions_per_second(path, seed):
+    """The shipped phases on their proportional actuator: the acceptance met and every
+    settled segment at most 5 transitions/s (the target docs/CHATTER.md sets for it; its
+    floor for these disturbances is 1.5-3.6 /s on the tolerance band, lower with the
+    compensation)."""
+    phase = load_phase(path)
+    plant = phase.plant.from_mapping({"seed": seed}, base=phase.plant) if seed else None
+    for s in score_run(phase, run_phase(phase, plant)):
+        assert s.passed, s
+        assert s.switches_per_s_settled <= 5.0, s
+
+
+@pytest.mark.parametrize("path", PHASE_FILES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("seed", [None, 5])
 def test_on_off_actuator_meets_the_acceptance_with_few_designed_pulses(path, seed):
     """``--actuator relay`` on every shipped phase: the acceptance met and at most 10
     transitions/s once settled (the target for an on/off actuator; docs/CHATTER.md's floor

@@ -16,6 +16,10 @@ from .neso import euler_stable, hurwitz, linear_error_poly
 CONTROLLER_TYPES = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
 OUTPUT_MODES = ("torque", "relay")
 OBSERVER_INPUTS = ("applied", "sent")
+#: the enhanced controller's relay stage: "trigger", the paper's three-level Schmitt
+#: trigger on s; "pulses", the designed-pulse stage (docs/MATH.md section 5b); "auto",
+#: pulses on the on/off actuator (with pulse_band_deg > 0), the trigger on the proportional
+RELAY_STAGES = ("auto", "trigger", "pulses")
 ADRC = ("enhanced", "literal")
 OBSERVERS = ADRC + ("ladrc",)   # the controllers with an extended state observer (z3)
 
@@ -24,22 +28,27 @@ OBSERVERS = ADRC + ("ladrc",)   # the controllers with an extended state observe
 class Search:
     """Where ``tune`` looks for a parameter: ``[lo, hi]`` (times the field ``scale`` when
     given, so a range can follow a phase's authority), log-uniform when ``log``, for the
-    controller types in ``by``."""
+    controller types in ``by`` (and, with ``stage``, only where the enhanced controller's
+    relay stage is that one: the trigger's deadband is not searched for the pulses; with
+    ``actuator``, only where the command goes to that actuator)."""
 
     lo: float
     hi: float
     log: bool
     scale: str
     by: tuple
+    stage: str = None
+    actuator: str = None
 
     def bounds(self, cfg) -> tuple:
         k = getattr(cfg, self.scale) if self.scale else 1.0
         return self.lo * k, self.hi * k
 
 
-def _tuned(default, lo, hi, by, log=False, scale=None):
+def _tuned(default, lo, hi, by, log=False, scale=None, stage=None, actuator=None):
     """A field with its search range beside it (read by :func:`search_space`)."""
-    return field(default=default, metadata={"search": Search(lo, hi, log, scale, tuple(by))})
+    return field(default=default,
+                 metadata={"search": Search(lo, hi, log, scale, tuple(by), stage, actuator)})
 
 
 @dataclass(frozen=True)
@@ -70,17 +79,24 @@ class ControllerConfig:
     fal_alpha3: float = 0.25             #: fal exponent of the z3 channel (paper: 1/4)
     # adaptive deadband and hysteresis (paper section 4.3)
     #: [deg] base deadband
-    theta_d0_deg: float = _tuned(0.001, 0.0005, 0.004, ADRC, log=True)
+    theta_d0_deg: float = _tuned(0.001, 0.0005, 0.004, ADRC, log=True, stage="trigger")
     k_d_deg_per_deg_s2: float = 0.01     #: [deg per deg/s^2] deadband growth with |z3|
     theta_d_max_deg: float = 0.004       #: [deg] clamp on the adaptive deadband (project's)
-    h0: float = _tuned(0.1, 0.0, 0.9, ADRC)  #: [-] base hysteresis coefficient
+    h0: float = _tuned(0.1, 0.0, 0.9, ADRC, stage="trigger")  #: [-] base hysteresis coefficient
     e_max_deg: float = 0.01              #: [deg] error at which the hysteresis vanishes
     #: [s] rate weight of s = e + tau*e_dot (enhanced)
-    switching_tau_s: float = _tuned(0.12, 0.02, 0.5, ("enhanced",), log=True)
+    switching_tau_s: float = _tuned(0.12, 0.02, 0.5, ("enhanced",), log=True, stage="trigger")
     compensate: bool = True              #: subtract z3/a_c from the relay output
-    #: [deg] with ``output_mode: relay``, the band the designed-pulse stage holds the
-    #: deviation in (0: the paper's Schmitt trigger drives the on/off actuator)
-    pulse_band_deg: float = 0.006
+    #: [rad/s] the fine stage of the proportional actuator: ``(w^2 e + 2 w e_dot) / a_c``
+    #: added to the command, the nominal loop's poles at a double ``-w`` (docs/MATH.md
+    #: section 5c); 0: none, the paper's law (the relay alone feeds the error back)
+    fine_omega_c_rad_s: float = _tuned(0.0, 0.5, 20.0, ("enhanced",), log=True,
+                                       actuator="torque")
+    #: the enhanced controller's relay stage: one of RELAY_STAGES
+    relay_stage: str = "auto"
+    #: [deg] the band the designed-pulse stage holds the deviation in (with
+    #: ``relay_stage: auto``, 0 gives the on/off actuator the paper's Schmitt trigger)
+    pulse_band_deg: float = _tuned(0.006, 0.003, 0.008, ("enhanced",), stage="pulses")
     #: [s] time constant of the low-pass on z3 that sizes the pulses (0: none)
     pulse_filter_s: float = 0.0
     #: [rad/s] with ``output_mode: relay``, the observer bandwidth instead of
@@ -170,6 +186,19 @@ class ControllerConfig:
                     self.switching_tau_s)
             for name in ("pulse_band_deg", "pulse_filter_s", "pulse_omega_o_rad_s"):
                 require(getattr(self, name) >= 0.0, name, "must be >= 0", getattr(self, name))
+            require(self.fine_omega_c_rad_s >= 0.0, "fine_omega_c_rad_s", "must be >= 0",
+                    self.fine_omega_c_rad_s)
+            require(self.fine_omega_c_rad_s * self.dt_s < 1.0, "fine_omega_c_rad_s",
+                    "must be < rate_hz (poles beyond the sampling rate)",
+                    self.fine_omega_c_rad_s)
+            require(self.relay_stage in RELAY_STAGES, "relay_stage",
+                    f"must be one of {', '.join(RELAY_STAGES)}", self.relay_stage)
+            if self.relay_stage == "pulses":
+                require(kind == "enhanced", "relay_stage",
+                        "'pulses' is the enhanced controller's stage; the literal controller "
+                        "is the paper's trigger", self.relay_stage)
+                require(self.pulse_band_deg > 0.0, "pulse_band_deg",
+                        "must be > 0 with relay_stage: pulses", self.pulse_band_deg)
         if kind in ("relay", "relay_rate"):
             require(self.relay_theta_d_deg > 0.0, "relay_theta_d_deg", "must be > 0",
                     self.relay_theta_d_deg)
@@ -194,6 +223,16 @@ class ControllerConfig:
     @property
     def dt_s(self) -> float:
         return 1.0 / self.rate_hz
+
+    @property
+    def uses_pulses(self) -> bool:
+        """Whether the designed-pulse stage drives the relay (else the Schmitt trigger):
+        ``relay_stage`` resolved for this controller and actuator."""
+        if self.controller_type != "enhanced" or self.relay_stage == "trigger":
+            return False
+        if self.relay_stage == "pulses":
+            return True
+        return self.output_mode == "relay" and self.pulse_band_deg > 0.0
 
     @property
     def neso_gains(self) -> tuple:
@@ -222,9 +261,18 @@ class ControllerConfig:
         return from_mapping(cls, values, base, "controller")
 
 
-def search_space(controller_type: str) -> dict:
-    """``{name: Search}``: the parameters ``tune`` varies for ``controller_type``."""
+def search_space(controller_type: str, pulses: bool = False,
+                 actuator: str = "torque") -> dict:
+    """``{name: Search}``: the parameters ``tune`` varies for ``controller_type``, whose
+    relay stage is the designed pulses if ``pulses`` (else the trigger), on ``actuator``
+    (an output mode)."""
     require(controller_type in CONTROLLER_TYPES, "controller_type",
             f"must be one of {', '.join(CONTROLLER_TYPES)}", controller_type)
-    return {f.name: f.metadata["search"] for f in fields(ControllerConfig)
-            if "search" in f.metadata and controller_type in f.metadata["search"].by}
+    stage = "pulses" if pulses and controller_type == "enhanced" else "trigger"
+    out = {}
+    for f in fields(ControllerConfig):
+        s = f.metadata.get("search")
+        if (s is not None and controller_type in s.by and s.stage in (None, stage)
+                and s.actuator in (None, actuator)):
+            out[f.name] = s
+    return out

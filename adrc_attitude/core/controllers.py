@@ -58,9 +58,11 @@ def params(cfg: ControllerConfig) -> np.ndarray:
         p[K.P_TAU] = 0.0 if kind == "literal" else cfg.switching_tau_s
         p[K.P_RELOUT] = cfg.output_mode == "relay"
         p[K.P_COMP] = bool(cfg.compensate)
-        # the designed-pulse stage drives the on/off actuator (the literal paper: its trigger)
-        relay_out = cfg.output_mode == "relay" and kind == "enhanced"
-        p[K.P_PBAND] = cfg.pulse_band_deg if relay_out else 0.0
+        # the designed-pulse stage or the trigger (the literal paper: its trigger)
+        p[K.P_PBAND] = cfg.pulse_band_deg if cfg.uses_pulses else 0.0
+        if kind == "enhanced":                   # the fine stage (0: the paper's law)
+            w = cfg.fine_omega_c_rad_s
+            p[K.P_FKP], p[K.P_FKD] = w * w, 2.0 * w
         tf = cfg.pulse_filter_s
         p[K.P_PFILT] = 1.0 - math.exp(-dt / tf) if tf > 0.0 else 1.0
     if kind in ("relay", "relay_rate", "pid"):

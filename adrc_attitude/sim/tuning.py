@@ -182,7 +182,9 @@ def space(phase, controller_type: str) -> dict:
     """``{name: (lo, hi, log)}``: the search ranges of ``controller_type`` on this phase
     (ranges with a scale follow the phase's own values)."""
     base = phase.controller.core
-    return {k: (*s.bounds(base), s.log) for k, s in search_space(controller_type).items()}
+    pulses = base.uses_pulses and base.controller_type == controller_type
+    return {k: (*s.bounds(base), s.log)
+            for k, s in search_space(controller_type, pulses, base.output_mode).items()}
 
 
 def choose(evaluated, max_switching=None, min_wide=None):
