@@ -16,18 +16,18 @@ controller:
     setpoint_max_deg: 30.0
     controller_type: enhanced
     a_c_deg_s2: 5.0                     # Table 2
-    r_deg_s2: 2.91203  # tuned; the paper's file: 3.0 (Table 2 gives 5 (= a_c): r < a_c - |a_d| is needed to follow the profile; braking margin (README, "Test phases"))
-    h0: 0.105779  # tuned; the paper's file: 0.1 (Table 2)
+    r_deg_s2: 2.68148  # tuned; the paper's file: 3.0 (Table 2 gives 5 (= a_c): r < a_c - |a_d| is needed to follow the profile; braking margin (README, "Test phases"))
+    h0: 0.118861  # tuned; the paper's file: 0.1 (Table 2)
     e_max_deg: 0.01                     # Table 2
-    theta_d0_deg: 0.00390446  # tuned; the paper's file: 0.001 (Table 2)
+    theta_d0_deg: 0.00358534  # tuned; the paper's file: 0.001 (Table 2)
     k_d_deg_per_deg_s2: 0.01            # Table 2
     theta_d_max_deg: 0.004              # project's clamp (docs/MATH.md s5, adaptive.py)
     beta01: -20.0                       # Table 2
     beta02: -300.0                      # Table 2
     beta03: -20.0                       # Table 2
-    delta_deg: 0.0261526  # tuned; the paper's file: 0.01 (not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README))
-    switching_tau_s: 0.188796  # tuned; the paper's file: 0.12 (s = e + tau*e_dot (docs/MATH.md s5))
-    neso_omega_o_rad_s: 13.9085  # tuned; not in the paper (0: the Table betas)
+    delta_deg: 0.0131824  # tuned; the paper's file: 0.01 (not in the paper: 20x the sensor noise RMS; 0.005 left no margin for the live timing (README))
+    switching_tau_s: 0.200982  # tuned; the paper's file: 0.12 (s = e + tau*e_dot (docs/MATH.md s5))
+    neso_omega_o_rad_s: 14.9812  # tuned; not in the paper (0: the Table betas)
     fine_omega_c_rad_s: 11.3493  # tuned; not in the paper (0: none, the relay alone; docs/MATH.md 5c)
     observer_input: applied   # not in the paper (which integrates the command as computed:
     #                           sent): the drive's report in JointState.effort; docs/MATH.md 4

@@ -15,19 +15,19 @@ controller:
     setpoint_max_deg: 30.0
     controller_type: enhanced
     a_c_deg_s2: 14.0                    # Table 3
-    r_deg_s2: 11.0238  # tuned; the paper's file: 1.0 (Table 3)
-    h0: 0.579591  # tuned; the paper's file: 0.1 (Table 3)
+    r_deg_s2: 8.17694  # tuned; the paper's file: 1.0 (Table 3)
+    h0: 0.476005  # tuned; the paper's file: 0.1 (Table 3)
     e_max_deg: 0.01                     # Table 3
-    theta_d0_deg: 0.0036509  # tuned; the paper's file: 0.001 (Table 3)
+    theta_d0_deg: 0.00353398  # tuned; the paper's file: 0.001 (Table 3)
     k_d_deg_per_deg_s2: 0.01            # Table 3
     theta_d_max_deg: 0.004              # project's clamp
     beta01: -60.0                       # Table 3
     beta02: -1000.0                     # Table 3
     beta03: -60.0                       # Table 3
-    delta_deg: 0.0077738  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
-    switching_tau_s: 0.0248337  # tuned; the paper's file: 0.12
-    neso_omega_o_rad_s: 37.5484  # tuned; not in the paper (0: the Table betas)
-    fine_omega_c_rad_s: 15.1996  # tuned; not in the paper (0: none, the relay alone; docs/MATH.md 5c)
+    delta_deg: 0.002412  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
+    switching_tau_s: 0.0212286  # tuned; the paper's file: 0.12
+    neso_omega_o_rad_s: 53.0245  # tuned; not in the paper (0: the Table betas)
+    fine_omega_c_rad_s: 12.1037  # tuned; not in the paper (0: none, the relay alone; docs/MATH.md 5c)
     pulse_omega_o_rad_s: 60.0           # not in the paper: with --actuator relay, the
     pulse_filter_s: 0.1                 # on/off actuator's observer and pulse sizing (docs/MATH.md 2b)
     observer_input: applied   # not in the paper (which integrates the command as computed:

@@ -25,9 +25,9 @@ controller:
     beta02: -1000.0                     # Table 4
     beta03: -40.0                       # Table 4
     delta_deg: 0.00655942  # tuned; the paper's file: 0.005 (not in the paper: 10x the sensor noise RMS)
-    switching_tau_s: 0.0391766  # tuned; the paper's file: 0.12
-    neso_omega_o_rad_s: 13.9085  # tuned; not in the paper (0: the Table betas)
-    fine_omega_c_rad_s: 0.906562  # tuned; not in the paper (0: none, the relay alone; docs/MATH.md 5c)
+    switching_tau_s: 0.127029  # tuned; the paper's file: 0.12
+    neso_omega_o_rad_s: 14.9812  # tuned; not in the paper (0: the Table betas)
+    fine_omega_c_rad_s: 11.3493  # tuned; not in the paper (0: none, the relay alone; docs/MATH.md 5c)
     observer_input: applied   # not in the paper (which integrates the command as computed:
     #                           sent): the drive's report in JointState.effort; docs/MATH.md 4
 plant:

@@ -217,18 +217,19 @@ def test_pulse_stage_runs_only_for_the_enhanced_law_on_the_on_off_actuator():
 
 def _inside_the_deadband(cfg):
     """An enhanced axis a little off its profile, the relay off, the observer settled on a
-    disturbance: one step from there with the measurement ``y`` = 0.1001."""
+    disturbance: one step from there towards 0.1005 deg with the measurement ``y`` = 0.1001."""
     c = make_axis_controller(cfg)
     c.reset(0.1)
     c.s[[K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3, K.S_REL, K.S_U]] = [
         0.1, 0.0, 0.1002, 0.001, 0.3, 0.0, -0.06]
-    return c, c.step(0.1, 0.1001)
+    return c, c.step(0.1005, 0.1001)         # the setpoint a little ahead: the profile moves
 
 
 def test_the_fine_stage_adds_the_observer_error_fed_back_linearly():
-    """docs/MATH.md section 5c: ``u = relay - z3/a_c + (w^2 e + 2 w e_dot)/a_c`` with
-    ``e = x1 - z1``, ``e_dot = x2 - z2`` after the step; everything else the step computes
-    is the law without it (the stage only adds to the command)."""
+    """docs/MATH.md section 5c: ``u = relay - z3/a_c + (a_ref + w^2 e + 2 w e_dot)/a_c``
+    with ``e = x1 - z1``, ``e_dot = x2 - z2`` after the step and ``a_ref`` the profile's
+    acceleration over it (``(x2 - x2_before) / h``); everything else the step computes is
+    the law without it (the stage only adds to the command)."""
     base = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
     w = 6.0
     a, ua = _inside_the_deadband(base)
@@ -236,8 +237,10 @@ def test_the_fine_stage_adds_the_observer_error_fed_back_linearly():
     sa, sb = a.state(), b.state()
     assert sa[:9] == sb[:9] and sa[10] == sb[10]
     x1, x2, z1, z2 = sb[0], sb[1], sb[2], sb[3]
+    a_ref = (x2 - 0.0) / base.dt_s                       # x2 was 0 before the step
+    assert a_ref != 0.0                                  # the profile moves: it is fed
     assert sb[8] == 0.0 and abs(ub) < base.u_max                   # inside, unclipped
-    assert ub - ua == pytest.approx((w * w * (x1 - z1) + 2 * w * (x2 - z2))
+    assert ub - ua == pytest.approx((a_ref + w * w * (x1 - z1) + 2 * w * (x2 - z2))
                                     / base.a_c_deg_s2, rel=1e-9, abs=1e-15)
     assert ub != ua
     # the on/off actuator has no continuous command to add it to; the literal law none

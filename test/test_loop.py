@@ -320,6 +320,16 @@ def _recorded_timeline(name):
     return Timeline(*(z[k] * 1e-6 for k in keys), lead_s=float(z["lead_us"]) * 1e-6)
 
 
+# the phase-3 gains tuned before the fine stage (tune trial #148), which ran when the
+# recordings below were made and replayed: the relay alone feeds the error back, so what
+# the observer estimates and when the drive applies a command show in the angle. The
+# shipped gains' fine stage (docs/MATH.md section 5c) pulls the error back between relay
+# pulses, and these differences shrink into the noise (each test says by how much)
+RELAY_LAW_GAINS = {"r_deg_s2": 2.95515, "h0": 0.179997, "theta_d0_deg": 0.00378098,
+                   "delta_deg": 0.00820005, "switching_tau_s": 0.140842,
+                   "neso_omega_o_rad_s": 11.0039, "fine_omega_c_rad_s": 0.0}
+
+
 def _docking_scores(timeline, mean=False, plan_s=None, gains=None):
     from conftest import CONFIG
     from dataclasses import replace
@@ -346,15 +356,19 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     plant seeds 1-8 of the worst axis's z3 RMS error after the first second, measured 0.084
     against 0.108 deg/s^2 (0.78). The overshoot itself is no measure of it: over 24 seeds
     the matched replay overshot less in 18 with one noise generator and in 7 with another
-    of the same statistics (the recorded slips dominate it, not the estimate)."""
+    of the same statistics (the recorded slips dominate it, not the estimate). The ratio is
+    asserted on RELAY_LAW_GAINS; with the shipped gains it is 0.031 against 0.032 (0.97)."""
     from dataclasses import replace
     from conftest import CONFIG
     from adrc_attitude.core import loop as L
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.sim.simulation import run_phase
+    from adrc_attitude.sim.simulation import with_controller
     tl = _recorded_timeline("timing_docking_slip.npz")
     assert all(s.passed for s in _docking_scores(tl))
-    phase = load_phase(CONFIG / "phase3_docking_initial.yaml")
+    assert all(s.passed for s in _docking_scores(tl, gains=RELAY_LAW_GAINS))
+    phase = with_controller(load_phase(CONFIG / "phase3_docking_initial.yaml"), None,
+                            **RELAY_LAW_GAINS)
     err = {False: [], True: []}
     for seed in range(1, 9):
         ph = replace(phase, plant=replace(phase.plant, seed=seed))
@@ -370,13 +384,6 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     assert np.mean(err[False]) < 0.85 * np.mean(err[True])
 
 
-# the phase-3 gains that ran when the stall below was recorded and replayed (tune trial #148,
-# the law without its fine stage): the law the recording makes fail without the plan
-STALL_GAINS = {"r_deg_s2": 2.95515, "h0": 0.179997, "theta_d0_deg": 0.00378098,
-               "delta_deg": 0.00820005, "switching_tau_s": 0.140842,
-               "neso_omega_o_rad_s": 11.0039, "fine_omega_c_rad_s": 0.0}
-
-
 def test_the_plan_carries_the_docking_run_through_a_stall_while_braking():
     """test/data/timing_docking_stall.npz: a recorded live phase-3 run that failed (rx
     0.0325 deg) when the whole machine stalled while rx braked into its target: the plant's
@@ -387,8 +394,8 @@ def test_the_plan_carries_the_docking_run_through_a_stall_while_braking():
     The shipped gains, with the fine stage, pass this run either way (measured 0.0046 deg
     with the plan, 0.0042 without)."""
     tl = _recorded_timeline("timing_docking_stall.npz")
-    held = _docking_scores(tl, plan_s=0.0, gains=STALL_GAINS)
-    plan = _docking_scores(tl, gains=STALL_GAINS)
+    held = _docking_scores(tl, plan_s=0.0, gains=RELAY_LAW_GAINS)
+    plan = _docking_scores(tl, gains=RELAY_LAW_GAINS)
     print([(s.axis, round(s.overshoot_deg, 4)) for s in held],
           [(s.axis, round(s.overshoot_deg, 4)) for s in plan])
     assert not all(s.passed for s in held)
@@ -422,13 +429,17 @@ def test_under_a_command_transport_delay_the_applied_input_overshoots_less():
     (live: p99 2.3 ms). An observer integrating the command as sent books the difference
     as disturbance; on the drive's report it does not, but the report comes a sample
     later. Phase 3 under that transport alone, two timelines: the worst overshoot each way
-    (measured: 0.0035 against 0.0059 deg), and z3's RMS error against the true
-    disturbance after the first quarter, which is about the same (0.010 against 0.009
-    deg/s^2: the report's lag costs what the transport did)."""
+    (measured: 0.0033 against 0.0048 deg), and z3's RMS error against the true
+    disturbance after the first quarter (0.005 against 0.009 deg/s^2; asserted only not
+    to be worse by a third, since the report comes a sample late). Asserted on RELAY_LAW_GAINS;
+    with the shipped gains the overshoot is 0.0011 against 0.0003 deg, both a tenth of
+    the band or less, and the z3 error 0.018 against 0.017: no gain from the report
+    there."""
     from conftest import CONFIG
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
-    phase = load_phase(CONFIG / "phase3_docking_initial.yaml")
+    phase = with_controller(load_phase(CONFIG / "phase3_docking_initial.yaml"), None,
+                            **RELAY_LAW_GAINS)
     model = TimingModel(command_transport_s=(0.5e-3, 3e-3))
     res = {}
     for oi in ("applied", "sent"):

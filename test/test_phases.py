@@ -39,9 +39,9 @@ def _schedule(phase, times, targets):
 @pytest.mark.parametrize("targets,plant_kw", [
     # other step sizes and signs, other disturbance magnitudes and seeds than phase 1's;
     # a step settles in 3 s only up to 9 r / 4 (the NTD's 2 sqrt(S / r), docs/MATH.md
-    # section 3): 6.5 deg at the shipped r = 2.876
+    # section 3): 6.0 deg at the shipped r = 2.681
     ({"rx": [3.0, -3.0], "rz": [-1.5, 2.5]}, {"bias_deg_s2": -0.3, "seed": 11}),
-    ({"rx": [6.5, 6.0], "rz": [0.5, -5.0]}, {"sine_amp_deg_s2": 0.3, "sine_freq_hz": 0.5,
+    ({"rx": [5.5, 5.0], "rz": [0.5, -5.0]}, {"sine_amp_deg_s2": 0.3, "sine_freq_hz": 0.5,
                                              "seed": 12}),
     ({"rx": [-2.0, 0.0], "rz": [4.0, 0.0]}, {"noise_rms_deg_s2": 0.1, "coulomb_deg_s2": 0.1,
                                              "seed": 13}),
@@ -49,13 +49,13 @@ def _schedule(phase, times, targets):
 def test_enhanced_holds_for_setpoints_and_disturbances_not_tuned_for(targets, plant_kw):
     phase = _schedule(load_phase(PHASE_FILES[0]), [1.0, 8.0], targets)
     for s in scores(phase, plant_kw):
-        # a step so small it is a hold (6.5 -> 6.0 is not) is scored the same way
+        # a step so small it is a hold (5.5 -> 5.0 is not) is scored the same way
         assert s.passed, s
 
 
 def test_a_step_longer_than_the_profile_allows_cannot_settle_in_time():
     # the NTD's minimum time for a step S is 2*sqrt(S/r) (docs/MATH.md section 3): with phase 1's
-    # r a 9 deg step takes more than 3 s (3.54 s at r = 2.876), so the 3 s settling is out of
+    # r a 9 deg step takes more than 3 s (3.66 s at r = 2.681), so the 3 s settling is out of
     # reach
     phase = _schedule(load_phase(PHASE_FILES[0]), [1.0, 8.0], {"rx": [3.0, -6.0],
                                                                "rz": [0.0, 0.0]})

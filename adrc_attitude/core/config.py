@@ -87,9 +87,10 @@ class ControllerConfig:
     #: [s] rate weight of s = e + tau*e_dot (enhanced)
     switching_tau_s: float = _tuned(0.12, 0.02, 0.5, ("enhanced",), log=True, stage="trigger")
     compensate: bool = True              #: subtract z3/a_c from the relay output
-    #: [rad/s] the fine stage of the proportional actuator: ``(w^2 e + 2 w e_dot) / a_c``
-    #: added to the command, the nominal loop's poles at a double ``-w`` (docs/MATH.md
-    #: section 5c); 0: none, the paper's law (the relay alone feeds the error back)
+    #: [rad/s] the fine stage of the proportional actuator: ``(a_ref + w^2 e + 2 w e_dot)
+    #: / a_c`` added to the command (``a_ref`` the profile's acceleration), the nominal
+    #: loop's poles at a double ``-w`` (docs/MATH.md section 5c); 0: none, the paper's law
+    #: (the relay alone feeds the error back)
     fine_omega_c_rad_s: float = _tuned(0.0, 0.5, 20.0, ("enhanced",), log=True,
                                        actuator="torque")
     #: the enhanced controller's relay stage: one of RELAY_STAGES

@@ -63,6 +63,7 @@ def params(cfg: ControllerConfig) -> np.ndarray:
         if kind == "enhanced":                   # the fine stage (0: the paper's law)
             w = cfg.fine_omega_c_rad_s
             p[K.P_FKP], p[K.P_FKD] = w * w, 2.0 * w
+            p[K.P_FF] = 1.0 if w > 0.0 else 0.0
         tf = cfg.pulse_filter_s
         p[K.P_PFILT] = 1.0 - math.exp(-dt / tf) if tf > 0.0 else 1.0
     if kind in ("relay", "relay_rate", "pid"):

@@ -29,8 +29,8 @@ ENHANCED, LITERAL, RELAY, RELAY_RATE, LADRC, PID = range(6)
  P_B1, P_B2, P_B3, P_DELTA, P_A1, P_A2, P_A3, P_K1, P_K2, P_K3,
  P_TH0, P_KTH, P_THMAX, P_H0, P_EMAX, P_TAU, P_RELOUT, P_COMP,
  P_RFA, P_RTH, P_RH, P_KP, P_KD, P_KI, P_L1, P_L2, P_L3, P_PBAND, P_PFILT,
- P_FKP, P_FKD) = range(38)
-NP = 38
+ P_FKP, P_FKD, P_FF) = range(39)
+NP = 39
 
 # --- state --------------------------------------------------------------------------------
 (S_STARTED, S_U, S_REL, S_X1, S_X2, S_Z1, S_Z2, S_Z3, S_TH, S_H, S_S,
@@ -206,13 +206,15 @@ def step(p, s, sp, y, fresh):
         e = x1 - z1
         th, hy = shape(z3, e, p[P_TH0], p[P_KTH], p[P_THMAX], p[P_H0], p[P_EMAX])
         z3f = s[S_Z3F] + p[P_PFILT] * (z3 - s[S_Z3F])
+        a_ref = (x2 - s[S_X2]) / h                # the profile's acceleration this step
         if p[P_PBAND] > 0.0:                     # the designed pulses
             th, sw = p[P_PBAND], e
-            a_ref = (x2 - s[S_X2]) / h            # the profile's acceleration this step
-            # what acts with the relay off: the estimate, unless the proportional command
-            # already takes it off (then nothing that the observer knows of)
+            # what acts on the deviation with the relay off: the estimate, unless the
+            # proportional command already takes it off (then nothing the observer knows
+            # of), less the profile's acceleration, unless the fine stage feeds it forward
             d_off = 0.0 if p[P_COMP] != 0.0 and p[P_RELOUT] == 0.0 else z3f
-            rel = pulse(s[S_REL], -e, z2 - x2, d_off - a_ref, p[P_AC] * p[P_UMAX], th, h)
+            a_left = 0.0 if p[P_FF] != 0.0 and p[P_RELOUT] == 0.0 else a_ref
+            rel = pulse(s[S_REL], -e, z2 - x2, d_off - a_left, p[P_AC] * p[P_UMAX], th, h)
         else:
             sw = e + p[P_TAU] * (x2 - z2)
             rel = relay(s[S_REL], sw, th, hy)
@@ -220,8 +222,9 @@ def step(p, s, sp, y, fresh):
             u = rel * p[P_UMAX]
         else:
             u = rel - z3 * p[P_INVAC] if p[P_COMP] != 0.0 else rel
-            # the fine stage: the observer's error fed back linearly (0 gains: none)
-            u += (p[P_FKP] * e + p[P_FKD] * (x2 - z2)) * p[P_INVAC]
+            # the fine stage: the profile's acceleration fed forward and the observer's
+            # error fed back linearly (all 0 without it)
+            u += (p[P_FF] * a_ref + p[P_FKP] * e + p[P_FKD] * (x2 - z2)) * p[P_INVAC]
             u = clip(u, p[P_UMAX])
         s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3] = x1, x2, z1, z2, z3
         s[S_TH], s[S_H], s[S_S], s[S_REL], s[S_U] = th, hy, sw, rel, u

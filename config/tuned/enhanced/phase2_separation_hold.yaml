@@ -1,8 +1,8 @@
 # Tuned by: tune config/paper/phase2_separation_hold.yaml --controller enhanced --trials 200 --seed 0 --timing config/timing_live_2core.json --set observer_input=applied --wide 32 --max-switching 5 --min-wide 0.45
-# study 'phase2_separation_hold-enhanced-s0' (NSGA-II, population 10), 200 complete trials (200 asked), chosen trial #198
-# design: 8 nominal + 16 mild-joint runs + 32 wide-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, wide pass 0.625, switching 1.08 /s (0.25x floor; nominal 1.07 /s), effort 1.305, settle 0.000 s
-# held-out design (80 runs, other seeds and draws): pass 1.000, wide pass 0.562, switching 1.08 /s (nominal 1.10 /s), settle 0.000 s
-# search wall time 31 s with 1 worker(s)
+# study 'phase2_separation_hold-enhanced-s0' (NSGA-II, population 10), 200 complete trials (200 asked), chosen trial #148
+# design: 8 nominal + 16 mild-joint runs + 32 wide-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, wide pass 0.562, switching 0.78 /s (0.18x floor; nominal 0.69 /s), effort 1.475, settle 0.000 s
+# held-out design (80 runs, other seeds and draws): pass 1.000, wide pass 0.469, switching 0.75 /s (nominal 0.70 /s), settle 0.000 s
+# search wall time 37 s with 1 worker(s)
 #
 # Phase 2: separation test, hold the connector's yaw (paper Table 3; docs/SCENARIOS.md "Phase 2").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -14,22 +14,22 @@ controller:
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
-    controller_type: enhanced  # tuned (phase2_separation_hold-enhanced-s0 #198); was enhanced
+    controller_type: enhanced  # tuned (phase2_separation_hold-enhanced-s0 #148); was enhanced
     a_c_deg_s2: 14.0                    # Table 3
-    r_deg_s2: 11.0238  # tuned (phase2_separation_hold-enhanced-s0 #198); was 1.0
-    h0: 0.579591  # tuned (phase2_separation_hold-enhanced-s0 #198); was 0.1
+    r_deg_s2: 8.17694  # tuned (phase2_separation_hold-enhanced-s0 #148); was 1.0
+    h0: 0.476005  # tuned (phase2_separation_hold-enhanced-s0 #148); was 0.1
     e_max_deg: 0.01                     # Table 3
-    theta_d0_deg: 0.0036509  # tuned (phase2_separation_hold-enhanced-s0 #198); was 0.001
+    theta_d0_deg: 0.00353398  # tuned (phase2_separation_hold-enhanced-s0 #148); was 0.001
     k_d_deg_per_deg_s2: 0.01            # Table 3
     theta_d_max_deg: 0.004              # project's clamp
     beta01: -60.0                       # Table 3
     beta02: -1000.0                     # Table 3
     beta03: -60.0                       # Table 3
-    delta_deg: 0.0077738  # tuned (phase2_separation_hold-enhanced-s0 #198); was 0.005
-    switching_tau_s: 0.0248337  # tuned (phase2_separation_hold-enhanced-s0 #198); was 0.12
+    delta_deg: 0.002412  # tuned (phase2_separation_hold-enhanced-s0 #148); was 0.005
+    switching_tau_s: 0.0212286  # tuned (phase2_separation_hold-enhanced-s0 #148); was 0.12
     observer_input: applied  # set by tune --set; was sent
-    neso_omega_o_rad_s: 37.5484  # tuned (phase2_separation_hold-enhanced-s0 #198)
-    fine_omega_c_rad_s: 15.1996  # tuned (phase2_separation_hold-enhanced-s0 #198)
+    neso_omega_o_rad_s: 53.0245  # tuned (phase2_separation_hold-enhanced-s0 #148)
+    fine_omega_c_rad_s: 12.1037  # tuned (phase2_separation_hold-enhanced-s0 #148)
 plant:
   ros__parameters:
     axes: [ry]
