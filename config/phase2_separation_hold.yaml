@@ -29,7 +29,7 @@ controller:
     neso_omega_o_rad_s: 53.0245  # tuned; not in the paper (0: the Table betas)
     fine_omega_c_rad_s: 12.1037  # tuned; not in the paper (0: none, the relay alone; docs/MATH.md 5c)
     pulse_omega_o_rad_s: 60.0           # not in the paper: with --actuator relay, the
-    pulse_filter_s: 0.1                 # on/off actuator's observer and pulse sizing (docs/MATH.md 2b)
+    pulse_filter_s: 0.1                 # on/off actuator's observer and pulse sizing (docs/MATH.md 5b)
     observer_input: applied   # not in the paper (which integrates the command as computed:
     #                           sent): the drive's report in JointState.effort; docs/MATH.md 4
 plant:
