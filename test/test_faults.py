@@ -53,6 +53,12 @@ PLANT_ARGS = ("-p", "sensor_rate_hz:=250.0", "-p", "truth_rate_hz:=100.0", "-r",
               "turntable/joint_states:=fault/joint_states_in")
 
 
+def monotonic_of(wall_s):
+    """A system-clock time (a message's stamp, a writer's source time) on this process's
+    monotonic clock."""
+    return wall_s - (time.time() - time.monotonic())
+
+
 def start(name, domain, *extra, stderr=subprocess.DEVNULL):
     env = ros_env(domain)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
@@ -177,7 +183,7 @@ class Graph:
     def on_command(self, m, info):
         self.torque.append((time.monotonic(), list(m.data)))
         # the writer's source time: a gap here is the controller's, not this listener's
-        self.sent_at.append(info["source_timestamp"] * 1e-9 - (time.time() - time.monotonic()))
+        self.sent_at.append(monotonic_of(info["source_timestamp"] * 1e-9))
 
     def send_gap(self, t0, t1):
         """[s] the longest the controller went without sending a command within [t0, t1]."""
@@ -191,8 +197,7 @@ class Graph:
     def on_diag(self, m):
         # when the controller published it (its stamp, on this clock), not when this
         # process got round to it: under load the listener can fall behind by a report
-        sent = (m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
-                - (time.time() - time.monotonic()))
+        sent = monotonic_of(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)
         for st in m.status:
             if st.name == "adrc_attitude: controller":
                 lv = st.level if isinstance(st.level, int) else int.from_bytes(st.level, "little")
@@ -285,7 +290,7 @@ class Graph:
         return {lv for t, lv, _ in self.diag if t0 <= t < t1}
 
     def diag_report(self, t0, t1):
-        """The controller's reports received in [t0, t1): when (from t0), level and the
+        """The controller's reports sent in [t0, t1): when (from t0), level and the
         rates and counts that set it, for a failure message."""
         keys = ("rejected_per_s", "clamped_per_s", "setpoints_per_s", "unknown_axis",
                 "out_of_order", "not_finite", "overruns")

@@ -391,8 +391,8 @@ def test_the_plan_carries_the_docking_run_through_a_stall_while_braking():
     last command for 20 ms and then zero, let the axis coast; replayed so
     (``command_plan_s: 0``) with the gains of the time rx fails again (measured 0.0109
     deg). Following the plan each tick sends (the shipped 0.05 s) it passes (0.0072 deg).
-    The shipped gains, with the fine stage, pass this run either way (measured 0.0046 deg
-    with the plan, 0.0042 without)."""
+    The shipped gains, with the fine stage, pass this run either way (worst overshoot
+    measured 0.0012 deg with the plan, 0.0013 without)."""
     tl = _recorded_timeline("timing_docking_stall.npz")
     held = _docking_scores(tl, plan_s=0.0, gains=RELAY_LAW_GAINS)
     plan = _docking_scores(tl, gains=RELAY_LAW_GAINS)

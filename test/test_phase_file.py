@@ -18,6 +18,20 @@ def test_every_shipped_file_loads(path):
     assert ph.controller.axes and ph.schedule.duration_s > 0
 
 
+@pytest.mark.parametrize("path", PHASE_FILES, ids=lambda p: p.stem)
+def test_every_shipped_file_carries_the_gains_tune_wrote(path):
+    """The shipped files say their enhanced gains are the ones `tune` found: each searched
+    parameter equals config/tuned/enhanced/<file>'s, and so does the observer input the
+    studies were run with (scripts/tune_all.sh)."""
+    from adrc_attitude.sim.tuning import space
+    ship = load_phase(path)
+    tuned = load_phase(ROOT / "config" / "tuned" / "enhanced" / path.name)
+    names = list(space(ship, "enhanced")) + ["observer_input", "controller_type"]
+    assert len(names) > 2                                # the study searched something
+    for name in names:
+        assert getattr(ship.controller.core, name) == getattr(tuned.controller.core, name), name
+
+
 def mutate(tmp_path, fn):
     doc = yaml.safe_load(PHASE_FILES[0].read_text())
     fn(doc)

@@ -56,11 +56,14 @@ def params(cfg: ControllerConfig) -> np.ndarray:
         p[K.P_H0] = cfg.h0
         p[K.P_EMAX] = cfg.e_max_deg
         p[K.P_TAU] = 0.0 if kind == "literal" else cfg.switching_tau_s
-        p[K.P_RELOUT] = cfg.output_mode == "relay"
-        p[K.P_COMP] = bool(cfg.compensate)
+        relay_out = cfg.output_mode == "relay"
+        p[K.P_RELOUT] = relay_out
+        # compensation and the fine stage act on the proportional command only: resolved
+        # here, so the kernel's pulse stage reads them without asking for the actuator
+        p[K.P_COMP] = bool(cfg.compensate) and not relay_out
         # the designed-pulse stage or the trigger (the literal paper: its trigger)
         p[K.P_PBAND] = cfg.pulse_band_deg if cfg.uses_pulses else 0.0
-        if kind == "enhanced":                   # the fine stage (0: the paper's law)
+        if kind == "enhanced" and not relay_out:  # the fine stage (0: the paper's law)
             w = cfg.fine_omega_c_rad_s
             p[K.P_FKP], p[K.P_FKD] = w * w, 2.0 * w
             p[K.P_FF] = 1.0 if w > 0.0 else 0.0

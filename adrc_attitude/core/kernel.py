@@ -212,8 +212,8 @@ def step(p, s, sp, y, fresh):
             # what acts on the deviation with the relay off: the estimate, unless the
             # proportional command already takes it off (then nothing the observer knows
             # of), less the profile's acceleration, unless the fine stage feeds it forward
-            d_off = 0.0 if p[P_COMP] != 0.0 and p[P_RELOUT] == 0.0 else z3f
-            a_left = 0.0 if p[P_FF] != 0.0 and p[P_RELOUT] == 0.0 else a_ref
+            d_off = 0.0 if p[P_COMP] != 0.0 else z3f
+            a_left = 0.0 if p[P_FF] != 0.0 else a_ref
             rel = pulse(s[S_REL], -e, z2 - x2, d_off - a_left, p[P_AC] * p[P_UMAX], th, h)
         else:
             sw = e + p[P_TAU] * (x2 - z2)
