@@ -11,6 +11,7 @@ from dataclasses import dataclass, fields
 from .typed import check_finite_floats, finite, from_mapping, require
 
 AXES = ("rx", "ry", "rz")   # body x, y, z of Euler's equation
+LOSS_ACTIONS = ("brake", "coast")
 
 
 @dataclass(frozen=True)
@@ -45,6 +46,9 @@ class PlantConfig:
     actuator_lag_s: float = 0.0                 #: [s] first-order lag (0: none)
     relay_torque_nm: tuple = (4.363, 4.363)     #: [N m] on-level per axis (relay mode)
     min_on_time_s: float = 0.0                  #: [s] minimum on-time (relay mode)
+    #: what the drive does when its commands stop: "brake" (to rest at its torque limit,
+    #: then hold the rate at zero: a turntable drive's safe state) or "coast" (zero torque)
+    loss_action: str = "brake"
 
     def __post_init__(self):
         check_finite_floats(self)
@@ -97,6 +101,8 @@ class PlantConfig:
                     name, "must be finite numbers", getattr(self, name))
         require(self.actuator_mode in ("torque", "relay"), "actuator_mode",
                 "must be 'torque' or 'relay'", self.actuator_mode)
+        require(self.loss_action in LOSS_ACTIONS, "loss_action",
+                "must be 'brake' or 'coast'", self.loss_action)
 
     @property
     def substep_s(self) -> float:

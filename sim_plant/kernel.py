@@ -40,8 +40,10 @@ def _jit(parallel=False, inline=False):
  Q_S_NOISE, Q_S_QUANT, Q_R_NOISE, Q_ALPHA, Q_MIN_ON, Q_DELAY, Q_SW, Q_CW) = range(19)
 NQ = 19                 # Q_SW, Q_CW: sin and cos of the sine's phase step, w h
 (X_ANGLE, X_RATE, X_DACC, X_TORQUE, X_INJ, X_CMD, X_ASTATE, X_AHELD, X_NOISE, X_MANGLE,
- X_MRATE, X_SETSUM, X_APPLIED, X_SLOT, X_PHASE, X_SAMPLE, X_SIN, X_COS) = range(18)
-NX = 18
+ X_MRATE, X_SETSUM, X_APPLIED, X_SLOT, X_PHASE, X_SAMPLE, X_SIN, X_COS, X_BRAKE) = range(19)
+NX = 19
+# X_BRAKE: 1 while the drive, having lost its commands, brakes the axis (loss_action brake)
+BRAKE_TAU_S = 0.01      # the braking drive's rate loop: torque -I w / tau, at its limit
 # X_SIN, X_COS: sin and cos of the sine disturbance's phase w k h at the coming substep k,
 # advanced by a rotation each substep and computed afresh every SINE_RESYNC substeps (a
 # sine per substep was a fifth of the plant's time); a pure function of k still, so
@@ -168,6 +170,16 @@ def actuator(q, cmd, state, held, torque, setsum, h, relay_mode):
 
 
 @_jit(inline=True)
+def brake(q, rate, setsum, h):
+    """One substep of a drive that brakes the axis (no command): its rate loop's torque
+    ``-I w / BRAKE_TAU_S`` at its limit, relay and lag bypassed; ``(torque, setsum)``."""
+    lim = q[Q_LIMIT]
+    target = -q[Q_INERTIA] * rate / BRAKE_TAU_S
+    torque = lim if target > lim else (-lim if target < -lim else target)
+    return torque, setsum + torque * h
+
+
+@_jit(inline=True)
 def move(c, angle, w0, acc, h):
     """One substep of one axis under the acceleration ``acc`` (friction aside), Coulomb
     friction ``c`` with stiction, the axis stopping inside the substep where its rate
@@ -204,8 +216,12 @@ def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scr
         d, x[X_NOISE], x[X_SIN], x[X_COS] = disturbance(q, x[X_NOISE], x[X_SIN], x[X_COS],
                                                         EV[i], BASES[i, 0], t, k)
         ext[i] = d + x[X_INJ] / q[Q_INERTIA]
-        x[X_TORQUE], x[X_ASTATE], x[X_AHELD], x[X_SETSUM] = actuator(
-            q, x[X_CMD], x[X_ASTATE], x[X_AHELD], x[X_TORQUE], x[X_SETSUM], h, relay_mode)
+        if x[X_BRAKE] != 0.0:
+            x[X_TORQUE], x[X_SETSUM] = brake(q, x[X_RATE], x[X_SETSUM], h)
+            x[X_ASTATE] = 0.0
+        else:
+            x[X_TORQUE], x[X_ASTATE], x[X_AHELD], x[X_SETSUM] = actuator(
+                q, x[X_CMD], x[X_ASTATE], x[X_AHELD], x[X_TORQUE], x[X_SETSUM], h, relay_mode)
         tq[i] = x[X_TORQUE]
     for i in range(n):
         extra[i] = 0.0
@@ -240,12 +256,17 @@ def axis_run(q, x, ev, bases, hist, i, k0, steps, h, relay_mode, every):
     jj, phase, m = int(x[X_SLOT]), int(x[X_PHASE]), int(x[X_SAMPLE])
     delay = int(q[Q_DELAY])
     inj_acc = inj / inertia
+    braking = x[X_BRAKE] != 0.0
     for j in range(steps):
         k = k0 + j
         d, noise, sn, cs = disturbance(q, noise, sn, cs, ev, base, k * h, k)
         ext = d + inj_acc
-        torque, state, held, setsum = actuator(q, cmd, state, held, torque, setsum, h,
-                                               relay_mode)
+        if braking:
+            torque, setsum = brake(q, rate, setsum, h)
+            state = 0.0
+        else:
+            torque, state, held, setsum = actuator(q, cmd, state, held, torque, setsum, h,
+                                                   relay_mode)
         angle, rate, fr = move(coul, angle, rate, torque / inertia + 0.0 + ext, h)
         dacc = ext + 0.0 + fr
         jj += 1                     # (k + 1) % slots

@@ -109,9 +109,15 @@ class Rows:
                                    c.event_magnitudes_deg_s2[e] * k)
                 bases[b, i] = [key_hash(s) for s in stream_keys(c.seed, i)]
         self.PP, self.EV, self.BASES = PP, EV, bases
+        self.event_t0 = EV[..., 0].copy()       # the events' times as configured
         self.slots = int(PP[:, :, K.Q_DELAY].max()) + 1
         self.initial = np.array([[d * DEG for d in c.initial_deg] for c in cfgs])
         self.reset()
+
+    def shift_events(self, offset_s: float) -> None:
+        """Every disturbance event at its configured time plus ``offset_s`` of this plant's
+        clock (``inf``: none happens): the plant node times them on the schedule's clock."""
+        self.EV[..., 0] = self.event_t0 + float(offset_s)
 
     def reset(self):
         self.k = 0
@@ -184,5 +190,17 @@ class Plant(Rows):
         self.SS[0, :, K.X_INJ] = [float(x) for x in torques_nm]
 
     def command(self, values):
-        """Torque per axis [N m] (torque mode) or relay state per axis (relay mode)."""
+        """Torque per axis [N m] (torque mode) or relay state per axis (relay mode); None:
+        no command holds, and the drive does its ``loss_action`` (brake, or coast at zero
+        torque)."""
+        if values is None:
+            self.SS[0, :, K.X_CMD] = 0.0
+            self.SS[0, :, K.X_BRAKE] = 1.0 if self.cfg.loss_action == "brake" else 0.0
+            return
+        self.SS[0, :, K.X_BRAKE] = 0.0
         self.SS[0, :, K.X_CMD] = [float(v) for v in values]
+
+    @property
+    def braking(self) -> bool:
+        """Whether the drive brakes: no command holds and ``loss_action`` is brake."""
+        return bool(self.SS[0, 0, K.X_BRAKE])

@@ -4,8 +4,9 @@
 
 Runs the plant core in real time on its own substep (the timer fires at the sensor rate and
 integrates as many substeps as wall time has advanced; held still until the first
-command), applies the latest command (torque, or relay state for the on/off actuator; zero
-if commands stop for ``command_timeout_s``; a torque plan on ``turntable/effort_plan`` is
+command), applies the latest command (torque, or relay state for the on/off actuator; if
+commands stop for ``command_timeout_s``, its ``loss_action``: brake to rest, or coast; a
+torque plan on ``turntable/effort_plan`` is
 followed to its end instead, :mod:`sim_plant.drive`), publishes the measured joint states while a
 command holds, and its true state and disturbance for scoring only.
 """
@@ -17,9 +18,9 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped
 from rcl_interfaces.msg import ParameterType
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, Int8MultiArray
+from std_msgs.msg import Float64MultiArray, Header, Int8MultiArray
 
 from .ros import declare, declare_from, spin_node, values_of
 from .typed import require
@@ -31,6 +32,7 @@ from .plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S, Plant
 # An injected disturbance beyond this [N m] is refused as not physical (and so that no
 # injection can overflow the integration): 1e4 N m is 50x the largest torque limit here.
 MAX_INJECT_NM = 1e4
+LOSS_TEXT = {"brake": "braking to rest", "coast": "zero torque, coasting"}
 
 
 class PlantNode(Node):
@@ -41,10 +43,14 @@ class PlantNode(Node):
         declare(self, "command_axes", (), "axes of the command arrays, in order (empty: axes)",
                 ptype=ParameterType.PARAMETER_STRING_ARRAY)
         declare(self, "command_timeout_s", COMMAND_TIMEOUT_S,
-                "[s] no command for this long: zero torque")
+                "[s] no command for this long: the loss_action (brake or coast)")
         declare(self, "truth_rate_hz", 200.0, "[Hz] rate of plant/truth (scoring only)")
+        declare(self, "events_clock", "schedule",
+                "clock of event_times_s: 'schedule' (from the time schedule/start names; "
+                "none happens before one does) or 'plant' (from the first command)")
         self.cfg = PlantConfig.from_mapping(values_of(self, names))
-        extra = values_of(self, ["command_axes", "command_timeout_s", "truth_rate_hz"])
+        extra = values_of(self, ["command_axes", "command_timeout_s", "truth_rate_hz",
+                                 "events_clock"])
         cmd_axes = tuple(extra["command_axes"]) or self.cfg.axes
         for a in cmd_axes:
             require(a in self.cfg.axes, "command_axes", "each must be one of axes", a)
@@ -52,10 +58,16 @@ class PlantNode(Node):
                 extra["command_timeout_s"])
         require(extra["truth_rate_hz"] > 0, "truth_rate_hz", "must be > 0",
                 extra["truth_rate_hz"])
+        require(extra["events_clock"] in ("schedule", "plant"), "events_clock",
+                "must be 'schedule' or 'plant'", extra["events_clock"])
+        self.events_on_schedule = extra["events_clock"] == "schedule"
+        self.schedule_at = None             # steady-clock time of schedule time 0
         self.cmd_idx = [self.cfg.axes.index(a) for a in cmd_axes]
         self.cmd_timeout = extra["command_timeout_s"]
         kernel.warm()                       # compiled or loaded now, not on the first tick
         self.plant = Plant(self.cfg)
+        if self.events_on_schedule:
+            self.plant.shift_events(math.inf)   # until a schedule starts
         self.rejected = 0
         self.paused_s = 0.0                 # simulated time dropped after long stalls
         self.drive = Drive(self.cmd_timeout)
@@ -81,6 +93,8 @@ class PlantNode(Node):
                 qos_profile_sensor_data)
         self.create_subscription(Vector3Stamped, "plant/disturbance", self.on_disturbance,
                                  QoSProfile(depth=10))
+        self.create_subscription(Header, "schedule/start", self.on_schedule_start,
+                                 QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.truth_every = max(1, int(round(self.cfg.sensor_rate_hz / extra["truth_rate_hz"])))
         self.ticks = 0
         self.truth_ticks = 0
@@ -141,25 +155,43 @@ class PlantNode(Node):
         self.advance_to(time.monotonic())            # acts from when it arrived
         self.plant.inject([v[a] for a in self.cfg.axes])
 
+    def on_schedule_start(self, msg):
+        """Schedule time 0 was at ``msg.stamp`` (this host's clock): the disturbance events
+        happen at their times from then (``events_clock: schedule``)."""
+        st = msg.stamp.sec + msg.stamp.nanosec * 1e-9
+        if not math.isfinite(st) or abs(time.time() - st) > 3600.0:
+            self.rejected += 1
+            self.get_logger().warn(f"schedule/start refused: stamp {st} is not this host's "
+                                   "time", throttle_duration_sec=1.0)
+            return
+        self.schedule_at = time.monotonic() - (time.time() - st)
+        self._anchor_events()
+
+    def _anchor_events(self):
+        if self.events_on_schedule and self.schedule_at is not None:
+            self.plant.shift_events(self.schedule_at - self.t0)
+
     def advance_to(self, now):
         """Integrate the substeps due by ``now`` (monotonic) with the held command, which
-        gives way to zero torque where it times out."""
+        gives way to the loss action where it times out."""
         p = self.plant
         if not self.closed:
             # no loop closed yet: the mock-up is held still and its clock does not run, so a
             # phase starts from its initial conditions whenever the controller comes up
             self.t0 = now
+            self._anchor_events()
         due = int((now - self.t0) / p.h) - p.k
         if due * p.h > MAX_CATCH_UP_S:            # a long stall: pause, do not spiral
             self.paused_s += due * p.h - MAX_CATCH_UP_S
             self.t0 += due * p.h - MAX_CATCH_UP_S
+            self._anchor_events()
             due = int(MAX_CATCH_UP_S / p.h)
         was = self.drive.timed_out
         for n, values in self.drive.segments(p.k, p.k + due, self.t0, p.h):
-            p.command([0.0] * p.n if values is None else values)
+            p.command(values)               # None: none holds, the loss action
             p.run(n)
         if self.drive.timed_out and not was:
-            self.get_logger().warn("commands stopped: zero torque")
+            self.get_logger().warn(f"commands stopped: {LOSS_TEXT[self.cfg.loss_action]}")
 
     def on_tick(self):
         self.advance_to(time.monotonic())
@@ -207,7 +239,8 @@ class PlantNode(Node):
     def publish_diagnostics(self):
         st = DiagnosticStatus(name="adrc_attitude: plant", hardware_id="sim_plant")
         st.level = DiagnosticStatus.WARN if self.drive.timed_out else DiagnosticStatus.OK
-        st.message = "no command: zero torque" if self.drive.timed_out else "simulating"
+        st.message = (f"no command: {LOSS_TEXT[self.cfg.loss_action]}" if self.drive.timed_out
+                      else "simulating")
         st.values = [KeyValue(key="sim_time_s", value=f"{self.plant.t:.3f}"),
                      KeyValue(key="rejected_commands", value=str(self.rejected)),
                      KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}")]

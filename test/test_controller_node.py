@@ -9,6 +9,7 @@ import time
 import pytest
 import yaml
 from rclpy.parameter import Parameter
+from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
@@ -252,4 +253,35 @@ def test_reordered_feedback_is_refused_until_the_feedback_lapses(ros_context):
     time.sleep(node.section.feedback_timeout_s + 0.02)
     node.on_feedback(fb(10, 0.9))                   # lapsed: the new clock is followed
     assert node.measured["rx"] == pytest.approx(0.9) and node.counts["out_of_order"] == 1
+    node.destroy_node()
+
+
+def test_a_nan_in_the_observer_gives_zero_torque_and_error_within_one_period(ros_context):
+    """A NaN put into the observer's disturbance estimate of one axis between two ticks: the
+    next tick publishes zero torque and relay off on every axis and, in that same tick, a
+    /diagnostics report at ERROR naming it and counting it; the controllers restart on the
+    measurement and the tick after commands finite torques again."""
+    from adrc_attitude.core import kernel as K
+    node = make_node(ros_context, PHASE_FILES[-1])
+    cap = Capture(node)
+    reports = []
+    node.pub_diag.publish = reports.append
+    node.on_setpoint(feedback(["rx", "rz"], [math.radians(1.0), math.radians(-0.8)]))
+    for _ in range(20):
+        node.on_feedback(feedback(["rx", "ry", "rz"], [0.0, 0.0, 0.0]))
+        node.on_tick()
+    assert any(t != 0 for t in cap.torques[-1])
+    n_reports = len(reports)
+    node.controllers[0].s[K.S_Z3] = math.nan
+    node.on_feedback(feedback(["rx", "ry", "rz"], [0.0, 0.0, 0.0]))
+    node.on_tick()
+    assert cap.torques[-1] == [0.0, 0.0] and cap.relays[-1] == [0, 0]
+    assert len(reports) == n_reports + 1
+    st = reports[-1].status[0]
+    values = {kv.key: kv.value for kv in st.values}
+    assert st.level == DiagnosticStatus.ERROR and "non-finite" in st.message
+    assert values["non_finite_outputs"] == "1"
+    node.on_feedback(feedback(["rx", "ry", "rz"], [0.0, 0.0, 0.0]))
+    node.on_tick()
+    assert all(math.isfinite(t) for t in cap.torques[-1]) and any(cap.torques[-1])
     node.destroy_node()

@@ -95,6 +95,8 @@ class Graph:
         self.ex.add_node(self.node)
         self.JointState = JointState
         self.mode = "pass"
+        self.target = dict(TARGET)                 # what publish_setpoint sends
+        self.off_target = 0                        # ... of it, setpoints not TARGET
         self.delay_s = 0.0
         self.queue = collections.deque()
         self.held = None
@@ -102,6 +104,7 @@ class Graph:
         self.relayed = []                          # when it published feedback (monotonic)
         self.torque = []                           # (t, [torques])
         self.truth = []                            # (t, {axis: deg})
+        self.rate = []                             # (t, {axis: deg/s}), the true rates
         self.diag = []                             # (t sent, level, {key: value})
         self.pub_fb = self.node.create_publisher(JointState, "turntable/joint_states",
                                                  qos_profile_sensor_data)
@@ -176,9 +179,11 @@ class Graph:
 
     # --- probes ------------------------------------------------------------------------
     def publish_setpoint(self):
-        m = self.JointState(name=list(TARGET), position=[math.radians(v) for v in TARGET.values()])
+        m = self.JointState(name=list(self.target),
+                            position=[math.radians(v) for v in self.target.values()])
         m.header.stamp = self.node.get_clock().now().to_msg()
         self.pub_sp.publish(m)
+        self.off_target += self.target != TARGET
 
     def on_command(self, m, info):
         self.torque.append((time.monotonic(), list(m.data)))
@@ -191,8 +196,9 @@ class Graph:
         return max((b - a for a, b in zip(ts, ts[1:])), default=math.inf)
 
     def on_truth(self, m):
-        self.truth.append((time.monotonic(), {n: math.degrees(p)
-                                              for n, p in zip(m.name, m.position)}))
+        now = time.monotonic()
+        self.truth.append((now, {n: math.degrees(p) for n, p in zip(m.name, m.position)}))
+        self.rate.append((now, {n: math.degrees(v) for n, v in zip(m.name, m.velocity)}))
 
     def on_diag(self, m):
         # when the controller published it (its stamp, on this clock), not when this
@@ -222,7 +228,8 @@ class Graph:
         raise AssertionError("no torque from the controller")
 
     def wait_in_band(self, hold=1.0, timeout=30.0):
-        """Spin until the axes have been inside the band for ``hold`` s (or ``timeout``)."""
+        """Spin until the axes have been inside the band for ``hold`` s; an AssertionError
+        after ``timeout`` (the timeline cannot go on from an axis that never settled)."""
         t_end = time.monotonic() + timeout
         while time.monotonic() < t_end:
             self.spin(0.1)
@@ -230,7 +237,8 @@ class Graph:
             recent = [t for t, _ in self.truth if t >= now - hold]
             if recent and recent[0] <= now - 0.9 * hold and self.error(now - hold, now) <= TOL:
                 return now
-        return time.monotonic()
+        raise AssertionError(f"not back in the band within {timeout} s: error "
+                             f"{self.error(time.monotonic() - hold, time.monotonic()):.4f} deg")
 
     def kill(self, name):
         """SIGKILL one process; returns when it was sent (monotonic)."""
@@ -259,11 +267,12 @@ class Graph:
         return max(e) if e else math.nan
 
     def back_in_band(self, t_from, t_until):
-        """Time from ``t_from`` to the last entry into the band before ``t_until``."""
+        """Time from ``t_from`` to the last entry into the band before ``t_until``; inf when
+        the window has no truth sample (nothing shows the axis in the band)."""
         tr = [(t, max(abs(TARGET[a] - d[a]) for a in TARGET)) for t, d in self.truth
               if t_from <= t < t_until]
         out = [t for t, e in tr if e > TOL]
-        if tr and tr[-1][1] > TOL:
+        if not tr or tr[-1][1] > TOL:
             return math.inf                     # still outside at the end of the window
         return 0.0 if not out else out[-1] - t_from
 
@@ -325,7 +334,9 @@ def bag_messages(bag_dir):
 
 # --- timeline A: what can go wrong with the feedback signal ---------------------------
 FAULTS_A = [("drop", 1.0), ("delay", 3.0), ("duplicate", 2.0), ("reorder", 2.0),
-            ("nan", 0.2), ("nan_short", 0.02), ("unknown", 0.5), ("flood", 2.0)]
+            ("nan", 0.2), ("nan_short", 0.02), ("unknown", 0.5), ("flood", 2.0),
+            ("out_of_range", 0.3)]
+OUT_OF_RANGE = {"rx": 45.0, "rz": TARGET["rz"]}   # rx past setpoint_max_deg (30)
 RECOVER = 5.0
 
 
@@ -375,6 +386,17 @@ def run_timeline_a(tmp):
                 out = flood.stdout.read()
                 t1 = time.monotonic()
                 windows["flood_sent"] = int(out.split()[0])
+            elif fault == "out_of_range":
+                t0 = time.monotonic()
+                g.target = dict(OUT_OF_RANGE)
+                before = g.off_target
+                while time.monotonic() < t0 + dur:
+                    g.publish_setpoint()
+                    g.spin(0.05)
+                g.target = dict(TARGET)
+                g.publish_setpoint()
+                t1 = time.monotonic()
+                windows["out_of_range_sent"] = g.off_target - before
             else:
                 mode = "nan" if fault.startswith("nan") else fault
                 t0 = g.set_mode(mode, delay_s=0.005)
@@ -387,6 +409,7 @@ def run_timeline_a(tmp):
     finally:
         g.close()
     windows["end"] = time.monotonic()
+    windows["wall_minus_mono"] = time.time() - time.monotonic()
     return g, windows
 
 
@@ -521,6 +544,34 @@ def test_setpoint_flood_at_10_khz_does_not_stop_the_loop(timeline_a):
     assert rec < bound
 
 
+def test_an_out_of_range_setpoint_is_clamped_and_reported(timeline_a):
+    """Setpoints of rx = 45 deg over DDS for 0.3 s, past ``setpoint_max_deg`` (30): the
+    contract clamps them to the limit (docs/ros_contract.md), counts each in
+    ``setpoint_clamped`` and reports WARN with a clamping rate; the recording shows the
+    target the loop ran on (30.0); the WARN clears and the axis returns to the band."""
+    g, w = timeline_a
+    t0, t1 = w["out_of_range"]
+    n_sent = w["out_of_range_sent"]
+    before = [int(c["setpoint_clamped"]) for t, _, c in g.diag if t < t0]
+    after = [int(c["setpoint_clamped"]) for t, _, c in g.diag if t > t1 + 0.6]
+    clamped = after[-1] - (before[-1] if before else 0)
+    print(f"out of range: {n_sent} setpoints sent, {clamped} clamped")
+    assert n_sent >= 4 and clamped == n_sent             # reliable: every one counted
+    warned = [c for t, lv, c in g.diag if t0 <= t <= t1 + 0.6 and lv == 1
+              and float(c["clamped_per_s"]) > 0]
+    assert warned, g.diag_report(t0, t1 + 1.0)
+    assert_cleared(g, w, t1)
+    msgs = bag_messages(g.bag)
+    offset = w["wall_minus_mono"]
+    rows = [m for t, m in msgs["/controller/state"] if t0 + 0.05 < t - offset < t1]
+    labels = {d.label.split(":", 1)[0]: d.label.split(":", 1)[1] for d in rows[0].layout.dim
+              if ":" in d.label}
+    fields, axes = labels["field"].split(","), labels["axis"].split(",")
+    col = axes.index("rx") * len(fields) + fields.index("setpoint_deg")
+    assert {m.data[col] for m in rows} == {30.0}, {m.data[col] for m in rows}
+    assert g.back_in_band(t1, w["end"]) < g.recovery_bound(t1)
+
+
 def test_the_recording_holds_every_fault(timeline_a):
     g, w = timeline_a
     msgs = bag_messages(g.bag)
@@ -540,6 +591,10 @@ def test_the_recording_holds_every_fault(timeline_a):
 
 
 # --- timeline B: processes restarted or killed ----------------------------------------
+SLEW = {"rx": 12.0, "rz": TARGET["rz"]}
+SPIN_DEG_S = 5.0
+
+
 @pytest.fixture(scope="module")
 def timeline_b(tmp_path_factory):
     return with_canary(lambda: run_timeline_b(tmp_path_factory.mktemp("faults_b")))
@@ -552,7 +607,16 @@ def run_timeline_b(tmp):
         g.wait_controlling()
         g.spin(4.0)
         w["settled"] = time.monotonic()
+        # a slew of rx towards 12 deg: killed once it turns at SPIN_DEG_S or more
+        g.target = dict(SLEW)
+        g.publish_setpoint()
+        t_end = time.monotonic() + 10.0
+        while time.monotonic() < t_end and not (g.rate and g.rate[-1][1]["rx"] >= SPIN_DEG_S):
+            g.spin(0.002)
+        w["spin_deg_s"] = g.rate[-1][1]["rx"]
         w["controller_killed"] = g.kill("controller")
+        g.target = dict(TARGET)
+        g.publish_setpoint()
         g.spin(1.0)
         g.procs["controller"] = start("controller", g.domain)
         w["controller_started"] = time.monotonic()
@@ -574,11 +638,37 @@ def run_timeline_b(tmp):
     return g, w
 
 
+def test_the_drive_brakes_the_axis_to_rest_when_the_controller_is_killed(timeline_b):
+    """The controller SIGKILLed while rx slews at 5 deg/s or more: its last plan runs out
+    (``command_plan_s``), the drive brakes (``loss_action: brake``, the default) and rx is
+    at rest (below 0.05 deg/s) within what the torque limit allows: the plan, the plant's
+    next tick and a truth sample (0.05 s allowed for them), the rate the plan can add
+    (``a_c`` over the plan) taken back at ``limit / I`` less the bias, and five of the
+    brake's 10 ms rate-loop time constants. It stays at rest until the controller is back."""
+    from adrc_attitude.sim.phase import load_phase
+    g, w = timeline_b
+    ph = load_phase(PHASE3)
+    t_k = w["controller_killed"]
+    i = ph.plant.axes.index("rx")
+    a_max = math.degrees(ph.plant.torque_limit_nm[i] / ph.plant.inertia_kgm2[i])
+    plan = ph.controller.command_plan_s
+    w0 = w["spin_deg_s"] + ph.controller.core.a_c_deg_s2 * plan
+    allowed = plan + 0.05 + w0 / (a_max - ph.plant.bias_deg_s2) + 5 * 0.01
+    rates = [(t, r["rx"]) for t, r in g.rate if t_k <= t < w["controller_started"]]
+    moving = [t for t, r in rates if abs(r) >= 0.05]
+    stop = (moving[-1] - t_k) if moving else 0.0
+    print(f"brake: rx at {w['spin_deg_s']:.2f} deg/s when the controller was killed, at rest "
+          f"{stop:.3f} s later (allowed {allowed:.3f})")
+    assert w["spin_deg_s"] >= SPIN_DEG_S
+    assert rates and rates[-1][0] > t_k + allowed + 0.3      # truth seen after the stop
+    assert stop <= allowed
+
+
 def test_controller_restarted_while_the_plant_runs(timeline_b):
-    """While no controller runs, the bias drifts the axis away. The new one starts on the
-    measurement and steps back: the NTD profile needs 2*sqrt(D/r) for a distance D from
-    rest (docs/MATH.md section 3), plus the time to brake the drift rate; allowed: that plus
-    the paper's 3 s."""
+    """The controller was killed mid-slew and the drive braked rx to rest away from its
+    target. The new one starts on the measurement and steps back: the NTD profile needs
+    2*sqrt(D/r) for a distance D from rest (docs/MATH.md section 3); allowed: that plus the
+    paper's 3 s."""
     g, w = timeline_b
     t_k, t_s = w["controller_killed"], w["controller_started"]
     first = g.torque_after(t_s)

@@ -126,21 +126,57 @@ def test_a_plant_stall_while_braking_resumes_on_the_profile_it_had():
     assert scores[("rz", 8)].overshoot_deg <= 0.12
 
 
-def test_a_stall_of_the_loop_itself_is_no_feedback_loss():
-    """One tick 60 ms late (the whole machine stalled), the feedback as old: the loop
-    catches up (predicting, holding the command it sent) instead of going stale."""
-    c = make_axis_controller(ControllerConfig(controller_type="enhanced", rate_hz=500.0))
-    loop = ControlLoop([c], DT, 0.05)
+def _running_loop(timeout=0.05, kind="enhanced"):
+    c = make_axis_controller(ControllerConfig(controller_type=kind, rate_hz=500.0))
+    loop = ControlLoop([c], DT, timeout)
     for k in range(100):
         loop.feedback([0.0], k * DT, k * DT)
-        assert loop.tick(k * DT, [0.0]) is not None
-    t = 99 * DT + 0.060
-    assert loop.tick(t, [0.0]) is not None and not loop.stale
-    assert loop.steps == 30 and loop.sample_step == -1      # no new sample: all predicted
-    t2 = t + 0.060                                          # and now the feedback stops
-    for k in range(40):
-        out = loop.tick(t2 + k * DT, [0.0])
-    assert out is None and loop.stale
+        assert loop.tick(k * DT, [0.1]) is not None
+    return c, loop
+
+
+@pytest.mark.parametrize("stall_s", [0.060, 0.250])
+def test_a_sample_older_than_the_timeout_drives_no_torque_after_a_stall_of_the_loop(stall_s):
+    """One tick ``stall_s`` late (this process stalled) and no newer sample: the newest is
+    as old as the stall, past the 50 ms timeout, so the tick gives no command (the
+    contract's rule: older than ``feedback_timeout_s`` by the clock, whatever made it
+    old); the next sample, taken after the stall, resumes the loop."""
+    c, loop = _running_loop()
+    t = 99 * DT + stall_s
+    assert loop.tick(t, [0.1]) is None and loop.stale
+    loop.feedback([0.0], t + 0.0005, t)
+    assert loop.tick(t + 0.001, [0.1]) is not None and loop.resumed
+
+
+def test_a_sample_that_waited_in_the_queue_is_as_old_as_its_stamp():
+    """A sample that arrives now but was taken 0.25 s ago (it waited in a queue through a
+    stall) is 0.25 s old: no command comes of it."""
+    c, loop = _running_loop()
+    now = 99 * DT + 0.3
+    loop.feedback([0.0], now, now - 0.25)
+    assert not loop.fresh(now)
+    assert loop.tick(now, [0.1]) is None
+    loop.feedback([0.0], now + 0.001, now + 0.0008)
+    assert loop.fresh(now + 0.002)
+
+
+@pytest.mark.parametrize("kind", ["enhanced", "ladrc", "relay", "pid"])
+@pytest.mark.parametrize("slot", ["S_Z3", "S_Z2", "S_X1"])
+def test_a_non_finite_state_gives_zero_output_and_a_fresh_controller(kind, slot):
+    """A NaN in a controller's state (the observer's disturbance estimate, its rate, the
+    profile, the command): the tick's output is zero (relay off), the fault is counted and
+    flagged, the controller restarts on the last sample with nothing kept (every state
+    finite again), and the next tick commands a finite value."""
+    c, loop = _running_loop(kind=kind)
+    c.s[getattr(K, slot)] = math.nan
+    loop.feedback([0.0], 100 * DT, 100 * DT)
+    out = loop.tick(100 * DT, [0.1])
+    assert out == [0.0] and loop.faulted and loop.non_finite == 1
+    assert c.relay_state == 0 and loop.sent == [0.0] and loop.plans is None
+    assert np.isfinite(c.s).all() and c.s[K.S_Z3] == 0.0
+    loop.feedback([0.0], 101 * DT, 101 * DT)
+    out = loop.tick(101 * DT, [0.1])
+    assert math.isfinite(out[0]) and not loop.faulted and loop.non_finite == 1
 
 
 def test_grid_ticks_skip_the_slots_a_late_tick_overran():
@@ -384,23 +420,30 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     assert np.mean(err[False]) < 0.85 * np.mean(err[True])
 
 
-def test_the_plan_carries_the_docking_run_through_a_stall_while_braking():
+@pytest.mark.parametrize("loss_action", ["brake", "coast"])
+@pytest.mark.parametrize("plan_s", [0.0, 0.05])
+def test_the_shipped_gains_ride_through_the_recorded_docking_stall(plan_s, loss_action):
     """test/data/timing_docking_stall.npz: a recorded live phase-3 run that failed (rx
     0.0325 deg) when the whole machine stalled while rx braked into its target: the plant's
-    process for 62 and then 99 ms, the controller's for 37-56 ms. The drive, holding the
-    last command for 20 ms and then zero, let the axis coast; replayed so
-    (``command_plan_s: 0``) with the gains of the time rx fails again (measured 0.0109
-    deg). Following the plan each tick sends (the shipped 0.05 s) it passes (0.0072 deg).
-    The shipped gains, with the fine stage, pass this run either way (worst overshoot
-    measured 0.0012 deg with the plan, 0.0013 without)."""
+    process for 62 and then 99 ms, the controller's for 37-56 ms. Feedback older than the
+    timeout drives no torque, so the loop goes stale through the plant's stall. The shipped
+    gains pass it with the plan and without, whatever the drive does when its commands stop
+    (worst overshoot measured 0.0011-0.0013 deg). The relay-only gains the run was recorded
+    with (RELAY_LAW_GAINS) pass it without a plan either way, and with the plan only on a
+    coasting drive: with the plan and a braking drive rx overshoots 0.033 deg (the drive
+    stops the axis short of the profile the loop resumes on), a limit of those gains that
+    the shipped fine stage does not have."""
+    from dataclasses import replace
     tl = _recorded_timeline("timing_docking_stall.npz")
-    held = _docking_scores(tl, plan_s=0.0, gains=RELAY_LAW_GAINS)
-    plan = _docking_scores(tl, gains=RELAY_LAW_GAINS)
-    print([(s.axis, round(s.overshoot_deg, 4)) for s in held],
-          [(s.axis, round(s.overshoot_deg, 4)) for s in plan])
-    assert not all(s.passed for s in held)
-    assert all(s.passed for s in plan)
-    assert all(s.passed for s in _docking_scores(tl))
+    from conftest import CONFIG
+    from adrc_attitude.sim.phase import load_phase
+    from adrc_attitude.sim.simulation import run_phase, score_run
+    phase = load_phase(CONFIG / "phase3_docking_initial.yaml")
+    phase = replace(phase, controller=replace(phase.controller, command_plan_s=plan_s),
+                    plant=replace(phase.plant, loss_action=loss_action))
+    scores = score_run(phase, run_phase(phase, timeline=tl))
+    assert all(s.passed for s in scores), scores
+    assert max(s.overshoot_deg for s in scores) < 0.005
 
 
 def test_a_late_tick_integrates_the_plan_the_drive_follows():

@@ -193,3 +193,51 @@ def test_the_axis_by_axis_path_is_the_all_axes_substep_bit_for_bit():
         assert np.array_equal(a.HIST, b.HIST)
         assert (a.SS[0, :, counters] == np.array(
             [[400 % slots], [400 % b.sensor_every], [400 // b.sensor_every]])).all()
+
+
+@pytest.mark.parametrize("mode, dynamics", [("torque", "decoupled"), ("relay", "decoupled"),
+                                            ("torque", "coupled")])
+def test_with_no_command_the_drive_brakes_the_axis_to_rest_at_its_limit(mode, dynamics):
+    """An axis spinning at 5 deg/s when the commands stop (``command(None)``), against a
+    bias of 0.5 deg/s^2 pushing it on: the braking drive decelerates it at its limit,
+    ``4.363 / 50`` rad/s^2 = 5.0 deg/s^2, less the bias, so it must be at rest (below 0.01
+    deg/s: the rate loop's residual against the bias is ``0.5 * BRAKE_TAU_S`` = 0.005)
+    within ``5 / 4.5`` s plus five of the rate loop's 10 ms time constants; and it stays
+    there (the bias is well inside the limit). In relay mode too: the brake is the
+    drive's, not the on/off valve's. What the drive reports is the brake's torque."""
+    axes = ["rx", "ry", "rz"] if dynamics == "coupled" else ["rx"]
+    n = len(axes)
+    p = plant(axes=axes, dynamics=dynamics, inertia_kgm2=[50.0] * n,
+              torque_limit_nm=[4.363] * n, relay_torque_nm=[4.363] * n, actuator_mode=mode,
+              disturbance_axes=axes, bias_deg_s2=0.5, loss_action="brake")
+    p.rate = [5.0 * DEG] * n
+    p.command(None)
+    assert p.braking
+    a_max = 4.363 / 50.0 / DEG                       # deg/s^2
+    t_stop = 5.0 / (a_max - 0.5) + 5 * 0.01
+    p.advance(t_stop)
+    assert all(abs(w) / DEG < 0.01 for w in p.rate), p.rate
+    half = p.rate
+    p.advance(2.0)
+    assert all(abs(w) / DEG < 0.01 for w in p.rate), (half, p.rate)
+    assert all(a < 0 for a in p.applied)            # holding against the bias
+    p.command([0.0] * n)                            # a command again: the brake lets go
+    assert not p.braking
+    p.advance(0.5)
+    assert all(w / DEG > 0.2 for w in p.rate)       # the bias accelerates it again
+
+
+def test_with_no_command_a_coasting_drive_gives_zero_torque():
+    p = plant(torque_limit_nm=[4.363], loss_action="coast")
+    p.rate = [5.0 * DEG]
+    p.command(None)
+    assert not p.braking
+    p.advance(1.0)
+    assert p.rate[0] / DEG == pytest.approx(5.0, rel=1e-12)
+    assert p.angle[0] / DEG == pytest.approx(5.0, rel=1e-9)
+
+
+def test_a_bad_loss_action_is_refused_by_name():
+    from sim_plant.typed import ParameterError
+    with pytest.raises(ParameterError, match="loss_action"):
+        plant(loss_action="stop")

@@ -20,7 +20,10 @@ def plant_node(ros_context, monkeypatch):
     ctx = ros_context()
     node = pn.PlantNode(context=ctx, parameter_overrides=[
         Parameter("plant_rate_hz", value=1000.0), Parameter("sensor_rate_hz", value=500.0),
-        Parameter("command_timeout_s", value=0.02)])
+        Parameter("command_timeout_s", value=0.02),
+        Parameter("loss_action", value="coast"), Parameter("event_times_s", value=[0.05]),
+        Parameter("event_durations_s", value=[0.0]),
+        Parameter("event_magnitudes_deg_s2", value=[1.0])])
     from std_msgs.msg import Float64MultiArray
 
     def command(rx):
@@ -32,7 +35,8 @@ def plant_node(ros_context, monkeypatch):
 def test_commands_queued_over_a_stall_act_from_when_they_arrive(plant_node):
     """+1 N m at t = 0, then the process stalls for 110 ms; a -1 N m command that was
     queued meanwhile is taken at the end of the stall. The world must have run the +1 until
-    its 20 ms timeout, then coasted with zero torque: angle 0.5 a T^2 + a T (t - T) with
+    its 20 ms timeout, then coasted with zero torque (``loss_action: coast``; braking is
+    tested in test_plant.py and live in test_faults.py): angle 0.5 a T^2 + a T (t - T) with
     a = 1/I, T = 20 ms (constant acceleration, integrated exactly by the substep). Applying
     the late command to the missed time instead would have braked the axis for 110 ms at
     full torque and left it moving backwards."""
@@ -156,3 +160,39 @@ def test_a_plain_command_replaces_a_plan_and_bad_plans_are_counted(plant_node):
         node.on_plan(m)
     assert node.rejected == 6
     assert node.drive.plan is None and node.drive.values[0] == 0.0
+
+
+def test_disturbance_events_wait_for_the_schedule_and_run_on_its_clock(plant_node):
+    """A step of 1 deg/s^2 scheduled at 0.05 s: with the loop closed and 0.2 s of plant
+    time gone, nothing has happened yet (no schedule has started); a ``schedule/start``
+    stamped now puts it 0.05 s from now on the plant's clock, to within a substep."""
+    import time
+    from std_msgs.msg import Header
+    node, clock, command = plant_node
+    command(0.0)
+    for _ in range(20):
+        clock[0] += 0.01
+        node.on_tick()
+    assert node.plant.dist_acc[0] == 0.0
+    now = time.time()
+    node.on_schedule_start(Header(stamp=_stamp(now)))
+    t_event = node.plant.t + 0.05
+    while node.plant.t < t_event - 2 * H:
+        clock[0] += 0.001
+        command(0.0)
+        node.on_tick()
+        assert node.plant.dist_acc[0] == 0.0, node.plant.t - t_event
+    for _ in range(5):
+        clock[0] += 0.001
+        command(0.0)
+        node.on_tick()
+    assert node.plant.dist_acc[0] == pytest.approx(math.radians(1.0))
+    node.on_schedule_start(Header(stamp=_stamp(now - 1e5)))     # not this host's time
+    assert node.rejected == 1
+
+
+def _stamp(t):
+    from std_msgs.msg import Header
+    st = Header().stamp
+    st.sec, st.nanosec = int(t), int((t % 1) * 1e9)
+    return st

@@ -16,6 +16,8 @@ simulator's late ticks are the node's late ticks.
 """
 import math
 
+import numpy as np
+
 
 class StepClock:
     """Counts the control periods due at each tick.
@@ -110,8 +112,11 @@ class InputMatch:
         return MATCH_LIMIT if u > MATCH_LIMIT else (-MATCH_LIMIT if u < -MATCH_LIMIT else u)
 
 
+DRIVE_BRAKE_TAU_S = 0.01   # the braking drive's rate loop (the plant's BRAKE_TAU_S)
+
+
 def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
-              held=None, hold_steps=None, applied=None, match=None) -> float:
+              held=None, hold_steps=None, applied=None, match=None, brake=False) -> float:
     """Step ``controller`` ``n`` times; step ``j`` takes ``measured_deg``, the others only
     predict (``None``). The commands of all but the last step are never sent: with
     ``held`` (the command the actuator holds meanwhile) the observer integrates that one
@@ -122,8 +127,9 @@ def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
     applied over the sample's interval (normalised, as ``u``); the step that takes the
     sample integrates that instead of the command it sent, where the controller
     :attr:`uses_applied`; with an :class:`InputMatch`, the impulse that input leaves to
-    match instead. A controller not started yet starts on ``measured_deg``. Returns the
-    last command."""
+    match instead. ``brake``: where the held command or the plan runs out the drive brakes
+    the axis (its ``loss_action``), and the observer integrates that instead of zero. A
+    controller not started yet starts on ``measured_deg``. Returns the last command."""
     if not controller.started:
         controller.reset(measured_deg)
     if (applied is not None or match is not None) and not controller.uses_applied:
@@ -139,10 +145,14 @@ def step_axis(controller, setpoint_deg: float, measured_deg, n: int, j: int,
         if match is not None:
             match.integrated += controller.u * match.dt
         u = controller.step(setpoint_deg, measured_deg if i == j else None)
-        if plan is not None and i < n - 1:
-            controller.hold(float(plan[i + 1]) if i + 1 < len(plan) else 0.0)
-        elif held is not None and i < n - 1:
-            controller.hold(held if hold_steps is None or i + 1 < hold_steps else 0.0)
+        if i == n - 1 or (plan is None and held is None):
+            continue
+        if plan is not None and i + 1 < len(plan):
+            controller.hold(float(plan[i + 1]))
+        elif plan is None and (hold_steps is None or i + 1 < hold_steps):
+            controller.hold(held)
+        else:
+            controller.hold(controller.braked_u(DRIVE_BRAKE_TAU_S) if brake else 0.0)
     return u
 
 
@@ -165,13 +175,16 @@ class ControlLoop:
     with a relay pulse held in the observer for all of it, where the plant had dropped it
     after 20 ms, put 0.7 deg/s of rate into the estimate and the axis out of the band."""
 
-    def __init__(self, controllers, dt_s, feedback_timeout_s, hold_s=None, plan_steps=0):
+    def __init__(self, controllers, dt_s, feedback_timeout_s, hold_s=None, plan_steps=0,
+                 brake=False):
         self.controllers = list(controllers)
         self.clock = StepClock(dt_s, MAX_CATCH_UP)
         self.timeout = float(feedback_timeout_s)
         self.hold_steps = hold_periods(hold_s, dt_s)
+        self.brake = bool(brake)    # the drive brakes where its command runs out
         self.measured = None        # the last good sample, degrees per axis
         self.feedback_at = None     # when it arrived
+        self.taken_at = None        # when it was taken (its stamp; else its arrival)
         self.sample_t = None        # when the sample not yet used was taken
         self.applied = None         # what the drive reports it applied, with that sample
         self.applied_used = [None] * len(self.controllers)   # ... as the last tick took it
@@ -188,6 +201,8 @@ class ControlLoop:
         self.plan_steps = int(plan_steps)   # > 0: each tick also predicts that many periods
         self.plans = None                   # ... per axis (normalised, the command first)
         self.last_tick = None       # when the last tick ran
+        self.non_finite = 0         # ticks whose output or state was not finite
+        self.faulted = False        # the last tick was one of them
 
     def feedback(self, measured, arrival_t, sample_t=None, applied=None):
         """A good sample; ``applied``: per axis, the command the drive reports it applied
@@ -195,6 +210,7 @@ class ControlLoop:
         self.measured = list(measured)
         self.feedback_at = arrival_t
         self.sample_t = arrival_t if sample_t is None else sample_t
+        self.taken_at = self.sample_t
         self.applied = None if applied is None else list(applied)
         for m, a in zip(self.match, applied or ()):
             if m is not None:
@@ -210,21 +226,17 @@ class ControlLoop:
                 m.restart()
         self.epoch += 1
 
-    def fresh(self, now, late=0.0):
-        """Feedback arrived within the timeout, not counting ``late``: how late this tick
-        itself is (a stall of the loop's own process is no loss of feedback; after a stall
-        of the whole machine the timer often runs before the samples queued meanwhile)."""
-        return (self.feedback_at is not None
-                and now - self.feedback_at - late <= self.timeout)
+    def fresh(self, now):
+        """The last good sample was taken (its stamp, where it has one) within the
+        timeout of ``now``, whatever made it old: a loss of feedback, a stall of the plant,
+        or a stall of this loop's own process (a sample that waited in the queue through
+        it is as old as its stamp says)."""
+        return self.taken_at is not None and now - self.taken_at <= self.timeout
 
     def tick(self, now, setpoints):
-        self.resumed = False
-        dt = self.clock.dt_s
-        late = 0.0 if self.last_tick is None else max(0.0, now - self.last_tick - dt)
-        if late > MAX_CATCH_UP * dt:
-            late = 0.0                  # too long a stall to ride through: a loss
+        self.resumed = self.faulted = False
         self.last_tick = now
-        if not self.fresh(now, late):
+        if not self.fresh(now):
             self.applied_used = [None] * len(self.controllers)
             if not self.stale:
                 self.stale_since = self.feedback_at
@@ -246,7 +258,7 @@ class ControlLoop:
         self.missed += n - 1
         self.steps, self.sample_step = n, j
         helds = self.plans or self.sent
-        us = [step_axis(c, sp, y, n, j, held, self.hold_steps, a, m)
+        us = [step_axis(c, sp, y, n, j, held, self.hold_steps, a, m, self.brake)
               for c, sp, y, held, a, m in zip(self.controllers, setpoints, self.measured,
                                               helds, applied, self.match)]
         # what each sample step integrated (rerun holds it again)
@@ -255,7 +267,28 @@ class ControlLoop:
         self.sent = us
         self.plans = ([c.plan(sp, self.plan_steps) for c, sp in zip(self.controllers, setpoints)]
                       if self.plan_steps > 0 else None)
+        if not self._finite(us):
+            return self._fault()
         return us
+
+    def _finite(self, us):
+        """Every command, plan and controller state a finite number."""
+        if not all(map(math.isfinite, us)):
+            return False
+        if self.plans is not None and not all(bool(np.isfinite(p).all()) for p in self.plans):
+            return False
+        return all(bool(np.isfinite(c.s).all()) for c in self.controllers)
+
+    def _fault(self):
+        """A non-finite output or state: zero output (relay off), every controller
+        re-initialised on the last sample with nothing kept, counted in :attr:`non_finite`
+        and flagged in :attr:`faulted` for the node's diagnostics (ERROR)."""
+        self.non_finite += 1
+        self.faulted = True
+        self.reset()
+        self.sent = [0.0] * len(self.controllers)
+        self.plans = None
+        return [0.0] * len(self.controllers)
 
     def _coast(self, now, setpoints):
         """While feedback is stale the output is zero: the observers go on predicting with
@@ -267,7 +300,7 @@ class ControlLoop:
         helds = self.plans or [None] * len(self.controllers)
         for c, sp, held, plan in zip(self.controllers, setpoints, self.sent, helds):
             c.hold(held)
-            step_axis(c, sp, None, n, -1, 0.0 if plan is None else plan)
+            step_axis(c, sp, None, n, -1, 0.0 if plan is None else plan, brake=self.brake)
             c.hold(0.0)
         self.sent = [0.0] * len(self.controllers)
         self.plans = None

@@ -40,6 +40,9 @@ NODE_DOCS = {
     "command_plan_s": "[s] each tick also publishes the torques it predicts for this long "
                       "(turntable/effort_plan), which the plant follows through a stall "
                       "instead of holding the last command (0: no plan)",
+    "actuator_loss_action": "what the drive does when commands stop (the plant node's "
+                            "loss_action: brake or coast); a late tick's catch-up steps "
+                            "assume it",
     "setpoint_min_deg": "[deg] setpoints below are clamped to it (counted, WARN)",
     "setpoint_max_deg": "[deg] setpoints above are clamped to it (counted, WARN)",
 }
@@ -47,7 +50,9 @@ RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
           "relay_h": (0.0, 1.0)}
 SETPOINT_FLOOD_HZ = 200    # setpoints/s above which diagnostics warn of a flood
 DIAG_WINDOW_S = 2.0        # levels come from rates over this recent window
+FAULT_REPORT_S = 0.1       # a fault is reported at once, at most this often
 RECORDERS = ("recorder", "recorder_reader", "rosbag2_recorder")   # nodes that only record
+STAMP_CLOCK_S = 1.0        # feedback stamped up to this long ago is dated by its stamp
 STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stalled reader
 # One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
 # was stepped on, steps how many times (a late tick catches up), sample_step which of those
@@ -137,7 +142,9 @@ class ControllerNode(Node):
         self.ages = []                      # feedback age at each command [s] (stamped input)
         self.transport = math.nan           # stamp to arrival of the last good feedback [s]
         self.setpoints_received = 0         # every message on attitude/setpoint
-        self._diag_window = collections.deque()   # (time, rejected, clamped, setpoints)
+        # (time, rejected, clamped, setpoints, non-finite outputs) at each report
+        self._diag_window = collections.deque()
+        self._diag_at = -math.inf           # when the last report went out
         self._t_start = time.monotonic()
         self.enabled = True
         self.measured = {}                  # axis -> deg, the last good feedback
@@ -161,8 +168,8 @@ class ControllerNode(Node):
             QoSProfile(depth=int(STATE_HISTORY_S * self.section.core.rate_hz)))
         self.pub_diag = self.create_publisher(
             DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
-        self.create_subscription(JointState, "turntable/joint_states", self.on_feedback,
-                                 qos_profile_sensor_data)
+        self.feedback_sub = self.create_subscription(
+            JointState, "turntable/joint_states", self.on_feedback, qos_profile_sensor_data)
         self.create_subscription(JointState, "attitude/setpoint", self.on_setpoint,
                                  QoSProfile(depth=10))
         self.create_service(Trigger, "~/reset", self.on_reset)
@@ -188,7 +195,8 @@ class ControllerNode(Node):
 
     @feedback_at.setter
     def feedback_at(self, t):
-        self.loop.feedback_at = t
+        """The last good feedback as arriving (and taken) at ``t``."""
+        self.loop.feedback_at = self.loop.taken_at = t
 
     # --- configuration -----------------------------------------------------------------
     def _reset_all(self):
@@ -201,10 +209,12 @@ class ControllerNode(Node):
         old = getattr(self, "loop", None)
         self.controllers = [make_axis_controller(section.core) for _ in section.axes]
         self.loop = ControlLoop(self.controllers, section.core.dt_s, section.feedback_timeout_s,
-                                hold_s=section.actuator_hold_s, plan_steps=section.plan_steps)
+                                hold_s=section.actuator_hold_s, plan_steps=section.plan_steps,
+                                brake=section.actuator_loss_action == "brake")
         self._plan_msg = self._make_plan_msg(section) if section.plan_steps else None
         if old is not None:
             self.loop.measured, self.loop.feedback_at = old.measured, old.feedback_at
+            self.loop.taken_at = old.taken_at
             self.loop.stale, self.loop.epoch = old.stale, old.epoch
             self.loop.missed = old.missed
         self.per_u = section.torque_per_u_nm()
@@ -252,8 +262,10 @@ class ControllerNode(Node):
         if stamp:
             self.feedback_stamp_ns = stamp
             self.transport = time.time() - stamp * 1e-9
-            # when it was taken, on the steady clock (the stamp is the plant's system time)
-            sample_t = arrival - max(0.0, self.transport)
+            # when it was taken, on the steady clock (the stamp is the plant's system time);
+            # a stamp on another clock (sim time, a replay) dates it by its arrival
+            if 0.0 <= self.transport <= STAMP_CLOCK_S:
+                sample_t = arrival - self.transport
         eff = joint_efforts(msg, self.axes)
         applied = None if eff is None else [eff[a] / k for a, k in zip(self.axes, self.per_u)]
         self.loop.feedback([self.measured[a] for a in self.axes], arrival, sample_t, applied)
@@ -306,6 +318,10 @@ class ControllerNode(Node):
             if len(self.periods) > 5000:
                 del self.periods[:2500]
         self._last_tick = now
+        if not self.loop.fresh(now):
+            # after a stall of this process the timer runs before the samples queued
+            # meanwhile: take them now, so the tick judges the newest one
+            self._take_queued_feedback()
         n = len(self.axes)
         for a in self.axes:
             if a not in self.setpoint and a in self.measured:
@@ -325,12 +341,18 @@ class ControllerNode(Node):
             self._publish([0.0] * n, [0] * n)
             return
         self.stale = False
+        if self.loop.faulted:
+            self.get_logger().error("non-finite command or controller state: zero torque, "
+                                    "relay off, controllers re-initialised",
+                                    throttle_duration_sec=1.0)
+            if time.monotonic() - self._diag_at > FAULT_REPORT_S:
+                self.publish_diagnostics()      # ERROR now, not at the next report
         if self.loop.resumed and self.ticks:
             self.get_logger().info("feedback back: control resumed")
         torques = [u * k for u, k in zip(us, self.per_u)]
         relays = [c.relay_state for c in self.controllers]
         self._publish(torques, relays)
-        if self._plan_msg is not None:          # the loop made one (plan_steps > 0)
+        if self._plan_msg is not None and self.loop.plans is not None:   # none after a fault
             self._publish_plan(self.loop.plans)
         age = math.nan
         if self.feedback_stamp_ns:
@@ -343,6 +365,17 @@ class ControllerNode(Node):
         self.ticks += 1
         self._publish_state(torques, self.loop.steps, self.loop.sample_step, age,
                             self.transport)
+
+    def _take_queued_feedback(self):
+        """Every sample waiting in the feedback subscription's queue, in order, through
+        :meth:`on_feedback` (what the executor would do after this tick)."""
+        sub = self.feedback_sub
+        while True:
+            with sub.handle:
+                taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            if taken is None:
+                return
+            self.on_feedback(taken[0])
 
     def _publish(self, torques, relays):
         # one message object per topic, refilled every tick (building one costs more than
@@ -438,23 +471,31 @@ class ControllerNode(Node):
         st = DiagnosticStatus(name="adrc_attitude: controller", hardware_id="turntable")
         # levels come from rates over the last DIAG_WINDOW_S, so a burst raises WARN and its
         # end clears it; the lifetime counters stay in the values
-        now = time.monotonic()
+        now = self._diag_at = time.monotonic()
         rejected_total = sum(v for k, v in self.counts.items() if k != "setpoint_clamped")
-        snap = (now, rejected_total, self.counts["setpoint_clamped"], self.setpoints_received)
+        snap = (now, rejected_total, self.counts["setpoint_clamped"], self.setpoints_received,
+                self.loop.non_finite)
         self._diag_window.append(snap)
         while len(self._diag_window) > 2 and now - self._diag_window[1][0] >= DIAG_WINDOW_S:
             self._diag_window.popleft()
-        t_a, rej_a, clamp_a, _ = self._diag_window[0]
+        t_a, rej_a, clamp_a, _, nonfin_a = self._diag_window[0]
+        # a non-finite output in the window (or in this report, the first of a fault)
+        faulted = self.loop.non_finite > (nonfin_a if len(self._diag_window) > 1 else 0)
         span = max(now - t_a, 1e-3)
         rejected = (rejected_total - rej_a) / span if len(self._diag_window) > 1 \
             else float(rejected_total)
         clamped = (self.counts["setpoint_clamped"] - clamp_a) / span \
             if len(self._diag_window) > 1 else float(self.counts["setpoint_clamped"])
         # setpoints over the last report interval: a flood
-        prev = self._diag_window[-2] if len(self._diag_window) > 1 else (self._t_start, 0, 0, 0)
+        prev = (self._diag_window[-2] if len(self._diag_window) > 1
+                else (self._t_start, 0, 0, 0, 0))
         sp_rate = (self.setpoints_received - prev[3]) / max(now - prev[0], 1e-3)
         flood = sp_rate > SETPOINT_FLOOD_HZ
-        if self.stale:
+        if faulted:
+            st.level, st.message = DiagnosticStatus.ERROR, (
+                "non-finite command or controller state: zero torque, relay off, "
+                "controllers re-initialised")
+        elif self.stale:
             st.level, st.message = DiagnosticStatus.ERROR, "feedback stale: zero torque"
         elif not self.enabled:
             st.level, st.message = DiagnosticStatus.WARN, "disabled: zero output"
@@ -472,6 +513,7 @@ class ControllerNode(Node):
                     setpoints_per_s=round(sp_rate, 1))
         vals.update(duplicates=self.duplicates, setpoints_received=self.setpoints_received,
                     ticks=self.ticks, overruns=self.overruns, missed_cycles=self.loop.missed,
+                    non_finite_outputs=self.loop.non_finite,
                     enabled=self.enabled,
                     controller_type=self.section.core.controller_type)
         vals.update({k: round(v, 3) for k, v in self.loop_stats().items()})

@@ -6,7 +6,9 @@ Waits (up to ``wait_for_controller_s``) until the nodes ``wait_for_nodes`` (the 
 subscribe, so no setpoint is lost, then at ``times_s[k]`` after its start sends every axis
 to ``targets_deg.<axis>[k]``
 and repeats the current targets at 2 Hz (reliable, transient-local: a late joiner gets the
-latest). Exits after ``duration_s``.
+latest). ``schedule/start`` (a latched Header) says when schedule time 0 was: the plant
+times its disturbance events on it, and a recording is scored on it. Exits after
+``duration_s``.
 """
 import math
 import sys
@@ -17,6 +19,7 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Header
 
 from adrc_attitude.sim.phase import schedule_section
 from sim_plant.ros import declare, spin_node, values_of
@@ -49,6 +52,9 @@ class SequencerNode(Node):
         # subscriber stalled for a second still gets every one
         qos = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.pub = self.create_publisher(JointState, "attitude/setpoint", qos)
+        self.pub_start = self.create_publisher(
+            Header, "schedule/start",
+            QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.start = None
         self.sent = 0
         self.next_k = 0
@@ -75,6 +81,8 @@ class SequencerNode(Node):
             ready = self._subscriber_ready()
             if ready or now - self.created > self.wait_s:
                 self.start = now
+                self.pub_start.publish(Header(stamp=self.get_clock().now().to_msg(),
+                                              frame_id="schedule"))
                 if ready:
                     self.get_logger().info("schedule started")
                 else:

@@ -17,7 +17,8 @@ from adrc_attitude.sim.phase import PhaseFileError, load_phase
 from adrc_attitude.sim.wire import WireData
 
 KNOWN = {"/plant/truth": "add_truth", "/controller/state": "add_state",
-         "/attitude/setpoint": "add_setpoint", "/diagnostics": "add_diagnostics"}
+         "/attitude/setpoint": "add_setpoint", "/diagnostics": "add_diagnostics",
+         "/schedule/start": "add_schedule_start"}
 # topics kept with their receive time (the timing model reads them: adrc_attitude.sim.timing)
 TIMED = {"/turntable/joint_states": "add_feedback", "/turntable/effort_command": "add_command"}
 

@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from adrc_attitude.sim.batch_sim import run_batch, score_batch
+from adrc_attitude.sim.scoring import verdict
 from adrc_attitude.sim.simulation import with_controller
 from sim_plant import AXES
 
@@ -133,7 +134,7 @@ def summarise(scores):
     hold = [s.hold_error_deg for s in scores if math.isfinite(s.hold_error_deg)]
     if hold:
         ss = max(ss, max(hold))
-    return {"passed": all(s.passed for s in scores), "settle_s": settle, "overshoot_deg": over,
+    return {"passed": verdict(scores)[0], "settle_s": settle, "overshoot_deg": over,
             "ss_error_deg": ss}
 
 

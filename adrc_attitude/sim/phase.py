@@ -17,7 +17,7 @@ import yaml
 
 from adrc_attitude.core.config import ControllerConfig
 from adrc_attitude.core.errors import ParameterError, finite, require
-from sim_plant.config import AXES, PlantConfig
+from sim_plant.config import AXES, LOSS_ACTIONS, PlantConfig
 from sim_plant.plant import COMMAND_TIMEOUT_S
 
 CONTROLLER_NODE_PARAMS = {
@@ -28,6 +28,8 @@ CONTROLLER_NODE_PARAMS = {
     "setpoint_min_deg": -30.0,           # [deg] setpoints below are clamped (and reported)
     "setpoint_max_deg": 30.0,            # [deg] setpoints above are clamped (and reported)
     "command_plan_s": 0.05,              # [s] each tick's torque plan for a stall (0: none)
+    "actuator_loss_action": "brake",     # what the drive does when commands stop (the
+    #                                      plant's loss_action): brake or coast
 }
 MAX_PLAN_S = 1.0                         # [s] the longest plan a tick may send
 
@@ -79,6 +81,7 @@ class ControllerSection:
     core: ControllerConfig
     actuator_hold_s: float = COMMAND_TIMEOUT_S
     command_plan_s: float = 0.05
+    actuator_loss_action: str = "brake"
 
     @property
     def plan_steps(self) -> int:
@@ -168,13 +171,16 @@ def controller_section(values: dict) -> ControllerSection:
             node["actuator_hold_s"])
     require(0.0 <= node["command_plan_s"] <= MAX_PLAN_S, "command_plan_s",
             f"must be in [0, {MAX_PLAN_S:g}] s", node["command_plan_s"])
+    require(node["actuator_loss_action"] in LOSS_ACTIONS, "actuator_loss_action",
+            "must be 'brake' or 'coast'", node["actuator_loss_action"])
     require(node["setpoint_min_deg"] < node["setpoint_max_deg"], "setpoint_max_deg",
             "must be > setpoint_min_deg", node["setpoint_max_deg"])
     core = ControllerConfig.from_mapping(values)
     return ControllerSection(tuple(axes), tuple(float(x) for x in inertia),
                              float(node["feedback_timeout_s"]), float(node["setpoint_min_deg"]),
                              float(node["setpoint_max_deg"]), core,
-                             float(node["actuator_hold_s"]), float(node["command_plan_s"]))
+                             float(node["actuator_hold_s"]), float(node["command_plan_s"]),
+                             node["actuator_loss_action"])
 
 
 def schedule_section(values: dict) -> Schedule:

@@ -7,7 +7,9 @@ recording, so the three can be compared number for number. Scores use the plant'
 angle, not the measurement.
 
 A *segment* runs from one schedule time to the next (or the end). It is a ``step`` when the
-target moves by more than the tolerance, else a ``hold``.
+target moves by more than the tolerance, else a ``hold``. What cannot be judged fails, with
+its reason: a segment with no samples, a score that is not a number, a run with no segment
+(:func:`verdict`).
 """
 from dataclasses import asdict, dataclass
 import math
@@ -35,6 +37,7 @@ class SegmentScore:
     effort_torque_nms: float          # integral of |torque| dt
     estimation_error_rms_deg_s2: float  # RMS(z3 - true a_d) in the steady-state window
     passed: bool
+    reason: str = ""                  # why it failed ("" when it passed)
 
     def as_dict(self):
         return json_safe(asdict(self))
@@ -60,6 +63,40 @@ def _last_entry(t, inside, t0):
     return float(t[out[-1] + 1] - t0) if out[-1] + 1 < len(t) else math.nan
 
 
+def _failures(scoring, settle, over, ss, hold):
+    """What a segment's scores fail, in words: each acceptance item the segment misses or
+    that could not be measured (a NaN is a failure, not a pass)."""
+    tol = scoring.tolerance_deg
+    why = []
+    if not math.isfinite(settle):
+        why.append("not settled by the end of the segment")
+    elif settle >= scoring.settle_limit_s:
+        why.append(f"settling {settle:.3f} s >= {scoring.settle_limit_s:g} s")
+    if not math.isfinite(over):
+        why.append("overshoot not a number")
+    elif over > scoring.overshoot_limit_deg:
+        why.append(f"overshoot {over:.4f} deg > {scoring.overshoot_limit_deg:g}")
+    if not math.isfinite(ss):
+        why.append(f"steady-state error not measured (segment shorter than the "
+                   f"{scoring.settle_limit_s:g} s settle limit)")
+    elif ss > tol:
+        why.append(f"steady-state error {ss:.4f} deg > {tol:g}")
+    if math.isfinite(hold) and hold > tol:
+        why.append(f"hold error {hold:.4f} deg > {tol:g}")
+    return why
+
+
+def verdict(scores):
+    """``(passed, reasons)`` of a whole run: it passes only if it has segments and every
+    one passed; ``reasons`` lists each failure (a run with nothing scored is a FAIL)."""
+    scores = list(scores)
+    if not scores:
+        return False, ["no segment was scored"]
+    why = [f"{s.axis} {s.kind} at {s.t_start_s:g} s: {s.reason or 'failed'}"
+           for s in scores if not s.passed]
+    return not why, why
+
+
 def score_axis(axis, t, angle_deg, target_times_s, targets_deg, initial_target_deg, scoring,
                relay=None, u=None, torque_nm=None, z3=None, dist_true=None, t_end_s=None):
     """Score one axis. ``t`` [s] and the series are equal-length arrays; the schedule is
@@ -79,11 +116,16 @@ def score_axis(axis, t, angle_deg, target_times_s, targets_deg, initial_target_d
         step = target - prev_target
         prev_target = target
         ts, ang = t[m], angle[m]
-        if len(ts) == 0:
+        kind = "step" if abs(step) > tol else "hold"
+        if len(ts) == 0 or not np.isfinite(ang).all():
+            nan = math.nan
+            why = ("no samples in the segment" if len(ts) == 0 else
+                   f"{int(np.sum(~np.isfinite(ang)))} angle samples are not numbers")
+            out.append(SegmentScore(axis, kind, float(t0), float(t1), target, float(step), nan,
+                                    nan, nan, nan, nan, nan, 0, nan, nan, nan, nan, False, why))
             continue
         err = target - ang
         inside = np.abs(err) <= tol
-        kind = "step" if abs(step) > tol else "hold"
         settle = _last_entry(ts, inside, t0)
         if kind == "step":
             over = float(max(0.0, np.max(np.sign(step) * (ang - target))))
@@ -124,13 +166,10 @@ def score_axis(axis, t, angle_deg, target_times_s, targets_deg, initial_target_d
         if z3 is not None and dist_true is not None and sm.any():
             d = np.asarray(z3)[m][sm] - np.asarray(dist_true)[m][sm]
             est = float(np.sqrt(np.mean(d ** 2)))
-        ok = (math.isfinite(settle) and settle < scoring.settle_limit_s
-              and over <= scoring.overshoot_limit_deg and not ss > tol)
-        if math.isfinite(hold):
-            ok = ok and hold <= tol
+        why = _failures(scoring, settle, over, ss, hold)
         out.append(SegmentScore(axis, kind, float(t0), float(t1), target, float(step), settle,
                                 over, ss, ss_rms, hold, rec, sw, sw_rate, eff_u, eff_t, est,
-                                bool(ok)))
+                                not why, "; ".join(why)))
     return out
 
 
@@ -154,7 +193,10 @@ def format_table(scores, title=None):
             f"{f(s.steady_state_error_deg):>8} {f(s.steady_state_rms_deg):>8} "
             f"{f(s.hold_error_deg):>8} {f(s.recovery_time_s, 3):>7} {s.relay_switches:>6d} "
             f"{f(s.switches_per_s_settled, 1):>7} {f(s.effort_u_s, 2):>7} "
-            f"{f(s.estimation_error_rms_deg_s2):>8} {'PASS' if s.passed else 'FAIL'}")
+            f"{f(s.estimation_error_rms_deg_s2):>8} "
+            f"{'PASS' if s.passed else 'FAIL: ' + (s.reason or 'failed')}")
+    if not scores:
+        lines.append("(no segment was scored: FAIL)")
     return "\n".join(lines)
 
 

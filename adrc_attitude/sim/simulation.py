@@ -134,8 +134,9 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     """``phase`` under a live timeline: the plant node's and the controller node's timers
     fire when the timeline says, messages take its transport times, and both sides run
     the nodes' own logic (the controller's :class:`adrc_attitude.core.loop.ControlLoop`;
-    the plant integrating up to each of its ticks with the command it holds, zero torque
-    once no command came for ``command_timeout_s`` (default the plant node's), pausing
+    the plant integrating up to each of its ticks with the command it holds, its
+    ``loss_action`` once no command came for ``command_timeout_s`` (default the plant
+    node's), pausing
     only after a stall longer than
     ``plant_catch_up_s``, default the plant node's). The loop
     starts ``timeline.lead_s`` before the schedule, holding the initial attitude, as the
@@ -158,7 +159,8 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     # a torque plan goes out where the plant node would subscribe to one
     plan_steps = 0 if relay_mode else ctrl.plan_steps
     loop = ControlLoop(controllers, cfg.dt_s, ctrl.feedback_timeout_s,
-                       hold_s=ctrl.actuator_hold_s, plan_steps=plan_steps)
+                       hold_s=ctrl.actuator_hold_s, plan_steps=plan_steps,
+                       brake=(plant_cfg or phase.plant).loss_action == "brake")
     per_u = ctrl.torque_per_u_nm()
     initial = [plant.angle[i] * RAD2DEG for i in idx]
     sched = phase.schedule
@@ -176,8 +178,8 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     rows_t, SP, ANG, MEAS, TQ, DIST, ST = [], [], [], [], [], [], []
     cmd = [0.0] * plant.n
     t0 = -lead                     # the plant's steady time of sim time 0
+    plant.shift_events(-t0)        # the events on the schedule's clock, as the node has them
     drive = Drive(command_timeout_s)   # what the plant applies between commands
-    zero = [0.0] * plant.n
     last_plant = -lead             # the plant's last tick
     deferred = None                # a command that arrived while the plant was stalled
     stall_s = 1.5 / plant.cfg.sensor_rate_hz
@@ -188,7 +190,7 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
 
     def run_to(now):               # the plant integrates up to ``now`` with what the drive holds
         for n, values in drive.segments(plant.k, int((now - t0) / h + 1e-9), t0, h):
-            plant.command(zero if values is None else values)
+            plant.command(values)      # None: no command holds, the drive's loss action
             plant.run(n)
 
     while ev:
@@ -197,6 +199,7 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
             due = int((t - t0) / h + 1e-9) - plant.k
             if due * h > cap:      # a stall longer than the plant catches up: pause
                 t0 += due * h - cap
+                plant.shift_events(-t0)
             run_to(t)
             last_plant = t
             if deferred is not None:   # the plant node takes them after its timer

@@ -18,7 +18,8 @@ cross DDS. A :class:`Timeline` holds one run's worth of that:
 A timeline comes from a recording (:func:`timeline_from_wire`: the run replayed as it
 happened) or is drawn from a :class:`TimingModel`: parametric (a share of late ticks and
 their length, whole-graph stalls, transport ranges) or empirical (the lateness and
-transport samples measured from recordings, :func:`model_from_wires`, resampled). Timers
+transport samples measured from recordings, :func:`model_from_wires`, resampled, with the
+stalls longer than :data:`STALL_S` drawn apart at the rate they occurred). Timers
 are modelled as rclpy's are: a tick is on a grid of the period, late by some amount, and a
 tick later than a whole period skips the slots it overran.
 """
@@ -30,6 +31,7 @@ import pathlib
 import numpy as np
 
 from adrc_attitude.core.errors import ParameterError, require
+from adrc_attitude.sim.wire import schedule_t0
 
 
 @dataclass(frozen=True)
@@ -62,12 +64,19 @@ class TimingModel:
     feedback_transport_samples_s: tuple = ()
     command_transport_samples_s: tuple = ()
     lead_samples_s: tuple = ()
+    # stalls (a tick later than STALL_S) of each timer, drawn as a Poisson process at the
+    # rate the recordings had them, each as long as one of the recorded ones
+    stall_rate_per_s: float = 0.0
+    stall_samples_s: tuple = ()
+    plant_stall_rate_per_s: float = 0.0
+    plant_stall_samples_s: tuple = ()
     source: str = "parametric"
 
     def __post_init__(self):
         require(0.0 <= self.late_share <= 1.0, "late_share", "must be in [0, 1]",
                 self.late_share)
-        for name in ("late_max_periods", "jitter_s", "stalls_per_s", "stall_s"):
+        for name in ("late_max_periods", "jitter_s", "stalls_per_s", "stall_s",
+                     "stall_rate_per_s", "plant_stall_rate_per_s"):
             v = getattr(self, name)
             require(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0, name,
                     "must be a finite number >= 0", v)
@@ -77,10 +86,14 @@ class TimingModel:
                     and v[0] <= v[1], name, "must be [lo, hi] with 0 <= lo <= hi", v)
         for name in ("controller_lateness_s", "plant_lateness_s",
                      "feedback_transport_samples_s", "command_transport_samples_s",
-                     "lead_samples_s"):
+                     "lead_samples_s", "stall_samples_s", "plant_stall_samples_s"):
             v = getattr(self, name)
             require(all(math.isfinite(x) and x >= 0 for x in v), name,
                     "samples must be finite and >= 0", "...")
+        for rate, samples in (("stall_rate_per_s", "stall_samples_s"),
+                              ("plant_stall_rate_per_s", "plant_stall_samples_s")):
+            require(not getattr(self, rate) or getattr(self, samples), rate,
+                    f"needs {samples} to draw the stalls' lengths from", getattr(self, rate))
 
     def to_json(self, path):
         d = asdict(self)
@@ -114,6 +127,12 @@ class TimingModel:
             if len(a):
                 out[name] = {"n": len(a), "p50": q(a, 0.5), "p99": q(a, 0.99),
                              "max": float(a.max())}
+        for who, rate, samples in (("controller", self.stall_rate_per_s, self.stall_samples_s),
+                                   ("plant", self.plant_stall_rate_per_s,
+                                    self.plant_stall_samples_s)):
+            if rate:
+                out[f"{who}_stalls"] = {"per_s": rate, "n": len(samples),
+                                        "max_ms": 1e3 * max(samples)}
         return out
 
 
@@ -137,6 +156,28 @@ def _grid_ticks(period, duration, late, rng_stalls=()):
     return np.asarray(out)
 
 
+def _stalls(rng, duration_s, per_s, lengths):
+    """``[(start, end)]``: a Poisson process of ``per_s`` stalls a second over
+    ``duration_s``, each as long as one of ``lengths`` drawn at random."""
+    out = []
+    if per_s <= 0 or not len(lengths):
+        return out
+    lengths = np.asarray(lengths, dtype=float)
+    t = rng.exponential(1.0 / per_s)
+    while t < duration_s:
+        d = float(lengths[0] if len(lengths) == 1 else rng.choice(lengths))
+        out.append((t, t + d))
+        t += d + rng.exponential(1.0 / per_s)
+    return out
+
+
+def stall_count(tick_s, dt_s, over_s=None):
+    """How many ticks of a timer came more than ``over_s`` (default :data:`STALL_S`) after
+    their slot: the stalls a timeline holds."""
+    late = _lateness(tick_s, dt_s)
+    return int(np.sum(late > (STALL_S if over_s is None else over_s)))
+
+
 def draw_timeline(model: TimingModel, duration_s, dt_s, sensor_dt_s, seed=0):
     """A timeline of ``duration_s`` (after its lead) drawn from ``model`` (deterministic
     for ``seed``)."""
@@ -153,20 +194,20 @@ def draw_timeline(model: TimingModel, duration_s, dt_s, sensor_dt_s, seed=0):
         late[m] = rng.uniform(0.0, model.late_max_periods * dt_s, int(m.sum()))
         return late
 
-    stalls = []
-    if model.stalls_per_s > 0:
-        t = rng.exponential(1.0 / model.stalls_per_s)
-        while t < duration_s:
-            stalls.append((t, t + model.stall_s))
-            t += model.stall_s + rng.exponential(1.0 / model.stalls_per_s)
+    stalls = _stalls(rng, duration_s, model.stalls_per_s, (model.stall_s,))
+    # the recorded stalls of each timer, drawn apart (after the shared ones: a model
+    # without them draws what it drew before)
+    own_c = _stalls(rng, duration_s, model.stall_rate_per_s, model.stall_samples_s)
+    own_p = _stalls(rng, duration_s, model.plant_stall_rate_per_s, model.plant_stall_samples_s)
     nc = int(duration_s / dt_s) + 2
     npl = int(duration_s / sensor_dt_s) + 2
-    ticks = _grid_ticks(dt_s, duration_s, lateness(model.controller_lateness_s, nc), stalls)
+    ticks = _grid_ticks(dt_s, duration_s, lateness(model.controller_lateness_s, nc),
+                        stalls + own_c)
     phase = rng.uniform(0.0, sensor_dt_s)           # the plant's timer on its own grid
     plant = phase + _grid_ticks(sensor_dt_s, duration_s,
                                 lateness(model.plant_lateness_s or
                                          model.controller_lateness_s, npl),
-                                [(a - phase, b - phase) for a, b in stalls])
+                                [(a - phase, b - phase) for a, b in stalls + own_p])
 
     def transport(samples, rng_lohi, n):
         if len(samples):
@@ -218,14 +259,13 @@ def _lateness(times, period):
 def _series(phase, wire):
     """Controller tick times, plant publish times, per-sample feedback transport, per-tick
     command transport, on the schedule's time base, from a recording."""
-    sched = phase.schedule
     if not wire.setpoints or not wire.state or wire.state_layout is None:
         raise ParameterError("timing", "the recording has no setpoints or controller/state: "
                              "no schedule to align the timing to")
     if len(wire.feedback) < 10:
         raise ParameterError("timing", "the recording has no turntable/joint_states "
                              "(recorded before feedback was kept?)")
-    t0 = min(s[0] for s in wire.setpoints) - sched.times_s[0]
+    t0 = schedule_t0(phase, wire)
     axes, fields = wire.state_layout
     i_stamp = fields.index("stamp_s")
     ticks = np.sort(np.array([r[i_stamp] for r in wire.state
@@ -253,7 +293,7 @@ def timeline_from_wire(phase, wire):
     diagnostics) tells when it started; a recording without it starts at the first
     command the recorder has."""
     ticks, plant, fb_tr, cmd_tr = _series(phase, wire)
-    t0 = min(s[0] for s in wire.setpoints) - phase.schedule.times_s[0]
+    t0 = schedule_t0(phase, wire)
     if wire.plant_clock:
         start = float(np.median([(t - t0) - sim for t, sim in wire.plant_clock]))
     else:
@@ -276,6 +316,7 @@ def _schedule_only(tl):
 
 
 MODEL_QUANTILES = 2000    # an empirical distribution is kept as this many quantiles
+STALL_S = 0.030           # a tick later than this is a stall, kept apart (not a quantile)
 
 
 def _quantiles(a):
@@ -291,10 +332,12 @@ def model_from_wires(phase_wires, source="recordings"):
     """An empirical :class:`TimingModel` from ``[(phase, wire), ...]``: the lateness of both
     timers and the transport times over the schedules (start-up left out), pooled."""
     cl, pl, fb, cm, leads = [], [], [], [], []
+    span = 0.0
     for phase, wire in phase_wires:
         full = timeline_from_wire(phase, wire)
         leads.append(full.lead_s)
         tl = _schedule_only(full)
+        span += phase.schedule.duration_s
         cl.append(_lateness(tl.tick_s, phase.controller.core.dt_s))
         pl.append(_lateness(tl.plant_s, 1.0 / phase.plant.sensor_rate_hz))
         fb.append(tl.feedback_transport_s)
@@ -302,9 +345,21 @@ def model_from_wires(phase_wires, source="recordings"):
 
     def r(a):
         return _quantiles(np.concatenate(a))
-    return TimingModel(controller_lateness_s=r(cl), plant_lateness_s=r(pl),
+
+    def split(a):
+        """The lateness without its stalls (as quantiles), and the stalls (all of them)."""
+        a = np.concatenate(a)
+        st = a[a > STALL_S]
+        return (_quantiles(a[a <= STALL_S]), len(st) / span if span else 0.0,
+                tuple(round(float(x), 5) for x in np.sort(st)))
+    c_q, c_rate, c_st = split(cl)
+    p_q, p_rate, p_st = split(pl)
+    return TimingModel(controller_lateness_s=c_q, plant_lateness_s=p_q,
                        feedback_transport_samples_s=r(fb), command_transport_samples_s=r(cm),
-                       lead_samples_s=tuple(round(float(x), 4) for x in leads), source=source)
+                       lead_samples_s=tuple(round(float(x), 4) for x in leads),
+                       stall_rate_per_s=round(c_rate, 6), stall_samples_s=c_st,
+                       plant_stall_rate_per_s=round(p_rate, 6), plant_stall_samples_s=p_st,
+                       source=source)
 
 
 def lateness_stats(late, period):

@@ -24,7 +24,7 @@ import time
 
 from adrc_attitude.cli import run_main
 from adrc_attitude.sim.phase import load_phase
-from adrc_attitude.sim.scoring import format_table
+from adrc_attitude.sim.scoring import format_table, verdict
 from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, stop
 from adrc_attitude.sim.wire import score_wire
 
@@ -203,14 +203,14 @@ def main(argv=None):
         from adrc_attitude.sim.wire import series
         md = write_report(run_dir, phase, scores, series(phase, data), counts, gaps)
     loop["recorded_messages"] = sum(counts.values())
-    ok = all(s.passed for s in scores)
+    ok, why = verdict(scores)
     keys = ("rate_hz", "period_err_p50_us", "period_err_p99_us", "period_err_max_us", "overruns",
             "missed_cycles", "ticks") + tuple(k for k in loop if k.startswith("cpu_"))
     stats = {k: loop.get(k) for k in keys}
     if args.json:
         print(json.dumps({"phase": phase.name,
                           "controller": phase.controller.core.controller_type,
-                          "passed": ok, "loop": stats,
+                          "passed": ok, "reasons": why, "loop": stats,
                           "run_dir": str(run_dir) if run_dir else None,
                           "topics": counts,
                           "sequence": {t: g["sequence"] for t, g in gaps.items()
@@ -231,7 +231,7 @@ def main(argv=None):
         lost = ", ".join(f"{t} {g['sequence']['lost']} of {g['sequence']['published']}"
                          for t, g in sorted(gaps.items()) if "sequence" in g)
         print(f"lost in the recording (sequence numbers): {lost}")
-        print(f"acceptance: {'PASS' if ok else 'FAIL'}")
+        print(f"acceptance: {'PASS' if ok else 'FAIL: ' + '; '.join(why)}")
         if run_dir is not None:
             print(f"recorded: {run_dir} ({loop['recorded_messages']} messages; report {md})")
     return 0 if ok else 1

@@ -13,6 +13,7 @@ import math
 import sys
 
 from adrc_attitude.core.config import CONTROLLER_TYPES
+from adrc_attitude.sim.scoring import verdict
 from adrc_attitude.sim.phase import GAINS, comparator_file, config_dir, load_phase
 from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
 
@@ -44,7 +45,7 @@ def table(files, controllers, out=sys.stdout, gains="tuned"):
                    max(s.overshoot_deg for s in sc),
                    _worst([s.steady_state_error_deg for s in sc]),
                    sum(s.relay_switches for s in sc), sum(s.effort_u_s for s in sc),
-                   all(s.passed for s in sc))
+                   verdict(sc)[0])
             rows.append(row)
             print(f"| {row[0]} | {c} | {label} | {_fmt(row[3], 3)} | {row[4]:.4f} | "
                   f"{_fmt(row[5], 4)} | {row[6]} | {row[7]:.2f} | {'yes' if row[8] else 'no'} |",

@@ -18,7 +18,7 @@ import numpy as np
 
 from adrc_attitude.recording.bag import BagError
 from adrc_attitude.recording.read import phase_for, read_bag
-from adrc_attitude.sim.scoring import format_table
+from adrc_attitude.sim.scoring import format_table, verdict
 from adrc_attitude.sim.wire import score_wire, series
 
 
@@ -37,8 +37,9 @@ def write_report(out_dir, phase, scores, ser, counts, gaps):
         rate = np.gradient(err, d["t"]) if len(d["t"]) > 1 else np.zeros_like(err)
         figs.append(plot_error_phase_plane(out / f"{phase.name}_{a}_phase_plane.png", a,
                                            err, rate))
-    ok = all(s.passed for s in scores)
-    md = [f"# {phase.name}: {'PASS' if ok else 'FAIL'}", "",
+    ok, why = verdict(scores)
+    md = [f"# {phase.name}: {'PASS' if ok else 'FAIL'}", ""] + [f"- {w}" for w in why] + [
+          "",
           f"Controller `{phase.controller.core.controller_type}`, acceptance: settling < "
           f"{phase.scoring.settle_limit_s} s, overshoot <= {phase.scoring.overshoot_limit_deg} "
           f"deg, steady-state error within ±{phase.scoring.tolerance_deg} deg.", "", "```",
@@ -97,15 +98,15 @@ def main(argv=None):
     p.add_argument("--json", action="store_true", help="print the scores as JSON")
     args = p.parse_args(argv)
     phase, scores, counts, md, gaps = report(args.bag, args.phase, args.out)
-    ok = all(s.passed for s in scores)
+    ok, why = verdict(scores)
     if args.json:
-        print(json.dumps({"phase": phase.name, "passed": ok, "topics": counts,
+        print(json.dumps({"phase": phase.name, "passed": ok, "reasons": why, "topics": counts,
                           "sequence": {t: g["sequence"] for t, g in gaps.items()
                                        if "sequence" in g},
                           "steps": [s.as_dict() for s in scores]}, indent=1))
     else:
         print(format_table(scores, f"phase {phase.name}, from {args.bag}"))
-        print(f"acceptance: {'PASS' if ok else 'FAIL'}; report: {md}")
+        print(f"acceptance: {'PASS' if ok else 'FAIL: ' + '; '.join(why)}; report: {md}")
     return 0 if ok else 1
 
 

@@ -16,7 +16,8 @@ import sys
 from adrc_attitude.cli import parse_overrides, run_main
 from adrc_attitude.core.config import CONTROLLER_TYPES
 from adrc_attitude.sim.phase import load_phase
-from adrc_attitude.sim.scoring import format_table, json_safe, switching, switching_table
+from adrc_attitude.sim.scoring import (format_table, json_safe, switching, switching_table,
+                                       verdict)
 from adrc_attitude.sim.simulation import run_phase, score_run, with_actuator, with_controller
 
 
@@ -71,27 +72,33 @@ def load_timeline(path, phase, seed=0):
 
 def repeat(phase, plant_cfg, args):
     """``--repeat N``: the phase under N draws of a timing model, a line per draw."""
-    passed = 0
+    from adrc_attitude.sim.timing import STALL_S, stall_count
+    passed = stalls = 0
     out = []
     for seed in range(args.timing_seed, args.timing_seed + args.repeat):
         tl = load_timeline(args.timing, phase, seed)
+        n_stall = stall_count(tl.tick_s, phase.controller.core.dt_s)
+        stalls += n_stall
         scores = score_run(phase, run_phase(phase, plant_cfg, tl, args.plant_catch_up,
                                             command_timeout_s=args.plant_command_timeout))
-        ok = all(s.passed for s in scores)
+        ok, why = verdict(scores)
         passed += ok
-        worst = max(s.overshoot_deg for s in scores)
+        worst = max((s.overshoot_deg for s in scores), default=float("nan"))
         ss = max((s.steady_state_error_deg for s in scores), default=float("nan"))
-        settle = max(s.settling_time_s for s in scores)
-        out.append({"timing_seed": seed, "passed": ok, "settle_max_s": settle,
+        settle = max((s.settling_time_s for s in scores), default=float("nan"))
+        out.append({"timing_seed": seed, "passed": ok, "reasons": why,
+                    "controller_stalls": n_stall, "settle_max_s": settle,
                     "overshoot_max_deg": worst, "ss_error_max_deg": ss})
         if not args.json:
-            print(f"timing seed {seed}: {'PASS' if ok else 'FAIL'} (settling <= {settle:.3f} s, "
+            print(f"timing seed {seed}: {'PASS' if ok else 'FAIL'} ({n_stall} stalls of the "
+                  f"controller over {STALL_S * 1e3:g} ms; settling <= {settle:.3f} s, "
                   f"overshoot <= {worst:.4f} deg, steady-state error <= {ss:.4f} deg)")
     if args.json:
         print(json.dumps({"phase": phase.name, "timing": args.timing, "runs": out,
-                          "passed": passed}, indent=1))
+                          "passed": passed, "controller_stalls": stalls}, indent=1))
     else:
-        print(f"{phase.name} under {args.timing}: {passed} of {args.repeat} draws pass")
+        print(f"{phase.name} under {args.timing}: {passed} of {args.repeat} draws pass; "
+              f"{stalls} stalls of the controller over {STALL_S * 1e3:g} ms in them")
     return 0 if passed == args.repeat else 1
 
 
@@ -119,14 +126,14 @@ def main(argv=None):
     logs = run_phase(phase, plant_cfg, timeline, args.plant_catch_up,
                      command_timeout_s=args.plant_command_timeout)
     scores = score_run(phase, logs)
-    ok = all(s.passed for s in scores)
+    ok, why = verdict(scores)
     ctype = phase.controller.core.controller_type
     sw = [r for a, lg in logs.items()
           for r in switching(phase, a, lg.t, lg.col("relay"), lg.dist_deg_s2,
                              phase.schedule.times_s)]
     if args.json:
         print(json.dumps({"phase": phase.name, "controller": ctype, "passed": ok,
-                          "steps": [s.as_dict() for s in scores],
+                          "reasons": why, "steps": [s.as_dict() for s in scores],
                           "switching": json_safe(sw)},
                          indent=1))
     else:
@@ -135,7 +142,7 @@ def main(argv=None):
                                    f"{how}"))
         print(f"acceptance (settle < {phase.scoring.settle_limit_s} s, overshoot <= "
               f"{phase.scoring.overshoot_limit_deg} deg, |ss error| <= "
-              f"{phase.scoring.tolerance_deg} deg): {'PASS' if ok else 'FAIL'}")
+              f"{phase.scoring.tolerance_deg} deg): {'PASS' if ok else 'FAIL: ' + '; '.join(why)}")
         if any(r["pulses"] for r in sw):
             print("relay switching once settled (the floor: docs/CHATTER.md, on the "
                   "tolerance band):")
