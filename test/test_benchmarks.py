@@ -27,5 +27,7 @@ def test_loop_benchmark_reports_every_figure(tmp_path):
               "cpu_controller_pct", "cpu_plant_pct", "cpu_recorder_pct",
               "peak_rss_controller_mb", "peak_rss_plant_mb", "peak_rss_recorder_mb"):
         assert r[k] is not None and math.isfinite(r[k]), k
-    assert r["ticks"] > 0 and r["missed_cycles"] >= 0
+    # each tick catches up at most MAX_CATCH_UP periods (core/loop.py)
+    from adrc_attitude.core.loop import MAX_CATCH_UP
+    assert r["ticks"] > 0 and 0 <= r["missed_cycles"] <= MAX_CATCH_UP * r["ticks"]
     assert r["transport_p50_us"] <= r["latency_p50_us"]     # transport is part of the age

@@ -500,3 +500,22 @@ def test_under_a_command_transport_delay_the_applied_input_overshoots_less():
     print("z3 RMS error, worst overshoot:", res)
     assert res["applied"][1] < 0.8 * res["sent"][1], res
     assert res["applied"][0] < 1.3 * res["sent"][0], res
+
+
+def test_a_timing_model_draws_its_stalls_at_their_rate_and_length():
+    """Stalls kept apart (0.5 a second, 100 or 300 ms long, as a recording's would be):
+    over 200 s the drawn controller timer holds a Poisson count of them, mean 0.5 * 200 =
+    100 less the time the stalls themselves take (a stall cannot start inside another:
+    about 100 / (1 + 0.5 * 0.2) = 91), so within 4 sigma (~40) of it; the latest tick is as
+    late as the longest stall; the plant's timer, with none of its own, has none. A rate
+    with no lengths to draw from is refused."""
+    model = TimingModel(stall_rate_per_s=0.5, stall_samples_s=(0.1, 0.3))
+    tl = draw_timeline(model, 200.0, DT, DT, seed=3)
+    from adrc_attitude.sim.timing import stall_count
+    n = stall_count(tl.tick_s, DT)
+    assert 91 - 40 <= n <= 91 + 40, n
+    assert _lateness(tl.tick_s, DT).max() == pytest.approx(0.3, abs=2 * DT)
+    assert stall_count(tl.plant_s, DT) == 0
+    assert stall_count(draw_timeline(TimingModel(), 200.0, DT, DT, seed=3).tick_s, DT) == 0
+    with pytest.raises(ParameterError, match="stall_rate_per_s"):
+        TimingModel(stall_rate_per_s=0.5)
