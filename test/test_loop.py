@@ -149,11 +149,12 @@ def test_a_sample_older_than_the_timeout_drives_no_torque_after_a_stall_of_the_l
 
 
 def test_a_sample_that_waited_in_the_queue_is_as_old_as_its_stamp():
-    """A sample that arrives now but was taken 0.25 s ago (it waited in a queue through a
-    stall) is 0.25 s old: no command comes of it."""
+    """A sample that arrives now but was taken 0.24 s ago (it waited in a queue through a
+    stall of this process, the tick itself 0.2 s late) is 0.24 s old: no command comes of
+    it (counting the tick's lateness off its age, as the loop once did, passed it)."""
     c, loop = _running_loop()
-    now = 99 * DT + 0.3
-    loop.feedback([0.0], now, now - 0.25)
+    now = 99 * DT + 0.2
+    loop.feedback([0.0], now, now - 0.24)
     assert not loop.fresh(now)
     assert loop.tick(now, [0.1]) is None
     loop.feedback([0.0], now + 0.001, now + 0.0008)
