@@ -227,6 +227,13 @@ def test_with_no_command_the_drive_brakes_the_axis_to_rest_at_its_limit(mode, dy
     assert all(w / DEG > 0.2 for w in p.rate)       # the bias accelerates it again
 
 
+def test_the_controller_models_the_drive_s_brake_with_the_plant_s_time_constant():
+    """core/loop.py cannot import the plant; the two constants must agree."""
+    from adrc_attitude.core.loop import DRIVE_BRAKE_TAU_S
+    from sim_plant.kernel import BRAKE_TAU_S
+    assert DRIVE_BRAKE_TAU_S == BRAKE_TAU_S
+
+
 def test_with_no_command_a_coasting_drive_gives_zero_torque():
     p = plant(torque_limit_nm=[4.363], loss_action="coast")
     p.rate = [5.0 * DEG]

@@ -105,6 +105,17 @@ def test_a_recording_is_scored_on_the_schedule_and_a_missing_setpoint_fails():
     assert len(why) == len(ph.controller.axes)
 
 
+def test_a_schedule_that_started_but_sent_no_setpoint_fails_every_segment():
+    """``schedule/start`` recorded, no setpoint: scored all the same, every segment fails
+    naming its setpoint; with neither, the recording cannot be placed on the schedule."""
+    ph = load_phase(PHASE1)
+    ok, why = verdict(score_wire(ph, _wire(ph, [], start=0.0)))
+    n = len(ph.schedule.times_s) * len(ph.controller.axes)
+    assert not ok and len(why) == n and all("not in the recording" in w for w in why)
+    with pytest.raises(ValueError, match="no setpoint"):
+        score_wire(ph, _wire(ph, []))
+
+
 def test_the_schedule_start_sets_the_time_base():
     """With ``schedule/start`` recorded, time 0 is its stamp, whatever the setpoints say;
     without it, the first setpoint's stamp less its schedule time."""

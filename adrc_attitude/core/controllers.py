@@ -153,7 +153,7 @@ class AxisController:
         """The input a drive braking the axis applies, as this controller's observer
         estimates it: its rate loop ``-rate / (a_c tau_s)`` at full authority (normalised);
         0 for a controller with no observer to tell."""
-        if self.kind not in ("enhanced", "literal", "ladrc"):
+        if self.kind not in OBSERVERS:
             return 0.0
         u = -float(self.s[K.S_Z2]) / (self.cfg.a_c_deg_s2 * tau_s)
         return 1.0 if u > 1.0 else (-1.0 if u < -1.0 else u)

@@ -368,6 +368,19 @@ def restore(p, s, f):
     s[S_Z3F] = f[10]
 
 
+@_jit()
+def finite(s, plan):
+    """Whether every value of the state ``s`` and of the ``plan`` is a finite number (one
+    compiled pass over both: the loop checks each tick's output with it)."""
+    for x in s:
+        if not math.isfinite(x):
+            return False
+    for x in plan:
+        if not math.isfinite(x):
+            return False
+    return True
+
+
 def warm():
     """Compile (or load from the cache) every kernel now, with the types the drivers pass,
     so a process pays for it at start and not on its first control period. Returns the
@@ -393,4 +406,5 @@ def warm():
     pulse(0.0, 0.0, 0.0, 0.0, 1.0, 0.01, 0.002)
     shape(0.0, 0.0, 1.0, 0.0, 1.0, 0.1, 1.0)
     fal(0.0, 0.5, 0.01)
+    finite(S[0], out)
     return time.perf_counter() - t0

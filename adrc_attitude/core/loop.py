@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from adrc_attitude.core import kernel as K
+
 
 class StepClock:
     """Counts the control periods due at each tick.
@@ -112,6 +114,7 @@ class InputMatch:
         return MATCH_LIMIT if u > MATCH_LIMIT else (-MATCH_LIMIT if u < -MATCH_LIMIT else u)
 
 
+NO_PLAN = np.zeros(0)      # what the finite check reads where a tick sends no plan
 DRIVE_BRAKE_TAU_S = 0.01   # the braking drive's rate loop (the plant's BRAKE_TAU_S)
 
 
@@ -275,9 +278,8 @@ class ControlLoop:
         """Every command, plan and controller state a finite number."""
         if not all(map(math.isfinite, us)):
             return False
-        if self.plans is not None and not all(bool(np.isfinite(p).all()) for p in self.plans):
-            return False
-        return all(bool(np.isfinite(c.s).all()) for c in self.controllers)
+        plans = self.plans or (NO_PLAN,) * len(self.controllers)
+        return all(K.finite(c.s, p) for c, p in zip(self.controllers, plans))
 
     def _fault(self):
         """A non-finite output or state: zero output (relay off), every controller

@@ -100,11 +100,9 @@ def series(phase, col: WireData):
     u, torque_nm, z3_deg_s2, times_s, targets_deg)}``; controller signals are the state
     last published before each truth sample."""
     sched = phase.schedule
-    if not col.setpoints:
-        raise ValueError("no setpoint in the data: the schedule did not run")
+    t0 = schedule_t0(phase, col)        # raises with neither a schedule start nor setpoints
     if col.state_layout is None or not col.truth:
         raise ValueError("no controller/state or plant/truth in the data")
-    t0 = schedule_t0(phase, col)
     axes_s, fields = col.state_layout
     nf = len(fields)
     S = np.array([r for r in col.state if len(r) == nf * len(axes_s)])
