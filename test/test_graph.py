@@ -171,8 +171,9 @@ def test_docking_phase_over_dds_meets_the_acceptance_and_agrees_with_offline(tmp
     assert len(lead) == 1 and 0.0 < lead[0] < 10.0      # the plant started before the schedule
     # ... and simulate draws from that model: a verdict per draw and a count. Whether the
     # phase holds its acceptance under drawn timing is the live acceptance's offline count
-    # (results/LIVE.md: 2-3 of 20 phase-3 draws over the band by 0.001-0.002 deg), not
-    # this pipeline check's: exit 1 (a draw failed) is a verdict, exit 2 a refused model
+    # (results/LIVE.md, 20 draws per phase of 30 recordings pooled), not this pipeline
+    # check's on one recording: exit 1 (a draw failed) is a verdict, exit 2 a refused
+    # model; the count and the exit status must agree
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.simulate", str(PHASE3),
                         "--timing", str(model), "--repeat", "2"], capture_output=True,
                        text=True, timeout=120, cwd=str(ROOT))

@@ -57,7 +57,8 @@ def test_closing_reports_topics_with_and_without_gaps(ros_context, tmp_path):
     row = {"count": 3, "median_period_ms": 1.0, "longest_gap_ms": 5.0}
     rec.bag.gaps = lambda: {"/a": {**row, "gaps": 1}, "/b": {**row, "gaps": 0},
                             "/c": {**row, "gaps": 2}, "/d": {**row, "gaps": 0}}
-    rec.destroy_node()
+    rec.destroy_node()                 # raised before the fix
+    assert rec.bag.closed and (tmp_path / "bag" / "metadata.yaml").is_file()
 
 
 def test_recorded_messages_decode_without_rclpy_and_counts_match(ros_context, tmp_path):

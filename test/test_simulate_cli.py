@@ -63,6 +63,10 @@ def test_repeat_draws_a_timing_model_and_counts_the_passes(tmp_path, capsys):
     # with the shipped phase 3 file, 20 of 20 with the paper's)
     assert out["passed"] == sum(bool(r["passed"]) for r in out["runs"]) >= 1
     assert rc == (0 if out["passed"] == 3 else 1)
+    # a parametric model without stalls draws none over 30 ms (late ticks: 3 periods at most)
+    assert out["controller_stalls"] == sum(r["controller_stalls"] for r in out["runs"]) == 0
+    assert out["plant_stalls"] == sum(r["plant_stalls"] for r in out["runs"]) == 0
+    assert all(r["reasons"] == [] for r in out["runs"] if r["passed"])
 
 
 def test_relay_actuator_sets_the_plant_and_the_controller_together(capsys):

@@ -148,7 +148,8 @@ def write(args, results, draws, model, wall_s):
           f"report as `{_kept_model(args.out).name}`: `tune --timing` draws from it).", "",
           "| phase | live runs passed | settling vs offline, worst [s] | late ticks per run "
           "(min-max) | latest tick [ms late] | CPU of the graph [% of a core] (max) | offline "
-          "draws passed | stalls over 30 ms in the draws |", "|---|---|---|---|---|---|---|---|"]
+          "draws passed | stalls over 30 ms in the draws (controller / plant) |",
+          "|---|---|---|---|---|---|---|---|"]
     for name, (_, rows) in results.items():
         lives = [live for live, _ in rows]
         n_ok = sum(bool(x.get("passed")) for x in lives)
@@ -162,7 +163,8 @@ def write(args, results, draws, model, wall_s):
                   f"{min(late, default=0)}-{max(late, default=0)} | "
                   f"{max(worst, default=float('nan')):.1f} | {max(cpu, default=float('nan'))} | "
                   f"{dr['passed'] if dr else '-'} of {args.seeds} | "
-                  f"{dr.get('controller_stalls', '-') if dr else '-'} |")
+                  f"{dr.get('controller_stalls', '-') if dr else '-'} / "
+                  f"{dr.get('plant_stalls', '-') if dr else '-'} |")
     md += ["", "Every run (recording: messages lost on the reliable numbered topics, the "
            "smallest share recorded of a best-effort one, and whether rosbags, an independent "
            "reader, counts what the report counts):", "",

@@ -73,12 +73,14 @@ def load_timeline(path, phase, seed=0):
 def repeat(phase, plant_cfg, args):
     """``--repeat N``: the phase under N draws of a timing model, a line per draw."""
     from adrc_attitude.sim.timing import STALL_S, stall_count
-    passed = stalls = 0
+    passed = stalls = plant_stalls = 0
     out = []
     for seed in range(args.timing_seed, args.timing_seed + args.repeat):
         tl = load_timeline(args.timing, phase, seed)
         n_stall = stall_count(tl.tick_s, phase.controller.core.dt_s)
+        n_plant = stall_count(tl.plant_s, 1.0 / phase.plant.sensor_rate_hz)
         stalls += n_stall
+        plant_stalls += n_plant
         scores = score_run(phase, run_phase(phase, plant_cfg, tl, args.plant_catch_up,
                                             command_timeout_s=args.plant_command_timeout))
         ok, why = verdict(scores)
@@ -87,18 +89,22 @@ def repeat(phase, plant_cfg, args):
         ss = max((s.steady_state_error_deg for s in scores), default=float("nan"))
         settle = max((s.settling_time_s for s in scores), default=float("nan"))
         out.append({"timing_seed": seed, "passed": ok, "reasons": why,
-                    "controller_stalls": n_stall, "settle_max_s": settle,
+                    "controller_stalls": n_stall, "plant_stalls": n_plant,
+                    "settle_max_s": settle,
                     "overshoot_max_deg": worst, "ss_error_max_deg": ss})
         if not args.json:
-            print(f"timing seed {seed}: {'PASS' if ok else 'FAIL'} ({n_stall} stalls of the "
-                  f"controller over {STALL_S * 1e3:g} ms; settling <= {settle:.3f} s, "
+            print(f"timing seed {seed}: {'PASS' if ok else 'FAIL'} (stalls over "
+                  f"{STALL_S * 1e3:g} ms: controller {n_stall}, plant {n_plant}; settling <= "
+                  f"{settle:.3f} s, "
                   f"overshoot <= {worst:.4f} deg, steady-state error <= {ss:.4f} deg)")
     if args.json:
         print(json.dumps({"phase": phase.name, "timing": args.timing, "runs": out,
-                          "passed": passed, "controller_stalls": stalls}, indent=1))
+                          "passed": passed, "controller_stalls": stalls,
+                          "plant_stalls": plant_stalls}, indent=1))
     else:
         print(f"{phase.name} under {args.timing}: {passed} of {args.repeat} draws pass; "
-              f"{stalls} stalls of the controller over {STALL_S * 1e3:g} ms in them")
+              f"stalls over {STALL_S * 1e3:g} ms in them: controller {stalls}, plant "
+              f"{plant_stalls}")
     return 0 if passed == args.repeat else 1
 
 
