@@ -32,6 +32,8 @@ from .plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S, Plant
 # An injected disturbance beyond this [N m] is refused as not physical (and so that no
 # injection can overflow the integration): 1e4 N m is 50x the largest torque limit here.
 MAX_INJECT_NM = 1e4
+RAD2DEG = 180.0 / math.pi
+REST_DEG_S = 0.05          # a braked axis is at rest below this rate
 LOSS_TEXT = {"brake": "braking to rest", "coast": "zero torque, coasting"}
 
 
@@ -71,6 +73,9 @@ class PlantNode(Node):
         self.rejected = 0
         self.paused_s = 0.0                 # simulated time dropped after long stalls
         self.drive = Drive(self.cmd_timeout)
+        self.brake = None                   # [sim time set in, |rate| then, to rest] braking
+        self.brakes = 0                     # times the drive set in braking
+        self.last_brake = None              # (|rate| [deg/s], to rest [s]) of the last stop
         self.closed = False                 # a command has come: the clock runs
         self.pub_js = self.create_publisher(JointState, "turntable/joint_states",
                                             qos_profile_sensor_data)
@@ -189,9 +194,29 @@ class PlantNode(Node):
         was = self.drive.timed_out
         for n, values in self.drive.segments(p.k, p.k + due, self.t0, p.h):
             p.command(values)               # None: none holds, the loss action
-            p.run(n)
+            if values is None and p.braking:
+                self._brake(n)
+            else:
+                self.brake = None
+                p.run(n)
         if self.drive.timed_out and not was:
             self.get_logger().warn(f"commands stopped: {LOSS_TEXT[self.cfg.loss_action]}")
+
+    def _brake(self, n):
+        """``n`` substeps of the drive braking, a sensor period at a time, timing the stop on
+        the simulated clock (the diagnostics' ``brake_*``: what the drive did, whenever
+        this process got to run it)."""
+        p = self.plant
+        if self.brake is None:              # the brake sets in
+            self.brake = [p.t, max(abs(w) for w in p.rate) * RAD2DEG, None]
+            self.brakes += 1
+        while n > 0:
+            k = min(n, p.sensor_every)
+            p.run(k)
+            n -= k
+            if self.brake[2] is None and max(abs(w) for w in p.rate) * RAD2DEG < REST_DEG_S:
+                self.brake[2] = p.t - self.brake[0]
+                self.last_brake = tuple(self.brake[1:])
 
     def on_tick(self):
         self.advance_to(time.monotonic())
@@ -243,7 +268,11 @@ class PlantNode(Node):
                       else "simulating")
         st.values = [KeyValue(key="sim_time_s", value=f"{self.plant.t:.3f}"),
                      KeyValue(key="rejected_commands", value=str(self.rejected)),
-                     KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}")]
+                     KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}"),
+                     KeyValue(key="brakes", value=str(self.brakes))]
+        if self.last_brake is not None:
+            st.values += [KeyValue(key="brake_from_deg_s", value=f"{self.last_brake[0]:.3f}"),
+                          KeyValue(key="brake_to_rest_s", value=f"{self.last_brake[1]:.4f}")]
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(msg)

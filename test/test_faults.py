@@ -13,11 +13,11 @@ Figures asserted and where they come from:
   two control periods and the transport (0.1 s allowed);
 - back inside +-0.01 deg after the fault within the paper's 3 s settling plus what the NTD
   profile needs to come back from where the fault left the axis (2*sqrt(D/r));
-- faults the loop rides through (delay, duplicates, reordering, a 20 ms NaN burst) keep
-  the axis within RIDE_THROUGH = 3 x the band: this VM stalls a process for ~20 ms now and
-  then (and for seconds in heavy moments), which alone can move the axis by the band or
-  more (docs/ros_contract.md, "Faults on the live graph"); the measured largest error is
-  printed;
+- faults the loop rides through (delay, duplicates, reordering, a 20 ms NaN burst, the
+  setpoint flood) keep the axis within RIDE_THROUGH = 2 x the band (measured in two runs of
+  this file: 0.0002-0.0005 deg; the margin is for a 20 ms stall of this VM, which alone can
+  move the axis by about the band: docs/ros_contract.md, "Faults on the live graph"); the
+  measured largest error is printed;
 - counts equal to what the injector sent (within best-effort loss on this host).
 
 Each timeline runs once: a failure is a failure. The machine's own stalls are measured
@@ -42,7 +42,7 @@ from conftest import PHASE_FILES, ROOT, next_domain_id
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 TARGET = {"rx": 0.3, "rz": -0.2}
 TOL = 0.01
-RIDE_THROUGH = 3 * TOL
+RIDE_THROUGH = 2 * TOL
 TIMEOUT = 0.05
 
 
@@ -106,6 +106,7 @@ class Graph:
         self.truth = []                            # (t, {axis: deg})
         self.rate = []                             # (t, {axis: deg/s}), the true rates
         self.diag = []                             # (t sent, level, {key: value})
+        self.plant_diag = []                       # ... the plant's
         self.pub_fb = self.node.create_publisher(JointState, "turntable/joint_states",
                                                  qos_profile_sensor_data)
         self.pub_sp = self.node.create_publisher(JointState, "attitude/setpoint",
@@ -205,9 +206,12 @@ class Graph:
         # process got round to it: under load the listener can fall behind by a report
         sent = monotonic_of(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)
         for st in m.status:
+            lv = st.level if isinstance(st.level, int) else int.from_bytes(st.level, "little")
+            row = (sent, lv, {kv.key: kv.value for kv in st.values})
             if st.name == "adrc_attitude: controller":
-                lv = st.level if isinstance(st.level, int) else int.from_bytes(st.level, "little")
-                self.diag.append((sent, lv, {kv.key: kv.value for kv in st.values}))
+                self.diag.append(row)
+            elif st.name == "adrc_attitude: plant":
+                self.plant_diag.append(row)
 
     def spin(self, seconds):
         t_end = time.monotonic() + seconds
@@ -492,7 +496,8 @@ def test_nan_bursts_never_reach_the_command(timeline_a):
     assert g.back_in_band(s1, s1 + RECOVER) < g.recovery_bound(s1)
     assert_cleared(g, w, s1)                              # the WARN clears after it
     n = int(g.last_counts()["not_finite"])
-    print(f"nan: {g.sent['nan']} NaN messages published, {n} refused")
+    print(f"nan: {g.sent['nan']} NaN messages published, {n} refused; max error through the "
+          f"20 ms burst {g.error(s0, s1 + 0.5):.4f} deg")
     assert 0.9 * g.sent["nan"] <= n <= g.sent["nan"]
 
 
@@ -510,9 +515,10 @@ def test_unknown_axis_names_are_refused(timeline_a):
 def test_setpoint_flood_at_10_khz_does_not_stop_the_loop(timeline_a):
     """The flood takes CPU that the loop needs (on 2 cores: the flooding process, the
     recorder taking every message and the controller's executor taking each one). What is
-    required: the loop keeps running, the output stays finite and bounded, diagnostics say
-    what is going on, the axis comes back into the band, and the loop's rate returns to
-    what it was before the flood (within 20 %)."""
+    required: the loop keeps running, the axis stays within RIDE_THROUGH meanwhile, the
+    output stays finite and bounded, diagnostics say what is going on, the axis comes back
+    into the band, and the loop's rate returns to what it was before the flood (within
+    20 %)."""
     g, w = timeline_a
     t0, t1 = w["flood"]
 
@@ -532,6 +538,7 @@ def test_setpoint_flood_at_10_khz_does_not_stop_the_loop(timeline_a):
           f"back in band {rec:.2f} s after it stopped (allowed {bound:.2f})")
     assert w["flood_sent"] >= 2000
     assert during >= 100.0 and after >= 0.8 * base
+    assert err <= RIDE_THROUGH, ("flood", err, "canary: " + w["canary"])
     warned = [c for t, lv, c in g.diag if t0 <= t <= t1 + 0.6 and lv == 1
               and float(c.get("setpoints_per_s", 0)) > 200]
     assert warned, "no WARN of a setpoint flood while flooded"
@@ -577,8 +584,9 @@ def test_the_recording_holds_every_fault(timeline_a):
     msgs = bag_messages(g.bag)
     fb = msgs["/turntable/joint_states"]
     published = sum(v for k, v in g.sent.items() if k != "dropped")
-    # best effort (sensor data): under load the recorder may miss a few; measured 97-100 %
-    assert 0.95 * published <= len(fb) <= published
+    # best effort (sensor data): under load the recorder may miss a few; measured 99.4 and
+    # 99.8 % in two runs of this file
+    assert 0.98 * published <= len(fb) <= published
     assert sum(1 for _, m in fb if any(math.isnan(p) for p in m.position)) >= \
         0.9 * g.sent["nan"]
     assert sum(1 for _, m in fb if "rq" in m.name) >= 0.9 * g.sent["unknown"]
@@ -644,7 +652,11 @@ def test_the_drive_brakes_the_axis_to_rest_when_the_controller_is_killed(timelin
     at rest (below 0.05 deg/s) within what the torque limit allows: the plan, the plant's
     next tick and a truth sample (0.05 s allowed for them), the rate the plan can add
     (``a_c`` over the plan) taken back at ``limit / I`` less the bias, and five of the
-    brake's 10 ms rate-loop time constants. It stays at rest until the controller is back."""
+    brake's 10 ms rate-loop time constants. The plant's diagnostics time the stop on its
+    simulated clock (``brake_to_rest_s``, from the rate the brake set in at): within that
+    rate over ``limit / I`` less the bias, plus the five time constants and a sensor
+    period. That figure holds whenever the plant's process got to run the brake; the
+    truth stream's, on the wall clock, only when its messages flowed meanwhile."""
     from adrc_attitude.sim.phase import load_phase
     g, w = timeline_b
     ph = load_phase(PHASE3)
@@ -662,6 +674,14 @@ def test_the_drive_brakes_the_axis_to_rest_when_the_controller_is_killed(timelin
     assert w["spin_deg_s"] >= SPIN_DEG_S
     assert rates and rates[-1][0] > t_k + allowed + 0.3      # truth seen after the stop
     assert stop <= allowed
+    reports = [c for t, _, c in g.plant_diag if t_k < t < w["controller_started"] + 1.0
+               and "brake_to_rest_s" in c]
+    assert reports, "no plant report of the stop"
+    w_from, to_rest = float(reports[-1]["brake_from_deg_s"]), float(reports[-1]["brake_to_rest_s"])
+    bound = w_from / (a_max - ph.plant.bias_deg_s2) + 5 * 0.01 + 1.0 / ph.plant.sensor_rate_hz
+    print(f"brake (the plant's clock): from {w_from:.2f} deg/s to rest in {to_rest:.3f} s "
+          f"(bound {bound:.3f})")
+    assert w_from >= SPIN_DEG_S and to_rest <= bound
 
 
 def test_controller_restarted_while_the_plant_runs(timeline_b):
