@@ -7,13 +7,13 @@ import re
 import time
 
 DDS_PROFILE_ENV = "FASTRTPS_DEFAULT_PROFILES_FILE"
-# the default: Fast DDS's transports with a shared-memory port deep enough for a stalled
-# recorder (config/dds/deep_shm.xml says why and what it costs)
-DDS_PROFILE = "config/dds/deep_shm.xml"
-# opt-in (ADRC_DDS_UDP=1): user data over UDP on 127.0.0.1, no shared-memory port
-UDP_PROFILE = "config/dds/localhost_udp.xml"
-PROFILES = (DDS_PROFILE, UDP_PROFILE)
-OPT_IN_ENV = "ADRC_DDS_UDP"
+# the default: user data over UDP on 127.0.0.1 with deep socket buffers, no shared-memory
+# port, so no reader that dies can stall a writer (config/dds/loopback_udp.xml says why)
+DDS_PROFILE = "config/dds/loopback_udp.xml"
+# opt-in (ADRC_DDS_SHM=1): Fast DDS's shared memory with a deep port (config/dds/deep_shm.xml)
+SHM_PROFILE = "config/dds/deep_shm.xml"
+PROFILES = (DDS_PROFILE, SHM_PROFILE)
+OPT_IN_ENV = "ADRC_DDS_SHM"
 
 
 def dds_profile(name=DDS_PROFILE):
@@ -33,11 +33,11 @@ def dds_profile(name=DDS_PROFILE):
 def use_dds_profile(env=None):
     """Point Fast DDS at the project's profile in ``env`` (default: this process's
     environment, before its first participant) unless one is already set there (an empty
-    value keeps Fast DDS's defaults): :data:`DDS_PROFILE`, or :data:`UDP_PROFILE` with
-    ``ADRC_DDS_UDP=1``."""
+    value keeps Fast DDS's defaults): :data:`DDS_PROFILE`, or :data:`SHM_PROFILE` with
+    ``ADRC_DDS_SHM=1``."""
     env = os.environ if env is None else env
     if DDS_PROFILE_ENV not in env:
-        path = dds_profile(UDP_PROFILE if env.get(OPT_IN_ENV) == "1" else DDS_PROFILE)
+        path = dds_profile(SHM_PROFILE if env.get(OPT_IN_ENV) == "1" else DDS_PROFILE)
         if path:
             env[DDS_PROFILE_ENV] = path
     return env

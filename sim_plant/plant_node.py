@@ -22,7 +22,8 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header, Int8MultiArray
 
-from .ros import declare, declare_from, spin_node, values_of
+from . import realtime
+from .ros import declare, declare_from, declare_realtime, spin_node, values_of
 from .typed import require
 from .config import PlantConfig
 from . import kernel
@@ -51,6 +52,7 @@ class PlantNode(Node):
                 "clock of event_times_s: 'schedule' (from the time schedule/start names; "
                 "none happens before one does) or 'plant' (from the first command)")
         self.cfg = PlantConfig.from_mapping(values_of(self, names))
+        self.realtime = declare_realtime(self)      # applied by spin_node once built
         extra = values_of(self, ["command_axes", "command_timeout_s", "truth_rate_hz",
                                  "events_clock"])
         cmd_axes = tuple(extra["command_axes"]) or self.cfg.axes
@@ -269,7 +271,8 @@ class PlantNode(Node):
         st.values = [KeyValue(key="sim_time_s", value=f"{self.plant.t:.3f}"),
                      KeyValue(key="rejected_commands", value=str(self.rejected)),
                      KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}"),
-                     KeyValue(key="brakes", value=str(self.brakes))]
+                     KeyValue(key="brakes", value=str(self.brakes)),
+                     KeyValue(key="scheduling", value=realtime.describe())]
         if self.last_brake is not None:
             st.values += [KeyValue(key="brake_from_deg_s", value=f"{self.last_brake[0]:.3f}"),
                           KeyValue(key="brake_to_rest_s", value=f"{self.last_brake[1]:.4f}")]

@@ -21,6 +21,7 @@ from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterVal
                               ParameterUninitializedException)
 from rclpy.parameter import Parameter
 
+from . import realtime
 from .dds import use_dds_profile
 from .typed import ParameterError
 
@@ -31,6 +32,7 @@ _PTYPE = {ParameterType.PARAMETER_DOUBLE: Parameter.Type.DOUBLE,
           ParameterType.PARAMETER_STRING: Parameter.Type.STRING,
           ParameterType.PARAMETER_BOOL: Parameter.Type.BOOL,
           ParameterType.PARAMETER_DOUBLE_ARRAY: Parameter.Type.DOUBLE_ARRAY,
+          ParameterType.PARAMETER_INTEGER_ARRAY: Parameter.Type.INTEGER_ARRAY,
           ParameterType.PARAMETER_STRING_ARRAY: Parameter.Type.STRING_ARRAY}
 _TYPE_NAMES = {v: k for k, v in vars(ParameterType).items() if k.startswith("PARAMETER_")}
 
@@ -139,6 +141,17 @@ def param_value(p: Parameter):
     return tuple(v) if isinstance(v, list) else v
 
 
+def declare_realtime(node):
+    """Declare the real-time parameters (:data:`sim_plant.realtime.PARAMS`) on a loop node;
+    its :class:`~sim_plant.realtime.Realtime` request, which :func:`spin_node` applies once
+    the node is built."""
+    for name, (default, doc) in realtime.PARAMS.items():
+        declare(node, name, default, doc, read_only=True,
+                ptype=ParameterType.PARAMETER_INTEGER_ARRAY if name == "cpu_affinity"
+                else None)
+    return realtime.Realtime.from_mapping(values_of(node, list(realtime.PARAMS)))
+
+
 def make_executor():
     """The EventsExecutor (Jazzy's rclpy.experimental) unless ADRC_EXECUTOR=single: it
     holds the loop rate for a fraction of the SingleThreadedExecutor's CPU
@@ -169,6 +182,12 @@ def spin_node(factory, args=None, until=None):
         # collection in the loop costs microseconds, not milliseconds
         gc.collect()
         gc.freeze()
+        rt = getattr(node, "realtime", None)
+        if rt is not None:
+            # after start-up: every thread the participant started is there to be raised
+            state = realtime.apply(rt, on_demote=node.get_logger().error)
+            log = node.get_logger().warning if state["notes"] else node.get_logger().info
+            log(f"scheduling: {realtime.describe(state)}")
         # EventsExecutor.spin() does not return on SIGINT/SIGTERM in Jazzy's rclpy 7.1.6;
         # rclpy's signal handler does clear rclpy.ok(), which this loop watches.
         while rclpy.ok(context=node.context) and not (until and until(node)):

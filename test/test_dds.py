@@ -1,10 +1,10 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
 """The project's Fast DDS profiles (config/dds/): every process the project starts picks
-one up unless told otherwise. The default keeps Fast DDS's transports with a deeper
-shared-memory port (a stalled recorder lost best-effort messages past 512 queued); the
-opt-in UDP one opens no shared-memory port (a SIGKILLed reader's port blocked its writers
-for 1 s)."""
+one up unless told otherwise. The default puts user data on UDP 127.0.0.1 and opens no
+shared-memory port (a SIGKILLed reader's port blocked its writers for 1-3 s), with receive
+buffers deep enough for a stalled recorder; the opt-in shared-memory one deepens Fast
+DDS's port (a stalled recorder lost best-effort messages past 512 queued)."""
 import ast
 import os
 import subprocess
@@ -13,16 +13,16 @@ import time
 
 import pytest
 
-from sim_plant.dds import (DDS_PROFILE, DDS_PROFILE_ENV, UDP_PROFILE, dds_profile,
+from sim_plant.dds import (DDS_PROFILE, DDS_PROFILE_ENV, SHM_PROFILE, dds_profile,
                            use_dds_profile)
 
 
 def test_a_process_gets_the_default_profile_unless_it_opts_in_or_chose_one():
     env = use_dds_profile({})
     assert env[DDS_PROFILE_ENV] == dds_profile() and env[DDS_PROFILE_ENV].endswith(DDS_PROFILE)
-    env = use_dds_profile({"ADRC_DDS_UDP": "1"})
-    assert env[DDS_PROFILE_ENV] == dds_profile(UDP_PROFILE)
-    assert os.path.isfile(env[DDS_PROFILE_ENV]) and env[DDS_PROFILE_ENV].endswith(UDP_PROFILE)
+    env = use_dds_profile({"ADRC_DDS_SHM": "1"})
+    assert env[DDS_PROFILE_ENV] == dds_profile(SHM_PROFILE)
+    assert os.path.isfile(env[DDS_PROFILE_ENV]) and env[DDS_PROFILE_ENV].endswith(SHM_PROFILE)
     for chosen in ("/x.xml", ""):                   # "" keeps Fast DDS's own defaults
         assert use_dds_profile({DDS_PROFILE_ENV: chosen})[DDS_PROFILE_ENV] == chosen
 
@@ -30,19 +30,19 @@ def test_a_process_gets_the_default_profile_unless_it_opts_in_or_chose_one():
 def test_the_tools_start_processes_with_it(monkeypatch):
     from adrc_attitude.nodes.processes import ros_env
     monkeypatch.delenv(DDS_PROFILE_ENV, raising=False)
-    monkeypatch.delenv("ADRC_DDS_UDP", raising=False)
+    monkeypatch.delenv("ADRC_DDS_SHM", raising=False)
     env = ros_env(33)
     assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
     assert env[DDS_PROFILE_ENV] == dds_profile()
-    monkeypatch.setenv("ADRC_DDS_UDP", "1")
-    assert ros_env(33)[DDS_PROFILE_ENV] == dds_profile(UDP_PROFILE)
+    monkeypatch.setenv("ADRC_DDS_SHM", "1")
+    assert ros_env(33)[DDS_PROFILE_ENV] == dds_profile(SHM_PROFILE)
 
 
 def test_env_sh_exports_the_same_choice():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    for opt, name in (("0", DDS_PROFILE), ("1", UDP_PROFILE)):
+    for opt, name in (("0", DDS_PROFILE), ("1", SHM_PROFILE)):
         env = {k: v for k, v in os.environ.items() if k != DDS_PROFILE_ENV}
-        env["ADRC_DDS_UDP"] = opt
+        env["ADRC_DDS_SHM"] = opt
         r = subprocess.run(["bash", "-c", ". scripts/env.sh; echo \"$" + DDS_PROFILE_ENV + "\""],
                            cwd=root, env=env, capture_output=True, text=True, timeout=30)
         assert r.stdout.strip() == os.path.join(root, name), (opt, r.stdout, r.stderr)
@@ -80,14 +80,58 @@ def participant_ports(profile):
 
 
 @pytest.mark.skipif(not os.path.isdir("/dev/shm"), reason="no /dev/shm here")
-def test_the_default_profile_deepens_the_shared_memory_port_and_udp_opens_none():
+def test_the_default_profile_opens_no_shared_memory_port_and_the_shm_one_deepens_it():
     defaults = participant_ports("")    # the control: Fast DDS's own (it logs that "" is no file)
-    deep = participant_ports(dds_profile())
+    deep = participant_ports(dds_profile(SHM_PROFILE))
     assert defaults and deep, (defaults, deep)
     # the port file grows with its queue, 4,096 cells against the default 512 (deep_shm.xml):
     # here 124,080 bytes against 52,400, a header of about 42 KB and 20 bytes a cell
     assert min(deep.values()) > 2 * max(defaults.values()), (deep, defaults)
-    assert participant_ports(dds_profile(UDP_PROFILE)) == {}
+    assert participant_ports(dds_profile()) == {}
+
+
+SOCKETS = """
+import os, socket, time, rclpy
+from rclpy.node import Node
+rclpy.init()
+n = Node('socket_probe')
+time.sleep(0.5)
+sizes = []
+for fd in os.listdir('/proc/self/fd'):
+    try:
+        if not os.readlink(f'/proc/self/fd/{fd}').startswith('socket:'):
+            continue
+        s = socket.socket(fileno=os.dup(int(fd)))
+        if s.type == socket.SOCK_DGRAM:
+            sizes.append(s.getsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF))
+        s.close()
+    except OSError:
+        pass
+print(sorted(sizes))
+n.destroy_node()
+rclpy.shutdown()
+"""
+
+
+def test_the_default_profile_deepens_the_receive_sockets():
+    """A stalled reader's best-effort data waits in its UDP receive socket: the profile asks
+    for 8 MB, the kernel grants up to net.core.rmem_max and reports twice that (socket(7))."""
+    from conftest import next_domain_id
+    from adrc_attitude.nodes.processes import ros_env
+    with open("/proc/sys/net/core/rmem_max") as f:
+        rmem_max = int(f.read())
+    env = ros_env(next_domain_id())
+    for profile, expect in ((dds_profile(), 2 * min(8388608, rmem_max)), ("", None)):
+        env[DDS_PROFILE_ENV] = profile
+        r = subprocess.run([sys.executable, "-c", SOCKETS], env=env, capture_output=True,
+                           text=True, timeout=60)
+        assert r.returncode == 0, r.stderr[-2000:]
+        sizes = ast.literal_eval(r.stdout.strip().splitlines()[-1])
+        if expect is None:                  # Fast DDS's defaults: the kernel's default
+            with open("/proc/sys/net/core/rmem_default") as f:
+                assert max(sizes) <= 2 * max(int(f.read()), 212992), sizes
+        else:
+            assert max(sizes) == expect, (sizes, rmem_max)
 
 
 KILLED = """
@@ -120,7 +164,7 @@ def test_a_killed_participants_port_goes_before_the_next_graph_on_its_domain():
     assert [n for n in remove_stale_shm(domain, min_age_s=0.0, segments=False)] == sorted(left)
     assert not any(os.path.exists(f"/dev/shm/{f}") for f in left)
     # a live participant's port is mapped, and stays
-    env[DDS_PROFILE_ENV] = dds_profile()
+    env[DDS_PROFILE_ENV] = dds_profile(SHM_PROFILE)
     longer = PARTICIPANT.replace("time.sleep(0.5)", "time.sleep(3.0)")
     p = subprocess.Popen([sys.executable, "-c", longer], env=env, stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)

@@ -259,11 +259,17 @@ def rosbags_counts(bag):
     return n
 
 
+def _rmem_max():
+    with open("/proc/sys/net/core/rmem_max") as f:
+        return int(f.read())
+
+
 def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     """SIGSTOP the recorder for 1 s in the middle of a docking run, then SIGCONT. Every
     reliable numbered stream is complete in the bag (the publishers keep 2 s of history);
     on the best-effort ones the sequence numbers count exactly what is missing, which with
-    the project's transport profile is nothing; rosbags
+    the project's transport profile is nothing where the kernel grants its buffers (below:
+    skipped where it does not); rosbags
     reads the same number of messages as the report."""
     import signal as sig
     from adrc_attitude.recording.read import read_bag
@@ -304,10 +310,10 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
         q = seqs[t]
         assert q["recorded"] + q["lost"] == q["published"], (t, q)
         assert q["recorded"] + q["duplicates"] == counts[t], (t, q, counts[t])
-        # and the project's Fast DDS profile (config/dds/deep_shm.xml) queues 4,096
-        # messages per port, about 2 s of what the recorder reads: a 1 s stop loses none
-        # (with Fast DDS's 512: 354 of each stream's 500)
-        assert q["lost"] == 0, (t, q)
+        # and the project's Fast DDS profile (config/dds/loopback_udp.xml) asks for 8 MB
+        # receive sockets: with net.core.rmem_max at 4 MB, about 2 s of what the recorder
+        # reads, a 1 s stop loses none (with the kernel's default 208 KB: most of it)
+        assert q["lost"] == 0 or _rmem_max() < 4 * 2 ** 20, (t, q, _rmem_max())
     # the 1 s pause itself: the reliable state stream spans it without a gap in numbers,
     # while its receive times show the pause
     assert gaps["/controller/state"]["longest_gap_ms"] > 500

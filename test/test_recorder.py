@@ -134,13 +134,15 @@ def test_a_take_holds_back_what_arrived_after_it_began(ros_context, tmp_path):
         Parameter("output_dir", value=str(tmp_path / "bag")), Parameter("topics", value=["/x"])])
     rec.bag.add_topic("/x", "std_msgs/msg/Float64MultiArray",
                       message_definition("std_msgs/msg/Float64MultiArray"))
-    written = []
-    rec.bag.write = lambda topic, data, t: written.append(t)
-    rec.pending = [(300, "/x", b""), (100, "/x", b""), (200, "/x", b"")]
+    written, sent = [], []
+    rec.bag.write = lambda topic, data, t, s: (written.append(t), sent.append(s))
+    # (received, topic, data, sent by the writer): the send time goes to MCAP's publish_time
+    rec.pending = [(300, "/x", b"", 290), (100, "/x", b"", 90), (200, "/x", b"", 190)]
     rec.take(cut_ns=250)
     assert written == [100, 200] and [p[0] for p in rec.pending] == [300]
     rec.take(cut_ns=400)
     assert written == [100, 200, 300] and rec.pending == []
+    assert sent == [90, 190, 290]
     rec.bag.write = BagWriter.write.__get__(rec.bag)
     rec.destroy_node()
 
@@ -195,13 +197,16 @@ def test_sigkill_at_a_random_moment_loses_at_most_the_open_chunk(ros_context, tm
         time.sleep(0.05)
     assert pub.get_subscription_count() > 0, "recorder never subscribed"
     time.sleep(0.3)
-    kill_after = random.Random(seed).uniform(0.5, 2.0)
+    # a random moment counted in messages (about 1 kHz; a loaded machine sleeps longer),
+    # past the first chunk: 800-2000 of them
+    kill_at = int(random.Random(seed).uniform(800, 2000))
     sent = 0
     t0 = time.monotonic()
-    while time.monotonic() - t0 < kill_after:
+    while sent < kill_at:
         pub.publish(Float64MultiArray(data=[float(sent)]))
         sent += 1
         time.sleep(0.001)
+    kill_after = time.monotonic() - t0
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=10)
     src.destroy_node()

@@ -26,7 +26,9 @@ from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core.loop import ControlLoop
 from adrc_attitude.sim.phase import CONTROLLER_NODE_PARAMS, controller_section
 from adrc_attitude.recording.seq import seq_label
-from sim_plant.ros import declare, declare_from, param_value, spin_node, values_of
+from sim_plant import realtime
+from sim_plant.ros import (declare, declare_from, declare_realtime, param_value, spin_node,
+                           values_of)
 from sim_plant.config import AXES
 
 RAD2DEG = 180.0 / math.pi
@@ -130,6 +132,7 @@ class ControllerNode(Node):
         core_names = declare_from(self, ControllerConfig, ranges=RANGES, read_only=("rate_hz",))
         self._names = node_names + core_names
         self.section = controller_section(values_of(self, self._names))   # raises if bad
+        self.realtime = declare_realtime(self)      # applied by spin_node once built
         self.axes = self.section.axes
         # the control-law kernels compiled or loaded now, not in the first control period
         self.kernel_ready_s = kernel.warm()
@@ -515,7 +518,8 @@ class ControllerNode(Node):
                     ticks=self.ticks, overruns=self.overruns, missed_cycles=self.loop.missed,
                     non_finite_outputs=self.loop.non_finite,
                     enabled=self.enabled,
-                    controller_type=self.section.core.controller_type)
+                    controller_type=self.section.core.controller_type,
+                    scheduling=realtime.describe())
         vals.update({k: round(v, 3) for k, v in self.loop_stats().items()})
         st.values = [KeyValue(key=k, value=str(v)) for k, v in vals.items()]
         msg = DiagnosticArray(status=[st])

@@ -68,7 +68,7 @@ class RecorderNode(Node):
         out = v["output_dir"] or os.path.join("runs", time.strftime("bag-%Y%m%d-%H%M%S"))
         self.bag = BagWriter(out, chunk_size=v["chunk_size_bytes"])
         self.subs = {}
-        self.pending = []         # (receive time, topic, data) that arrived after a take began
+        self.pending = []         # (received, topic, data, sent) that came after a take began
         self.per_message = v["take_period_s"] == 0.0
         self.reader = None if self.per_message else Node(
             f"{self.get_name()}_reader", context=self.context, start_parameter_services=False,
@@ -124,14 +124,16 @@ class RecorderNode(Node):
                     if m is None:
                         break
                     t = m[1].get("received_timestamp") or time.time_ns()
-                    (got if t <= cut else later).append((t, topic, m[0]))
+                    # the writer's send time, MCAP's publish_time (as rosbag2 stores it)
+                    (got if t <= cut else later).append(
+                        (t, topic, m[0], m[1].get("source_timestamp") or None))
         if self.pending:
             got += [p for p in self.pending if p[0] <= cut]
             later += [p for p in self.pending if p[0] > cut]
         self.pending = later
         got.sort(key=lambda x: x[0])
-        for t, topic, data in got:
-            self.bag.write(topic, data, t)
+        for t, topic, data, sent in got:
+            self.bag.write(topic, data, t, sent)
 
     def destroy_node(self):
         try:

@@ -21,8 +21,11 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
-from adrc_attitude.sim.phase import schedule_section
+from adrc_attitude.sim.schedule import schedule_section
 from sim_plant.ros import declare, spin_node, values_of
+
+
+WAIT_POLL_S = 0.05          # [s] how often the subscriber is looked for before the start
 
 
 class SequencerNode(Node):
@@ -61,7 +64,11 @@ class SequencerNode(Node):
         self.current = None
         self.done = False
         self.created = time.monotonic()
-        self.create_timer(0.005, self.on_tick)     # 5 ms: schedule resolution, little CPU
+        # nothing polls once the schedule runs: a timer set for each next setpoint (and
+        # the end), the 2 Hz repeat; before it, a look for the subscriber at 20 Hz
+        self.wait_timer = self.create_timer(WAIT_POLL_S, self.on_wait)
+        self.event_timer = None
+        self._spent = []                    # fired one-shot timers, destroyed later
         self.create_timer(0.5, self.republish)
 
     def _send(self):
@@ -75,23 +82,27 @@ class SequencerNode(Node):
         self.sent += 1
         self.pub.publish(msg)
 
-    def on_tick(self):
+    def on_wait(self):
         now = time.monotonic()
-        if self.start is None:
-            ready = self._subscriber_ready()
-            if ready or now - self.created > self.wait_s:
-                self.start = now
-                self.pub_start.publish(Header(stamp=self.get_clock().now().to_msg(),
-                                              frame_id="schedule"))
-                if ready:
-                    self.get_logger().info("schedule started")
-                else:
-                    self.get_logger().warn(
-                        f"schedule started after {self.wait_s} s without "
-                        f"{sorted(self.wait_for - self._subscribers()) or 'a subscriber'} "
-                        "subscribed to attitude/setpoint")
+        ready = self._subscriber_ready()
+        if not ready and now - self.created <= self.wait_s:
             return
-        t = now - self.start
+        self.wait_timer.cancel()
+        self.start = now
+        self.pub_start.publish(Header(stamp=self.get_clock().now().to_msg(),
+                                      frame_id="schedule"))
+        if ready:
+            self.get_logger().info("schedule started")
+        else:
+            self.get_logger().warn(
+                f"schedule started after {self.wait_s} s without "
+                f"{sorted(self.wait_for - self._subscribers()) or 'a subscriber'} "
+                "subscribed to attitude/setpoint")
+        self.on_event()
+
+    def on_event(self):
+        """Send what is due, then set a timer for the next setpoint or the end."""
+        t = time.monotonic() - self.start
         sch = self.schedule
         while self.next_k < len(sch.times_s) and t >= sch.times_s[self.next_k]:
             self.current = [sch.targets_deg[a][self.next_k] for a in sch.axes]
@@ -101,6 +112,15 @@ class SequencerNode(Node):
             self._send()
         if t >= sch.duration_s:
             self.done = True
+            return
+        nxt = sch.times_s[self.next_k] if self.next_k < len(sch.times_s) else sch.duration_s
+        for old in self._spent:
+            self.destroy_timer(old)
+        self._spent = []
+        if self.event_timer is not None:
+            self.event_timer.cancel()
+            self._spent.append(self.event_timer)
+        self.event_timer = self.create_timer(max(nxt - t, 1e-4), self.on_event)
 
     def _subscriber_ready(self):
         # a volatile subscriber that matches late misses the first setpoint: wait for the

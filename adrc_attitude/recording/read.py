@@ -69,6 +69,22 @@ def read_bag(bag_dir):
     return data, counts, gaps
 
 
+def send_times(bag_dir, topics):
+    """``{topic: [ns]}``: each message's send time (MCAP publish_time: the writer's source
+    timestamp where the recorder had it, else its receive time), in file order; a bag cut
+    short is read as far as it goes."""
+    from mcap.exceptions import McapError
+    from mcap.reader import NonSeekingReader
+    out = {t: [] for t in topics}
+    with open(mcap_file(bag_dir), "rb") as f:
+        try:
+            for _, channel, message in NonSeekingReader(f).iter_messages(topics=list(topics)):
+                out[channel.topic].append(message.publish_time)
+        except (McapError, EOFError, ValueError, struct.error):
+            pass
+    return out
+
+
 def phase_for(bag_dir, phase_file=None):
     if phase_file:
         return load_phase(phase_file)

@@ -6,8 +6,10 @@ offline simulator and the tools, and validates every section with the same confi
 the nodes build, so a file refused here is refused by the nodes too.
 
 Sections: ``controller`` (node parameters plus every :class:`ControllerConfig` field),
-``plant`` (:class:`PlantConfig`), ``sequencer`` (the setpoint schedule) and ``scoring``
-(acceptance figures; no node reads it).
+``plant`` (:class:`PlantConfig`); both may also hold the process's real-time parameters
+(:data:`sim_plant.realtime.PARAMS`, validated here, used only by the live nodes);
+``sequencer`` (the setpoint schedule) and ``scoring`` (acceptance figures; no node reads
+it).
 """
 from dataclasses import dataclass, field
 import math
@@ -19,6 +21,9 @@ from adrc_attitude.core.config import ControllerConfig
 from adrc_attitude.core.errors import ParameterError, finite, require
 from sim_plant.config import AXES, LOSS_ACTIONS, PlantConfig
 from sim_plant.plant import COMMAND_TIMEOUT_S
+from sim_plant.realtime import pop_realtime
+
+from .schedule import Schedule, schedule_section  # noqa: F401 (the phase's section)
 
 CONTROLLER_NODE_PARAMS = {
     "axes": ("rx", "rz"),                # controlled axes, names from sim_plant.AXES
@@ -97,25 +102,6 @@ class ControllerSection:
 
 
 @dataclass(frozen=True)
-class Schedule:
-    """Setpoint schedule: at ``times_s[k]`` every axis goes to ``targets_deg[axis][k]``."""
-
-    axes: tuple
-    duration_s: float
-    times_s: tuple
-    targets_deg: dict
-
-    def target_at(self, axis: str, t: float, initial: float = 0.0) -> float:
-        v = initial
-        for tk, x in zip(self.times_s, self.targets_deg[axis]):
-            if t >= tk:
-                v = x
-            else:
-                break
-        return v
-
-
-@dataclass(frozen=True)
 class Scoring:
     tolerance_deg: float = 0.01        # band of settling and steady-state error (paper)
     settle_limit_s: float = 3.0        # paper: settling under 3 s
@@ -148,6 +134,7 @@ def controller_section(values: dict) -> ControllerSection:
     """Split a controller parameter mapping into the node's own parameters and the core
     config, validating both (raises :class:`ParameterError`)."""
     values = dict(values)
+    pop_realtime(values)                 # the process's, not the law's (raises if bad)
     node = {k: values.pop(k, d) for k, d in CONTROLLER_NODE_PARAMS.items()}
     axes = node["axes"]
     require(isinstance(axes, (list, tuple)) and len(axes) > 0, "axes",
@@ -183,34 +170,12 @@ def controller_section(values: dict) -> ControllerSection:
                              node["actuator_loss_action"])
 
 
-def schedule_section(values: dict) -> Schedule:
-    axes = values.get("axes")
-    require(isinstance(axes, (list, tuple)) and len(axes) > 0, "axes",
-            "must be a non-empty list of axis names", axes)
-    dur = values.get("duration_s")
-    require(isinstance(dur, (int, float)) and not isinstance(dur, bool) and finite(dur)
-            and dur > 0, "duration_s", "must be a number > 0", dur)
-    times = values.get("times_s", [])
-    require(isinstance(times, (list, tuple)) and all(
-        isinstance(x, (int, float)) and not isinstance(x, bool) and finite(x) and x >= 0
-        for x in times), "times_s", "must be a list of times >= 0", times)
-    require(all(b > a for a, b in zip(times, times[1:])), "times_s", "must increase", times)
-    require(all(x < dur for x in times), "times_s", "must lie before duration_s", times)
-    targets = values.get("targets_deg", {})
-    require(isinstance(targets, dict), "targets_deg", "must map each axis to a list", targets)
-    out = {}
-    for a in axes:
-        v = targets.get(a)
-        require(isinstance(v, (list, tuple)) and len(v) == len(times), f"targets_deg.{a}",
-                f"needs one target per entry of times_s ({len(times)})", v)
-        require(all(isinstance(x, (int, float)) and not isinstance(x, bool) and finite(x)
-                    for x in v), f"targets_deg.{a}", "must be finite numbers", v)
-        out[a] = tuple(float(x) for x in v)
-    for a in targets:
-        require(a in axes, f"targets_deg.{a}", "names an axis not in the sequencer's axes", a)
-    unknown = set(values) - {"axes", "duration_s", "times_s", "targets_deg"}
-    require(not unknown, sorted(unknown)[0] if unknown else "", "is not a sequencer parameter")
-    return Schedule(tuple(axes), float(dur), tuple(float(x) for x in times), out)
+def plant_section(values: dict) -> PlantConfig:
+    """The plant's config from its parameter mapping (real-time keys validated, set
+    aside)."""
+    values = dict(values)
+    pop_realtime(values)
+    return PlantConfig.from_mapping(values)
 
 
 def scoring_section(values: dict) -> Scoring:
@@ -247,7 +212,7 @@ def load_phase(path) -> Phase:
     if not isinstance(doc, dict):
         raise PhaseFileError(f"{path}: must be a mapping of node names to 'ros__parameters'")
     sections = {}
-    for name, build in (("controller", controller_section), ("plant", PlantConfig.from_mapping),
+    for name, build in (("controller", controller_section), ("plant", plant_section),
                         ("sequencer", schedule_section)):
         try:
             sections[name] = build(_params(doc, name, path))

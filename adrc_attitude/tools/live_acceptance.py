@@ -3,6 +3,7 @@
 """``live-acceptance`` (``scripts/live_acceptance.sh``): the product's main job, repeated.
 
     live-acceptance [--runs N] [--seeds M] [--out LIVE.md] [--dir runs/live]
+    live-acceptance --stress {kill,term,busy} [--runs N] [--out LIVE.md]
 
 Runs every phase ``N`` times in a row as ``scripts/run.sh`` does (the bench: plant,
 controller, sequencer and recorder as processes over DDS, scored from the recording),
@@ -10,12 +11,22 @@ then pools the timing of all those recordings into a timing model (``timing.json
 simulates every phase offline under ``M`` draws of it. Writes a Markdown report with
 every run's verdict, settling against offline, the loop's late ticks and every process's
 CPU, and the offline pass counts. Exit 1 unless every run and every draw passes.
+
+With ``--stress KIND`` each run shares the machine with what a bench shares it with
+(:mod:`adrc_attitude.tools.stress`: bystanders SIGKILLed, bystanders stopped politely, busy
+processes); no offline draws. Every run's longest interval between two sent
+``turntable/effort_command`` and ``controller/state`` messages (the writers' send times in
+the recording) is reported, and a run whose command interval exceeds the plant's hold time
+fails. The report's "Under stress" section holds one table per kind, kept when the other
+sections are written anew.
 """
 import argparse
 import json
+import os
 import pathlib
 import subprocess
 import sys
+import threading
 import time
 
 from adrc_attitude.sim.phase import config_dir, load_phase
@@ -23,6 +34,7 @@ from adrc_attitude.sim.simulation import run_phase, score_run
 
 PHASES = ("phase1_attitude_setting", "phase2_separation_hold", "phase3_docking_initial")
 RELIABLE = ("/controller/state", "/plant/truth", "/attitude/setpoint")
+STRESS_HEADING = "## Under stress"
 
 
 def worst_stall_ms(live, phase):
@@ -55,25 +67,110 @@ def recording_check(live):
     return lost, share, same
 
 
-def bench_once(phase_file, runs_dir):
-    """One run as a user starts it (its own process); the bench's JSON."""
-    r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.bench", str(phase_file),
-                        "--json",
-                        "--runs", str(runs_dir)], capture_output=True, text=True, timeout=300)
-    if r.returncode in (0, 1):
+def bench_once(phase_file, runs_dir, stress=None, domain_id=None):
+    """One run as a user starts it (its own process); the bench's JSON. ``stress``: a
+    :class:`~adrc_attitude.tools.stress.Stress` started when the bench says the phase runs
+    and stopped when the bench ends (then ``domain_id`` must be the stress's)."""
+    cmd = [sys.executable, "-m", "adrc_attitude.tools.bench", str(phase_file), "--json",
+           "--runs", str(runs_dir)]
+    if domain_id is not None:
+        cmd += ["--domain-id", str(domain_id)]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    err = []
+
+    def watch():
+        for line in p.stderr:
+            err.append(line)
+            if stress is not None and "running" in line and line.startswith("bench:"):
+                stress.start()
+
+    reader = threading.Thread(target=watch, daemon=True)
+    reader.start()
+    guard = threading.Timer(300.0, p.kill)      # a hung bench is killed, and fails
+    guard.start()
+    try:
+        out = p.stdout.read()
+        p.wait()
+    finally:
+        guard.cancel()
+        if stress is not None:
+            stress.stop()
+    reader.join(timeout=10)
+    if p.returncode in (0, 1):
         try:
-            return json.loads(r.stdout)
+            return json.loads(out)
         except ValueError:                 # exit 1 from a crash, not from a failing run
             pass
-    return {"passed": False, "error": f"bench exited {r.returncode}: " +
-            (r.stderr.strip()[-500:] or "no output")}
+    return {"passed": False, "error": f"bench exited {p.returncode}: " +
+            ("".join(err).strip()[-500:] or "no output")}
+
+
+def send_intervals(live, phase):
+    """The run's longest intervals between sent messages (:data:`stress.SENT_TOPICS`) over
+    the schedule, from the recording; the schedule's start from it too."""
+    from adrc_attitude.recording.read import read_bag
+    from adrc_attitude.sim.wire import schedule_t0
+    from adrc_attitude.tools.stress import longest_send_intervals
+    bag = pathlib.Path(live["run_dir"]) / "bag"
+    wire, _, _ = read_bag(bag)
+    t0 = schedule_t0(phase, wire)
+    return longest_send_intervals(bag, t0, t0 + phase.schedule.duration_s)
+
+
+def run_phase_live(f, runs, runs_dir, stress_kind=None):
+    """``(phase name, (file, rows))``: ``runs`` recorded runs of the phase file ``f``, each
+    row ``(bench JSON, settling against offline)``, under ``stress_kind`` if given."""
+    from adrc_attitude.tools.stress import Stress
+    phase = load_phase(f)
+    offline = {(s.axis, round(s.t_start_s, 1)): s
+               for s in score_run(phase, run_phase(phase))}
+    rows = []
+    for i in range(runs):
+        stress = domain = None
+        if stress_kind:
+            domain = 40 + (os.getpid() + i) % 50
+            stress = Stress(stress_kind, domain, phase.schedule.duration_s)
+        live = bench_once(f, runs_dir, stress, domain)
+        d_settle = max((abs(s["settling_time_s"] -
+                            offline[(s["axis"], round(s["t_start_s"], 1))].settling_time_s)
+                        for s in live.get("steps", []) if s["settling_time_s"] is not None
+                        and s["kind"] == "step"), default=None)
+        if live.get("run_dir"):
+            live["recording"] = recording_check(live)
+            live["worst_late_ms"] = worst_stall_ms(live, phase)
+            live["longest_sent_ms"] = send_intervals(live, phase)
+        if stress is not None:
+            wall = max(phase.schedule.duration_s, 1e-3)
+            live["stress"] = {"kind": stress_kind, "events": stress.events,
+                              "cpu_pct": round(100.0 * stress.cpu_s / wall, 1)}
+        rows.append((live, d_settle))
+        lp = live.get("loop", {})
+        sent = live.get("longest_sent_ms", {})
+        print(f"{phase.name} run {i + 1}/{runs}{' under ' + stress_kind if stress_kind else ''}"
+              f": {'PASS' if live.get('passed') else 'FAIL'}; late ticks "
+              f"{lp.get('overruns')}, latest tick {live.get('worst_late_ms', 0):.1f} ms "
+              f"late, longest command interval {sent.get('/turntable/effort_command')} ms, "
+              f"CPU {lp.get('cpu_total_pct')} %", file=sys.stderr, flush=True)
+    return phase.name, (f, rows)
+
+
+def command_held(live):
+    """Whether the run's longest interval between sent commands is within the plant's
+    hold time (the drive's loss action sets in beyond it)."""
+    from sim_plant.plant import COMMAND_TIMEOUT_S
+    ms = live.get("longest_sent_ms", {}).get("/turntable/effort_command")
+    return ms is not None and ms <= COMMAND_TIMEOUT_S * 1e3
 
 
 def main(argv=None):
+    from adrc_attitude.tools.stress import KINDS
     p = argparse.ArgumentParser(prog="live-acceptance", description=__doc__.split("\n\n")[0])
     p.add_argument("--runs", type=int, default=10, help="recorded runs per phase (10)")
     p.add_argument("--seeds", type=int, default=20, help="offline draws per phase (20)")
     p.add_argument("--phase", action="append", help="phase file (default: the three)")
+    p.add_argument("--stress", choices=sorted(KINDS),
+                   help="run under this stress (no offline draws): " +
+                   "; ".join(f"{k}: {v}" for k, v in KINDS.items()))
     p.add_argument("--dir", default="runs/live", help="where the runs are recorded")
     p.add_argument("--out", default="results/LIVE.md", help="the report to write")
     args = p.parse_args(argv)
@@ -82,32 +179,17 @@ def main(argv=None):
     files = [pathlib.Path(f) for f in args.phase] if args.phase else \
         [config_dir() / f"{n}.yaml" for n in PHASES]
     runs_dir = pathlib.Path(args.dir) / time.strftime("%Y%m%d-%H%M%S")
-    results = {}
     t_start = time.time()
-    for f in files:
-        phase = load_phase(f)
-        offline = {(s.axis, round(s.t_start_s, 1)): s
-                   for s in score_run(phase, run_phase(phase))}
-        rows = []
-        for i in range(args.runs):
-            live = bench_once(f, runs_dir)
-            d_settle = max((abs(s["settling_time_s"] -
-                                offline[(s["axis"], round(s["t_start_s"], 1))].settling_time_s)
-                            for s in live.get("steps", []) if s["settling_time_s"] is not None
-                            and s["kind"] == "step"), default=None)
-            if live.get("run_dir"):
-                live["recording"] = recording_check(live)
-                live["worst_late_ms"] = worst_stall_ms(live, phase)
-            rows.append((live, d_settle))
-            lp = live.get("loop", {})
-            print(f"{phase.name} run {i + 1}/{args.runs}: "
-                  f"{'PASS' if live.get('passed') else 'FAIL'}; late ticks "
-                  f"{lp.get('overruns')}, latest tick {live.get('worst_late_ms', 0):.1f} ms "
-                  f"late, CPU {lp.get('cpu_total_pct')} %", file=sys.stderr, flush=True)
-        results[phase.name] = (f, rows)
+    results = dict(run_phase_live(f, args.runs, runs_dir, args.stress) for f in files)
+    lives = [live for _, rows in results.values() for live, _ in rows]
+    ok = all(live.get("passed") for live in lives)
+    ok = ok and all(live.get("recording", (1,))[0] == 0 for live in lives)
+    if args.stress:
+        write_stress(args, results, time.time() - t_start)
+        return 0 if ok and all(command_held(live) for live in lives) else 1
     # the timing of every recording, pooled, and each phase offline under draws of it
-    bags = [str(pathlib.Path(live["run_dir"]) / "bag") for _, rows in results.values()
-            for live, _ in rows if live.get("run_dir")]
+    bags = [str(pathlib.Path(live["run_dir"]) / "bag") for live in lives
+            if live.get("run_dir")]
     model = runs_dir / "timing.json"
     subprocess.run([sys.executable, "-m", "adrc_attitude.tools.timing", *bags,
                     "--out", str(model)],
@@ -122,10 +204,7 @@ def main(argv=None):
                            capture_output=True, text=True)
         draws[name] = json.loads(r.stdout)
     write(args, results, draws, model, time.time() - t_start)
-    ok = all(live.get("passed") for _, rows in results.values() for live, _ in rows)
     ok = ok and all(d["passed"] == args.seeds for d in draws.values())
-    ok = ok and all(live.get("recording", (1,))[0] == 0 for _, rows in results.values()
-                    for live, _ in rows)
     return 0 if ok else 1
 
 
@@ -169,10 +248,10 @@ def write(args, results, draws, model, wall_s):
            "smallest share recorded of a best-effort one, and whether rosbags, an independent "
            "reader, counts what the report counts):", "",
            "| phase | run | result | worst overshoot [deg] | worst steady-state error [deg] | "
-           "late ticks | latest tick [ms late] | CPU: controller / plant / recorder / "
-           "sequencer [%] | "
+           "late ticks | latest tick [ms late] | longest interval between sent commands / "
+           "states [ms] | CPU: controller / plant / recorder / sequencer [%] | "
            "reliable lost | best effort recorded | rosbags agrees | recording |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, (_, rows) in results.items():
         for i, (live, _) in enumerate(rows):
             lp = live.get("loop", {})
@@ -182,15 +261,81 @@ def write(args, results, draws, model, wall_s):
             lost, share, same = live.get("recording", ("-", float("nan"), "-"))
             md.append(f"| {name} | {i + 1} | {'PASS' if live.get('passed') else 'FAIL'} | "
                       f"{ov:.4f} | {ss:.4f} | {lp.get('overruns')} | "
-                      f"{live.get('worst_late_ms', float('nan')):.1f} | "
+                      f"{live.get('worst_late_ms', float('nan')):.1f} | {_sent(live)} | "
                       f"{lp.get('cpu_controller_pct')} / {lp.get('cpu_plant_pct')} / "
                       f"{lp.get('cpu_recorder_pct')} / {lp.get('cpu_sequencer_pct')} | "
                       f"{lost} | {100 * share:.2f} % | {same} | "
                       f"`{live.get('run_dir', live.get('error', ''))}` |")
     out = pathlib.Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(md) + "\n")
+    _, stress = _sections(out)
+    out.write_text("\n".join(md) + "\n" + (f"\n{stress}" if stress else ""))
     _kept_model(out).write_bytes(pathlib.Path(model).read_bytes())
+    print(f"wrote {out}", file=sys.stderr)
+
+
+def _sent(live):
+    sent = live.get("longest_sent_ms", {})
+    return (f"{sent.get('/turntable/effort_command', '-')} / "
+            f"{sent.get('/controller/state', '-')}")
+
+
+def _sections(out):
+    """``(the report before STRESS_HEADING, from it on)`` of an existing report."""
+    text = out.read_text() if out.is_file() else ""
+    i = text.find(STRESS_HEADING)
+    return (text, "") if i < 0 else (text[:i], text[i:])
+
+
+def write_stress(args, results, wall_s):
+    """The kind's table in the report's "Under stress" section (the rest kept)."""
+    from sim_plant.plant import COMMAND_TIMEOUT_S
+    from adrc_attitude.tools.stress import KINDS
+    out = pathlib.Path(args.out)
+    head, stress = _sections(out)
+    kinds = {}
+    for block in stress.split("\n### ")[1:]:
+        kinds[block.split(" ", 1)[0].strip()] = "### " + block.rstrip() + "\n"
+    md = [f"### {args.stress}: {KINDS[args.stress]}", "",
+          f"Written by `scripts/live_acceptance.sh --stress {args.stress} --runs {args.runs}` "
+          f"on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, in {wall_s / 60:.1f} "
+          f"min. A run passes if it scores PASS, the recording lost nothing reliable, and "
+          f"no two sent commands are more than {COMMAND_TIMEOUT_S * 1e3:g} ms apart (the "
+          "plant's hold time).", "",
+          "| phase | runs passed | longest interval between sent commands [ms] (max) | "
+          "... states [ms] (max) | worst steady-state error [deg] | CPU of the graph [%] "
+          "(max) | CPU of the stressors [%] (max) |", "|---|---|---|---|---|---|---|"]
+    for name, (_, rows) in results.items():
+        lives = [live for live, _ in rows]
+        n_ok = sum(bool(x.get("passed")) and command_held(x)
+                   and x.get("recording", (1,))[0] == 0 for x in lives)
+        cmd = [x.get("longest_sent_ms", {}).get("/turntable/effort_command") for x in lives]
+        st = [x.get("longest_sent_ms", {}).get("/controller/state") for x in lives]
+        ss = [s["steady_state_error_deg"] or 0.0 for x in lives for s in x.get("steps", [])]
+        cpu = [x["loop"]["cpu_total_pct"] for x in lives if x.get("loop")]
+        scpu = [x["stress"]["cpu_pct"] for x in lives if x.get("stress")]
+        md.append(f"| {name} | {n_ok} of {len(lives)} | "
+                  f"{max((c for c in cmd if c is not None), default='-')} | "
+                  f"{max((c for c in st if c is not None), default='-')} | "
+                  f"{max(ss, default=float('nan')):.4f} | {max(cpu, default='-')} | "
+                  f"{max(scpu, default='-')} |")
+    md += ["", "| phase | run | result | longest interval between sent commands / states "
+           "[ms] | late ticks | CPU: controller / plant / recorder / sequencer [%] | "
+           "recording |", "|---|---|---|---|---|---|---|"]
+    for name, (_, rows) in results.items():
+        for i, (live, _) in enumerate(rows):
+            lp = live.get("loop", {})
+            ok = live.get("passed") and command_held(live)
+            md.append(f"| {name} | {i + 1} | {'PASS' if ok else 'FAIL'} | {_sent(live)} | "
+                      f"{lp.get('overruns')} | {lp.get('cpu_controller_pct')} / "
+                      f"{lp.get('cpu_plant_pct')} / {lp.get('cpu_recorder_pct')} / "
+                      f"{lp.get('cpu_sequencer_pct')} | "
+                      f"`{live.get('run_dir', live.get('error', ''))}` |")
+    kinds[args.stress] = "\n".join(md) + "\n"
+    body = "\n".join(kinds[k] for k in KINDS if k in kinds)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text((head.rstrip() + "\n\n" if head.strip() else "") + STRESS_HEADING
+                   + "\n\n" + body)
     print(f"wrote {out}", file=sys.stderr)
 
 

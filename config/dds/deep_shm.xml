@@ -1,23 +1,22 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- The default Fast DDS profile of every process the project starts: Fast DDS's own
-     transports (shared memory, and UDPv4 for discovery and for peers on other hosts), with a
-     deeper shared-memory transport.
+<!-- The opt-in Fast DDS profile (ADRC_DDS_SHM=1): Fast DDS's own transports (shared
+     memory, and UDPv4 for discovery and for peers on other hosts), with a deeper
+     shared-memory port.
 
-     Why: a participant's shared-memory listening port holds 512 messages by default, shared
-     by every topic the participant reads. The recorder reads about 1,750 messages a second
-     in a bench run, so a recorder descheduled for more than about 0.3 s lost best-effort
-     messages (a 1 s SIGSTOP lost 354 of each best-effort stream's 500: test/test_graph.py
-     with FASTRTPS_DEFAULT_PROFILES_FILE empty). Reliable streams were repaired from the writers' history. With
-     4,096 messages per port and a 4 MB segment per participant (what the writer holds until
-     every reader has taken it), a port rides out about 2 s of a stalled reader.
+     Why deeper: a participant's shared-memory listening port holds 512 messages by
+     default, shared by every topic the participant reads. The recorder reads about 1,750
+     messages a second in a bench run, so a recorder descheduled for more than about 0.3 s
+     lost best-effort messages. With 4,096 messages per port and a 4 MB segment per
+     participant (what the writer holds until every reader has taken it), a port rides out
+     about 2 s of a stalled reader. Cost: /dev/shm, about 4.5 MB per participant.
 
-     Cost: /dev/shm, about 4.5 MB per participant while it runs (the tmpfs pages are touched
-     as used). Transport and timing are otherwise Fast DDS's defaults.
+     Why not the default: a reader SIGKILLed while it held its port's lock leaves every
+     writer to it waiting for Fast DDS's lock timeout (1 s, twice): a bystander killed while
+     it read the turntable's topics froze the controller's and the plant's sends for 2-3 s
+     (docs/ros_contract.md, "Transport"). loopback_udp.xml, the default, cannot be frozen
+     that way.
 
-     Nothing here binds DDS to this host: ROS_AUTOMATIC_DISCOVERY_RANGE does, as without a
-     profile. A process with FASTRTPS_DEFAULT_PROFILES_FILE already set keeps its own (an
-     empty value means Fast DDS's defaults); ADRC_DDS_UDP=1 picks localhost_udp.xml instead.
-     docs/ros_contract.md, "Transport". -->
+     Nothing here binds DDS to this host: ROS_AUTOMATIC_DISCOVERY_RANGE does. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>

@@ -1,0 +1,51 @@
+# Copyright 2026 adrc_attitude maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""The loop owns its core: a recorded hold (phase 2, 20 s) while seven bystanders read the
+turntable's topics and are SIGKILLed one after another, half of them on the project's Fast
+DDS profile and half on Fast DDS's default one (adrc_attitude/tools/stress.py). Run once,
+no retry. With the shared-memory profile this froze the controller's and the plant's sends
+for 2.0-3.0 s (docs/ros_contract.md, "Transport")."""
+import pathlib
+
+from conftest import CONFIG, next_domain_id
+from sim_plant.plant import COMMAND_TIMEOUT_S
+
+PHASE2 = CONFIG / "phase2_separation_hold.yaml"
+
+
+def test_bystanders_killed_during_a_hold_never_stall_the_loop(tmp_path):
+    from adrc_attitude.recording.read import read_bag
+    from adrc_attitude.sim.phase import load_phase
+    from adrc_attitude.tools.live_acceptance import bench_once, send_intervals
+    from adrc_attitude.tools.stress import BYSTANDERS, Stress
+    from sim_plant import realtime
+    phase = load_phase(PHASE2)
+    domain = next_domain_id()
+    stress = Stress("kill", domain, phase.schedule.duration_s)
+    live = bench_once(PHASE2, tmp_path / "runs", stress, domain)
+    assert live.get("run_dir"), live
+    kills = [e for e in stress.events if "SIGKILL" in e]
+    assert len(kills) == BYSTANDERS, stress.events
+    assert {"project profile" in e for e in kills} == {True, False}, kills
+    # the recording keeps each message's send time (the writer's source timestamp) apart
+    # from its receive time: the intervals below are the loop's, not the recorder's
+    from mcap.reader import NonSeekingReader
+    from adrc_attitude.recording.read import mcap_file
+    with open(mcap_file(pathlib.Path(live["run_dir"]) / "bag"), "rb") as f:
+        times = [(m.publish_time, m.log_time) for _, _, m in NonSeekingReader(f).iter_messages(
+            topics=["/turntable/effort_command"])]
+    assert times and all(p <= t for p, t in times)
+    assert sum(p < t for p, t in times) > 0.99 * len(times)
+    sent = send_intervals(live, phase)
+    print("longest intervals between sent messages [ms]:", sent, "; bystanders:", kills)
+    # the loop's own sends, from the writers' send times in the recording: never a gap
+    # the plant's hold would not bridge
+    assert sent["/turntable/effort_command"] <= COMMAND_TIMEOUT_S * 1e3, sent
+    assert sent["/controller/state"] <= COMMAND_TIMEOUT_S * 1e3, sent
+    assert live["passed"], (live.get("reasons"), live.get("steps"))
+    # the nodes say how they are scheduled: at priority where this user may raise it
+    wire, _, _ = read_bag(pathlib.Path(live["run_dir"]) / "bag")
+    for node in ("controller", "plant"):
+        said = wire.diagnostics[f"adrc_attitude: {node}"]["scheduling"]
+        probe = realtime.Realtime(thread_priority=50)
+        assert said.startswith("SCHED_FIFO 50") or "refused" in said, (node, said, probe)
