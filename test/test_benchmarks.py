@@ -31,3 +31,17 @@ def test_loop_benchmark_reports_every_figure(tmp_path):
     from adrc_attitude.core.loop import MAX_CATCH_UP
     assert r["ticks"] > 0 and 0 <= r["missed_cycles"] <= MAX_CATCH_UP * r["ticks"]
     assert r["transport_p50_us"] <= r["latency_p50_us"]     # transport is part of the age
+
+
+def test_graph_benchmark_measures_the_graph_and_bare_rclpy_in_one_run():
+    """The ``graph`` section: a bench run and the bare-rclpy graph built from its recording,
+    each process's CPU finite and positive (the bare graph publishes what the run's did).
+    No figure is compared with a target."""
+    import math
+    rows = benchmarks.graph_section(quick=True)
+    assert len(rows) == 1
+    for side in ("graph", "bare"):
+        for role in ("plant", "controller", "recorder", "total"):
+            v = rows[0][side][role]
+            assert v is not None and math.isfinite(v) and v > 0, (side, role, rows)
+    assert rows[0]["ratio"] == round(rows[0]["graph"]["total"] / rows[0]["bare"]["total"], 2)

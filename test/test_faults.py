@@ -59,11 +59,19 @@ def monotonic_of(wall_s):
     return wall_s - (time.time() - time.monotonic())
 
 
+# This process relays every plant sample to the controller (the injector), at normal
+# priority: a controller and a plant at real-time priority would preempt their own feedback
+# path. The timelines run them at normal priority (the faults they inject do not depend on
+# it); test_realtime.py and test_stress.py test the priority.
+NORMAL_PRIORITY = ("-p", "thread_priority:=0")
+
+
 def start(name, domain, *extra, stderr=subprocess.DEVNULL):
     env = ros_env(domain)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
+    prio = NORMAL_PRIORITY if name in ("controller", "plant") else ()
     return subprocess.Popen(command_for(name) + ["--ros-args", "--params-file", str(PHASE3),
-                                                 *extra],
+                                                 *prio, *extra],
                             env=env, cwd=str(ROOT), stdout=subprocess.DEVNULL, stderr=stderr)
 
 

@@ -261,7 +261,35 @@ def kernel_section():
     return out
 
 
-SECTIONS = ("batch", "tune", "kernel", "recorder")
+def graph_section(runs=3, quick=False):
+    """The recorded graph's CPU against the bare-rclpy graph's (adrc_attitude.tools.bare_graph)
+    of the same topics, rates and message sizes, alternated in one run: per pair the
+    bench run of phase 3 (its processes' CPU over the schedule) and the bare graph built
+    from that run's recording, measured as long. Rows and the ratio of the totals."""
+    import tempfile
+    from adrc_attitude.tools.bare_graph import measure, spec_from_bag
+    from adrc_attitude.tools.bench import run_bench
+    phase_file = CONFIG / "phase3_docking_initial.yaml"
+    rows = []
+    for i in range(1 if quick else runs):
+        domain = 20 + (os.getpid() + i) % 60
+        with tempfile.TemporaryDirectory(prefix="graph-") as tmp:
+            phase, _, loop, _ = run_bench(phase_file, domain, log=open(os.devnull, "w"),
+                                          run_dir=pathlib.Path(tmp) / "run")
+            spec = spec_from_bag(pathlib.Path(tmp) / "run" / "bag")
+        bare = measure(spec, 2.0 if quick else phase.schedule.duration_s, domain)
+        graph = {r: loop.get(f"cpu_{r}_pct") for r in ("plant", "controller", "recorder",
+                                                       "sequencer")}
+        graph["total"] = round(sum(v for v in graph.values() if v is not None), 1)
+        rows.append({"graph": graph, "bare": bare,
+                     "ratio": round(graph["total"] / bare["total"], 2) if bare["total"]
+                     else math.nan})
+        print(f"graph {graph['total']} % of a core, bare rclpy {bare['total']} %: "
+              f"x{rows[-1]['ratio']}", flush=True)
+    return rows
+
+
+SECTIONS = ("batch", "tune", "kernel", "recorder", "graph")
 
 
 def only(section, args):
@@ -277,6 +305,8 @@ def only(section, args):
     elif section == "recorder":
         from adrc_attitude.tools.recorder_bench import cpu_at_bench_rate
         figs = {"rows": cpu_at_bench_rate(3.0 if args.quick else 10.0)}
+    elif section == "graph":
+        figs = {"rows": graph_section(quick=args.quick)}
     elif section == "kernel":
         k = kernel_section()
         figs = {"numba": k.pop("numba"), "rows": [{"cache": n, **v} for n, v in k.items()]}
@@ -375,7 +405,7 @@ def main(argv=None):
               f"{10 if quick else 500} {b_el:.2f} s, peak {peak:.0f} MB", flush=True)
     prof = None if quick else profile_batch(_shorter(phase, 1.0), B)
     # --- ROS --------------------------------------------------------------------------
-    loop_rows, rec_rows, rec_cpu, ctrl_prof = [], [], [], None
+    loop_rows, rec_rows, rec_cpu, ctrl_prof, graph_rows = [], [], [], None, []
     if not args.no_ros:
         from adrc_attitude.tools.loop_bench import run_loop
         domain = 20 + os.getpid() % 60
@@ -387,6 +417,7 @@ def main(argv=None):
         from adrc_attitude.tools.recorder_bench import cpu_at_bench_rate, main as recorder_bench
         rec_cpu = cpu_at_bench_rate()
         rec_rows = recorder_bench()
+        graph_rows = graph_section(quick=quick)
     m = machine()
     md = ["# Benchmarks", "",
           "Written by `scripts/bench.sh` (`python -m adrc_attitude.tools.benchmarks"
@@ -531,6 +562,27 @@ def main(argv=None):
         if rec_cpu[0]["cpu_pct"]:
             md += ["", f"Target: at most 10 % of a core. Timer / callback: "
                    f"{rec_cpu[1]['cpu_pct'] / rec_cpu[0]['cpu_pct']:.2f}."]
+    if graph_rows:
+        md += ["", "## The recorded graph against bare rclpy (phase 3 at 500 Hz)", "",
+               "Each pair: a bench run (plant, controller, recorder, sequencer over DDS, "
+               "CPU over the schedule, the sequencer's start-up included) and the bare-rclpy "
+               "graph of the same topics, QoS, rates and message sizes and the same executor, "
+               "built from that run's recording, doing nothing "
+               "(`python -m adrc_attitude.tools.bare_graph BAG`), measured as long.", "",
+               "| pair | graph: plant / controller / recorder / sequencer = total [% of a "
+               "core] | bare: plant / controller / recorder / sequencer = total | graph / "
+               "bare |", "|---|---|---|---|"]
+        for i, r in enumerate(graph_rows):
+            g, b = r["graph"], r["bare"]
+            md.append(f"| {i + 1} | {g['plant']} / {g['controller']} / {g['recorder']} / "
+                      f"{g['sequencer']} = {g['total']} | {b['plant']} / {b['controller']} / "
+                      f"{b['recorder']} / {b['sequencer']} = {b['total']} | {r['ratio']} |")
+        ratios = sorted(r["ratio"] for r in graph_rows)
+        md += ["", f"Targets: the graph at most 1.3 times the bare graph (median here "
+               f"{ratios[len(ratios) // 2]}) and at most 60 % of one core (median "
+               f"{sorted(r['graph']['total'] for r in graph_rows)[len(graph_rows) // 2]} %; "
+               "the bare graph alone: "
+               f"{sorted(r['bare']['total'] for r in graph_rows)[len(graph_rows) // 2]} %)."]
     if ctrl_prof:
         lines = [ln for ln in ctrl_prof.splitlines() if ln.strip()]
         md += ["", "## Profile of the controller process at the highest rate (pyinstrument, "
