@@ -304,7 +304,8 @@ def write_stress(args, results, wall_s):
           "plant's hold time).", "",
           "| phase | runs passed | longest interval between sent commands [ms] (max) | "
           "... states [ms] (max) | worst steady-state error [deg] | CPU of the graph [%] "
-          "(max) | CPU of the stressors [%] (max) |", "|---|---|---|---|---|---|---|"]
+          "(max) | stressors' CPU seconds over the schedule's length [%] (max) |",
+          "|---|---|---|---|---|---|---|"]
     for name, (_, rows) in results.items():
         lives = [live for live, _ in rows]
         n_ok = sum(bool(x.get("passed")) and command_held(x)
