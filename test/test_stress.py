@@ -49,3 +49,32 @@ def test_bystanders_killed_during_a_hold_never_stall_the_loop(tmp_path):
         said = wire.diagnostics[f"adrc_attitude: {node}"]["scheduling"]
         probe = realtime.Realtime(thread_priority=50)
         assert said.startswith("SCHED_FIFO 50") or "refused" in said, (node, said, probe)
+
+
+def _live(cmd_ms, passed=True):
+    return {"passed": passed, "longest_sent_ms": {"/turntable/effort_command": cmd_ms,
+                                                  "/controller/state": cmd_ms},
+            "recording": (0, 1.0, True), "steps": [{"steady_state_error_deg": 0.001}],
+            "loop": {"cpu_total_pct": 100.0, "overruns": 5, "cpu_controller_pct": 30.0,
+                     "cpu_plant_pct": 30.0, "cpu_recorder_pct": 10.0,
+                     "cpu_sequencer_pct": 5.0},
+            "stress": {"cpu_pct": 50.0}, "run_dir": "runs/x"}
+
+
+def test_each_stress_kind_keeps_its_table_and_the_report_above_it(tmp_path):
+    """The report's "Under stress" section holds one table per kind: writing one kind keeps
+    the others and everything above the section; a run over the hold time fails."""
+    import argparse
+    from adrc_attitude.tools.live_acceptance import STRESS_HEADING, stress_tables, write_stress
+    out = tmp_path / "LIVE.md"
+    out.write_text("# Live acceptance\n\nthe plain runs\n")
+    for kind, ms in (("kill", 6.0), ("term", 25.0), ("kill", 7.0)):
+        args = argparse.Namespace(out=str(out), stress=kind, runs=2)
+        write_stress(args, {"phase2_separation_hold": (PHASE2, [(_live(ms), None),
+                                                                (_live(ms), None)])}, 60.0)
+    text = out.read_text()
+    assert text.startswith("# Live acceptance\n\nthe plain runs\n")
+    tables = stress_tables(text[text.index(STRESS_HEADING):])
+    assert sorted(tables) == ["kill", "term"]
+    assert "| phase2_separation_hold | 2 of 2 | 7.0 |" in tables["kill"]
+    assert "| phase2_separation_hold | 0 of 2 | 25.0 |" in tables["term"]    # over 20 ms

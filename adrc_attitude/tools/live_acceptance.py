@@ -287,15 +287,21 @@ def _sections(out):
     return (text, "") if i < 0 else (text[:i], text[i:])
 
 
+def stress_tables(section):
+    """``{kind: its table}`` of an "Under stress" section (each from its ``### kind:``)."""
+    kinds = {}
+    for block in section.split("\n### ")[1:]:
+        kinds[block.split(":", 1)[0].strip()] = "### " + block.rstrip() + "\n"
+    return kinds
+
+
 def write_stress(args, results, wall_s):
     """The kind's table in the report's "Under stress" section (the rest kept)."""
     from sim_plant.plant import COMMAND_TIMEOUT_S
     from adrc_attitude.tools.stress import KINDS
     out = pathlib.Path(args.out)
     head, stress = _sections(out)
-    kinds = {}
-    for block in stress.split("\n### ")[1:]:
-        kinds[block.split(" ", 1)[0].strip()] = "### " + block.rstrip() + "\n"
+    kinds = stress_tables(stress)
     md = [f"### {args.stress}: {KINDS[args.stress]}", "",
           f"Written by `scripts/live_acceptance.sh --stress {args.stress} --runs {args.runs}` "
           f"on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, in {wall_s / 60:.1f} "
