@@ -18,7 +18,6 @@ def test_bystanders_killed_during_a_hold_never_stall_the_loop(tmp_path):
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.tools.live_acceptance import bench_once, send_intervals
     from adrc_attitude.tools.stress import BYSTANDERS, Stress
-    from sim_plant import realtime
     phase = load_phase(PHASE2)
     domain = next_domain_id()
     stress = Stress("kill", domain, phase.schedule.duration_s)
@@ -47,8 +46,7 @@ def test_bystanders_killed_during_a_hold_never_stall_the_loop(tmp_path):
     wire, _, _ = read_bag(pathlib.Path(live["run_dir"]) / "bag")
     for node in ("controller", "plant"):
         said = wire.diagnostics[f"adrc_attitude: {node}"]["scheduling"]
-        probe = realtime.Realtime(thread_priority=50)
-        assert said.startswith("SCHED_FIFO 50") or "refused" in said, (node, said, probe)
+        assert said.startswith("SCHED_FIFO 50") or "refused" in said, (node, said)
 
 
 def _live(cmd_ms, passed=True):
