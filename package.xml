@@ -22,11 +22,15 @@
   <!-- compiles the control-law kernels (adrc_attitude/core/kernel.py); without it they run as Python -->
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <!-- recording and reading MCAP bags, and tune: pip packages pinned in requirements.txt -->
   <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-mcap-ros2-support</exec_depend>
   <exec_depend>python3-optuna</exec_depend>
+  <!-- tune's storage: SQLAlchemy, and psycopg 3, its default PostgreSQL driver (tune, storage postgresql://...) -->
+  <exec_depend>python3-sqlalchemy</exec_depend>
+  <exec_depend>python3-psycopg</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -24,12 +24,13 @@ colcon --log-base log build --base-paths . --build-base build --install-base ins
   > log/colcon-build.txt 2>&1 || {
   cat log/colcon-build.txt >&2; echo "colcon build failed" >&2; exit 1; }
 # Compile the control-law kernels once, for the source tree (tests, tools) and for the
-# installed package (the nodes): later processes load the cached machine code.
+# installed package (the nodes): later processes load the cached machine code. What this
+# says goes to stderr: a tool's stdout (a --json summary) is the tool's alone.
 warm='from adrc_attitude.core import kernel as c; from sim_plant import kernel as p
 print(f"kernels compiled or loaded: control laws {c.warm():.2f} s, plant {p.warm():.2f} s")'
-python -c "$warm"
-(set +u; . install/setup.bash; cd /; python -c "$warm")
+python -c "$warm" >&2
+(set +u; . install/setup.bash; cd /; python -c "$warm") >&2
 # The batch simulator's loop (tests, tune, robustness, campaigns from the source tree):
 # about 20 s to compile on an empty cache.
 python -c 'from adrc_attitude.sim import batch_kernel as b
-print(f"batch simulator loop compiled or loaded: {b.warm():.2f} s")'
+print(f"batch simulator loop compiled or loaded: {b.warm():.2f} s")' >&2

@@ -16,13 +16,13 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped
-from rcl_interfaces.msg import ParameterType
-from rclpy.node import Node
+from rcl_interfaces.msg import ParameterType, SetParametersResult
 from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header, Int8MultiArray
 
 from . import realtime
+from .managed import ManagedNode
 from .ros import declare, declare_from, declare_realtime, spin_node, values_of
 from .typed import require
 from .config import PlantConfig
@@ -38,11 +38,15 @@ REST_DEG_S = 0.05          # a braked axis is at rest below this rate
 LOSS_TEXT = {"brake": "braking to rest", "coast": "zero torque, coasting"}
 
 
-class PlantNode(Node):
+class PlantNode(ManagedNode):
+    """The simulated mock-up under the ROS 2 lifecycle (managed.py): configure builds the
+    world from the parameters, activate runs it in real time, deactivate pauses it (no
+    time passes, commands are ignored, nothing is published but diagnostics)."""
+
     def __init__(self, **kw):
         super().__init__("plant", **kw)
-        names = declare_from(self, PlantConfig, read_only=("axes",),
-                             element_hints={"axes": str, "disturbance_axes": str})
+        self._names = declare_from(self, PlantConfig,
+                                   element_hints={"axes": str, "disturbance_axes": str})
         declare(self, "command_axes", (), "axes of the command arrays, in order (empty: axes)",
                 ptype=ParameterType.PARAMETER_STRING_ARRAY)
         declare(self, "command_timeout_s", COMMAND_TIMEOUT_S,
@@ -51,8 +55,26 @@ class PlantNode(Node):
         declare(self, "events_clock", "schedule",
                 "clock of event_times_s: 'schedule' (from the time schedule/start names; "
                 "none happens before one does) or 'plant' (from the first command)")
-        self.cfg = PlantConfig.from_mapping(values_of(self, names))
         self.realtime = declare_realtime(self)      # applied by spin_node once built
+        self.plant = None
+        self.timer = None
+        self._entities = []
+        self._paused_at = None              # when deactivate paused a running world
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.pub_diag = self.create_publisher(
+            DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
+        self.create_timer(0.5, self.publish_diagnostics)
+        self.start()
+
+    def on_set_parameters(self, params):
+        if self.configured and any(p.name != "autostart" for p in params):
+            return SetParametersResult(successful=False, reason=(
+                "the plant's parameters are read at configure: cleanup, set, configure"))
+        return SetParametersResult(successful=True)
+
+    # --- lifecycle (managed.py) ----------------------------------------------------------
+    def configure(self):
+        self.cfg = PlantConfig.from_mapping(values_of(self, self._names))
         extra = values_of(self, ["command_axes", "command_timeout_s", "truth_rate_hz",
                                  "events_clock"])
         cmd_axes = tuple(extra["command_axes"]) or self.cfg.axes
@@ -79,29 +101,28 @@ class PlantNode(Node):
         self.brakes = 0                     # times the drive set in braking
         self.last_brake = None              # (|rate| [deg/s], to rest [s]) of the last stop
         self.closed = False                 # a command has come: the clock runs
+        self._paused_at = None
         self.pub_js = self.create_publisher(JointState, "turntable/joint_states",
                                             qos_profile_sensor_data)
         # reliable, 2 s of history: a subscriber (the recorder) stalled for 1 s loses nothing
         self.pub_truth = self.create_publisher(
             JointState, "plant/truth",
             QoSProfile(depth=min(5000, int(2.0 * extra["truth_rate_hz"]) + 1)))
-        self.pub_diag = self.create_publisher(
-            DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         if self.cfg.actuator_mode == "relay":
-            self.cmd_sub = self.create_subscription(
-                Int8MultiArray, "turntable/relay_command", self.on_command,
-                qos_profile_sensor_data)
+            cmd = [self.create_subscription(Int8MultiArray, "turntable/relay_command",
+                                            self.on_command, qos_profile_sensor_data)]
         else:
-            self.cmd_sub = self.create_subscription(
-                Float64MultiArray, "turntable/effort_command", self.on_command,
-                qos_profile_sensor_data)
-            self.plan_sub = self.create_subscription(
-                Float64MultiArray, "turntable/effort_plan", self.on_plan,
-                qos_profile_sensor_data)
-        self.create_subscription(Vector3Stamped, "plant/disturbance", self.on_disturbance,
-                                 QoSProfile(depth=10))
-        self.create_subscription(Header, "schedule/start", self.on_schedule_start,
-                                 QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+            cmd = [self.create_subscription(Float64MultiArray, "turntable/effort_command",
+                                            self.on_command, qos_profile_sensor_data),
+                   self.create_subscription(Float64MultiArray, "turntable/effort_plan",
+                                            self.on_plan, qos_profile_sensor_data)]
+        self.cmd_sub = cmd[0]
+        self._entities = [self.pub_js, self.pub_truth, *cmd,
+                          self.create_subscription(Vector3Stamped, "plant/disturbance",
+                                                   self.on_disturbance, QoSProfile(depth=10)),
+                          self.create_subscription(
+                              Header, "schedule/start", self.on_schedule_start,
+                              QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))]
         self.truth_every = max(1, int(round(self.cfg.sensor_rate_hz / extra["truth_rate_hz"])))
         self.ticks = 0
         self.truth_ticks = 0
@@ -109,10 +130,37 @@ class PlantNode(Node):
         self.js = JointState(name=list(self.cfg.axes))
         self.truth = JointState(name=list(self.cfg.axes))
         self.t0 = time.monotonic()
+
+    def activate(self):
+        if self._paused_at is not None:     # resumed: the paused time never happened
+            gap = time.monotonic() - self._paused_at
+            self.t0 += gap
+            if self.schedule_at is not None:
+                self.schedule_at += gap
+            self._paused_at = None
         self.timer = self.create_timer(1.0 / self.cfg.sensor_rate_hz, self.on_tick)
-        self.create_timer(0.5, self.publish_diagnostics)
+
+    def deactivate(self):
+        self.advance_to(time.monotonic())
+        self._paused_at = time.monotonic()
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+            self.timer = None
+        self.get_logger().warning("inactive: the simulated world is paused")
+
+    def release(self):
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+            self.timer = None
+        for e in self._entities:
+            if not self.destroy_publisher(e):
+                self.destroy_subscription(e)
+        self._entities = []
+        self.plant = None
 
     def on_command(self, msg):
+        if not self.active:                 # a paused world takes no command
+            return
         data = list(msg.data)
         if len(data) != len(self.cmd_idx) or not all(math.isfinite(x) for x in data):
             self.rejected += 1
@@ -133,6 +181,8 @@ class PlantNode(Node):
         """A torque plan: ``layout.dim[0]`` the axes (``command_axes``' count), ``dim[1]``
         labelled ``period_s:P`` with the steps, ``data`` per axis its steps [N m], step 0
         the command itself (docs/ros_contract.md). Followed from its arrival."""
+        if not self.active:
+            return
         plan = parse_plan(msg, len(self.cmd_idx))
         if plan is None:
             self.rejected += 1
@@ -153,6 +203,8 @@ class PlantNode(Node):
         self.closed = True
 
     def on_disturbance(self, msg):
+        if not self.active:
+            return
         v = {"rx": msg.vector.x, "ry": msg.vector.y, "rz": msg.vector.z}
         if not all(math.isfinite(x) and abs(x) <= MAX_INJECT_NM for x in v.values()):
             self.rejected += 1
@@ -265,6 +317,17 @@ class PlantNode(Node):
 
     def publish_diagnostics(self):
         st = DiagnosticStatus(name="adrc_attitude: plant", hardware_id="sim_plant")
+        if not self.active:
+            st.level = DiagnosticStatus.WARN
+            st.message = f"{self.lifecycle_state}: the simulated world is not running"
+            st.values = [KeyValue(key="lifecycle_state", value=self.lifecycle_state),
+                         KeyValue(key="scheduling", value=realtime.describe())]
+            if self.config_error is not None:
+                st.values.append(KeyValue(key="configure_error", value=str(self.config_error)))
+            msg = DiagnosticArray(status=[st])
+            msg.header.stamp = self.get_clock().now().to_msg()
+            self.pub_diag.publish(msg)
+            return
         st.level = DiagnosticStatus.WARN if self.drive.timed_out else DiagnosticStatus.OK
         st.message = (f"no command: {LOSS_TEXT[self.cfg.loss_action]}" if self.drive.timed_out
                       else "simulating")
@@ -272,7 +335,8 @@ class PlantNode(Node):
                      KeyValue(key="rejected_commands", value=str(self.rejected)),
                      KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}"),
                      KeyValue(key="brakes", value=str(self.brakes)),
-                     KeyValue(key="scheduling", value=realtime.describe())]
+                     KeyValue(key="scheduling", value=realtime.describe()),
+                     KeyValue(key="lifecycle_state", value=self.lifecycle_state)]
         if self.last_brake is not None:
             st.values += [KeyValue(key="brake_from_deg_s", value=f"{self.last_brake[0]:.3f}"),
                           KeyValue(key="brake_to_rest_s", value=f"{self.last_brake[1]:.4f}")]

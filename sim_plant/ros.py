@@ -165,8 +165,8 @@ def make_executor():
 
 
 def spin_node(factory, args=None, until=None):
-    """Shared main(): init, build, spin (until ``until(node)`` if given), clean up; a bad
-    parameter exits 2 with its name."""
+    """Shared main(): init, build, spin (until ``until(node)`` if given, or a managed node
+    is finalized), clean up; a bad parameter exits 2 with its name."""
     use_dds_profile()
     rclpy.init(args=args)
     node = None
@@ -190,7 +190,9 @@ def spin_node(factory, args=None, until=None):
             log(f"scheduling: {realtime.describe(state)}")
         # EventsExecutor.spin() does not return on SIGINT/SIGTERM in Jazzy's rclpy 7.1.6;
         # rclpy's signal handler does clear rclpy.ok(), which this loop watches.
-        while rclpy.ok(context=node.context) and not (until and until(node)):
+        # a managed node that was shut down (finalized) ends the process, as ros2_control's do
+        while rclpy.ok(context=node.context) and not getattr(node, "finalized", False) \
+                and not (until and until(node)):
             ex.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -15,12 +15,13 @@ SOURCES = sorted(p for d in ("adrc_attitude", "sim_plant", "test")
 # import name -> the package.xml key that provides it (ROS packages are their own key)
 KEYS = {"numpy": "python3-numpy", "yaml": "python3-yaml", "matplotlib": "python3-matplotlib",
         "mcap": "python3-mcap", "mcap_ros2": "python3-mcap-ros2-support",
-        "optuna": "python3-optuna", "numba": "python3-numba", "rosbags": "python3-rosbags",
+        "optuna": "python3-optuna", "sqlalchemy": "python3-sqlalchemy",
+        "numba": "python3-numba", "rosbags": "python3-rosbags",
         "pytest": "python3-pytest",
         "hypothesis": "python3-hypothesis"}
 # measured beside ours by the benchmarks only (requirements-bench.txt), imported guarded
 BENCH_ONLY = {"ADRC", "pyinstrument"}
-OWN = {"adrc_attitude", "sim_plant", "conftest", "canary", "flood_setpoints"}
+OWN = {"adrc_attitude", "sim_plant", "conftest", "canary", "flood_setpoints", "pg_server"}
 
 
 def imports(path):

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """``tune``: search spaces beside the parameters, the observer bandwidth rule, the
 switching floor, the design and evaluation on the batch simulator, the tuned phase file,
-bad input, resuming, and two workers sharing one SQLite study."""
+bad input, resuming, two workers sharing one SQLite study, and two machines sharing one
+PostgreSQL server's study."""
 import hashlib
 import json
 import math
@@ -22,6 +23,7 @@ from adrc_attitude.sim.phase import load_phase
 from adrc_attitude.sim.scoring import switching_floor_per_s
 from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
 from conftest import PHASE_FILES, ROOT
+import pg_server
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 SMALL = ["--trials", "4", "--population", "2", "--nominal", "1", "--mild", "1",
@@ -283,6 +285,42 @@ def test_two_workers_share_one_sqlite_study(tmp_path):
                 and "evaluation" in t.user_attrs]
     assert len({t.number for t in done}) == 16
     assert len({t.user_attrs["worker"] for t in done}) == 2
+
+
+def test_two_machines_share_one_postgresql_study(tmp_path):
+    """Two ``tune`` processes started at the same instant on a fresh PostgreSQL server, as
+    two machines would be (``--workers 1`` each, one ``--storage`` and ``--study``): the
+    first creates Optuna's schema and the study, the second waits for it; together they do
+    exactly ``--trials`` trials and each writes the same tuned file."""
+    from optuna.trial import TrialState
+    _bin, why = pg_server.find_binaries()
+    if why:
+        pytest.skip(why)
+    n = 24
+    with pg_server.server() as url:
+        env = dict(os.environ, PYTHONPATH=str(ROOT))
+        cmd = [sys.executable, "-m", "adrc_attitude.tools.tune", str(PHASE3), "--controller",
+               "pid", "--storage", url, "--study", "shared", "--workers", "1", "--trials",
+               str(n), "--population", "2", "--nominal", "1", "--mild", "1", "--held-out", "2",
+               "--quiet"]
+        procs = [subprocess.Popen(cmd + ["--out", str(tmp_path / f"m{i}.yaml"), "--run-dir",
+                                         str(tmp_path / f"runs{i}")], cwd=tmp_path, env=env,
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                 for i in range(2)]
+        outs = [p.communicate(timeout=600) for p in procs]
+        for p, (_out, err) in zip(procs, outs):
+            assert p.returncode == 0, err
+        trials = _trials(url)
+    done = [t for t in trials if t.state == TrialState.COMPLETE]
+    assert len(done) == n and len({t.number for t in done}) == n
+    assert not [t for t in trials if t.state == TrialState.RUNNING]
+    workers = {t.user_attrs["worker"] for t in done}
+    pids = {f"{os.uname().nodename}:{p.pid}" for p in procs}
+    assert workers == pids, (workers, pids)          # both machines did trials
+    summaries = [json.loads(out) for out, _err in outs]
+    assert all(sum(s["trials_by_worker"].values()) == n for s in summaries)
+    assert summaries[0]["trial"] == summaries[1]["trial"]
+    assert (tmp_path / "m0.yaml").read_text() == (tmp_path / "m1.yaml").read_text()
 
 
 def test_pulses_and_switching_per_segment():

@@ -14,7 +14,6 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Int8MultiArray, MultiArrayDimension
@@ -27,6 +26,7 @@ from adrc_attitude.core.loop import ControlLoop
 from adrc_attitude.sim.phase import CONTROLLER_NODE_PARAMS, controller_section
 from adrc_attitude.recording.seq import seq_label
 from sim_plant import realtime
+from sim_plant.managed import ManagedNode
 from sim_plant.ros import (declare, declare_from, declare_realtime, param_value, spin_node,
                            values_of)
 from sim_plant.config import AXES
@@ -122,20 +122,39 @@ def joint_efforts(msg, wanted):
     return out
 
 
-class ControllerNode(Node):
+class ControllerNode(ManagedNode):
+    """The attitude loop under the ROS 2 lifecycle (sim_plant/managed.py): configure
+    builds the controllers and the topics, activate starts the control timer on the
+    current measurement, deactivate sends zero torque and relay off and stops it."""
+
+    STRUCTURAL = ("axes", "rate_hz", "command_plan_s")
+
     def __init__(self, **kw):
         super().__init__("controller", **kw)
         node_names = []
         for name, default in CONTROLLER_NODE_PARAMS.items():
-            declare(self, name, default, NODE_DOCS[name], read_only=(name == "axes"))
+            declare(self, name, default, NODE_DOCS[name])
             node_names.append(name)
-        core_names = declare_from(self, ControllerConfig, ranges=RANGES, read_only=("rate_hz",))
+        core_names = declare_from(self, ControllerConfig, ranges=RANGES)
         self._names = node_names + core_names
-        self.section = controller_section(values_of(self, self._names))   # raises if bad
         self.realtime = declare_realtime(self)      # applied by spin_node once built
+        self.section = None
+        self.loop = None
+        self.timer = None
+        self._entities = []                 # what configure made, destroyed by release
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.pub_diag = self.create_publisher(
+            DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
+        self.diag_timer = self.create_timer(0.5, self.publish_diagnostics)
+        self.start()
+
+    # --- lifecycle (sim_plant/managed.py) ----------------------------------------------
+    def configure(self):
+        self.section = controller_section(values_of(self, self._names))   # raises if bad
         self.axes = self.section.axes
         # the control-law kernels compiled or loaded now, not in the first control period
         self.kernel_ready_s = kernel.warm()
+        self.loop = None
         self._build(self.section)
         self.counts = {"not_finite": 0, "unknown_axis": 0, "wrong_length": 0,
                        "missing_axis": 0, "out_of_order": 0, "setpoint_clamped": 0,
@@ -153,11 +172,11 @@ class ControllerNode(Node):
         self.measured = {}                  # axis -> deg, the last good feedback
         self.stale = True
         self.setpoint = {}                  # axis -> deg
+        self.commanded = set()              # axes with a setpoint from attitude/setpoint
         self.ticks = 0
         self.overruns = 0
         self.periods = []                   # recent timer periods [s], for diagnostics
         self._last_tick = None
-
         self.pub_effort = self.create_publisher(Float64MultiArray, "turntable/effort_command",
                                                 qos_profile_sensor_data)
         self.pub_relay = self.create_publisher(Int8MultiArray, "turntable/relay_command",
@@ -169,17 +188,14 @@ class ControllerNode(Node):
         self.pub_state = self.create_publisher(
             Float64MultiArray, "controller/state",
             QoSProfile(depth=int(STATE_HISTORY_S * self.section.core.rate_hz)))
-        self.pub_diag = self.create_publisher(
-            DiagnosticArray, "/diagnostics", QoSProfile(depth=10))
         self.feedback_sub = self.create_subscription(
             JointState, "turntable/joint_states", self.on_feedback, qos_profile_sensor_data)
-        self.create_subscription(JointState, "attitude/setpoint", self.on_setpoint,
-                                 QoSProfile(depth=10))
-        self.create_service(Trigger, "~/reset", self.on_reset)
-        self.create_service(SetBool, "~/enable", self.on_enable)
-        self.add_on_set_parameters_callback(self.on_set_parameters)
-        self.timer = self.create_timer(self.section.core.dt_s, self.on_tick)
-        self.diag_timer = self.create_timer(0.5, self.publish_diagnostics)
+        self._entities = [
+            self.pub_effort, self.pub_relay, self.pub_plan, self.pub_state, self.feedback_sub,
+            self.create_subscription(JointState, "attitude/setpoint", self.on_setpoint,
+                                     QoSProfile(depth=10)),
+            self.create_service(Trigger, "~/reset", self.on_reset),
+            self.create_service(SetBool, "~/enable", self.on_enable)]
         # every stream is numbered (recording/seq.py): the last layout dimension's label
         self._state_msg = self._make_state_msg()
         self._effort_msg = self._make_command_msg(Float64MultiArray)
@@ -187,9 +203,50 @@ class ControllerNode(Node):
         self.sent = {"effort": 0, "relay": 0, "state": 0, "plan": 0}
         self._relay_listened = True         # until the first diagnostics look
         self.get_logger().info(
-            f"controlling {list(self.axes)} with '{self.section.core.controller_type}' at "
+            f"configured: {list(self.axes)} with '{self.section.core.controller_type}' at "
             f"{self.section.core.rate_hz:.0f} Hz (kernels ready in {self.kernel_ready_s:.2f} s"
             f"{'' if kernel.HAVE_NUMBA else ', numba absent: running them as Python'})")
+
+    def activate(self):
+        # bumpless, as a fresh start: a new loop that starts every axis on the first
+        # sample it takes, with nothing of before the deactivate (no sample, clock, command
+        # or plan to catch up on or predict with). Setpoints an operator sent stay; an axis
+        # that only held where it was holds where it is now.
+        self.loop = None
+        self._build(self.section)
+        self.measured = {}
+        self.setpoint = {a: d for a, d in self.setpoint.items() if a in self.commanded}
+        self._last_tick = None
+        self.timer = self.create_timer(self.section.core.dt_s, self.on_tick)
+        held = ", ".join(f"{a} {self.setpoint[a]:.4f} deg" for a in self.axes
+                         if a in self.setpoint) or "none yet (hold where the axes are)"
+        self.get_logger().info(f"active: controlling; setpoints {held}")
+
+    def deactivate(self):
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+            self.timer = None
+        # zero torque and relay off at once (a plan in flight is replaced by the command),
+        # then silence: the drive's loss action (brake by default) holds the axes
+        n = len(self.axes)
+        self._relay_listened = True
+        self._publish([0.0] * n, [0] * n)
+        self.get_logger().warning("inactive: zero torque and relay off sent, no commands "
+                                  "until activate (the drive's loss action holds the axes)")
+        self.publish_diagnostics()
+
+    def release(self):
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+            self.timer = None
+        for e in self._entities:
+            for destroy in (self.destroy_publisher, self.destroy_subscription,
+                            self.destroy_service):
+                if destroy(e):
+                    break
+        self._entities = []
+        self.loop = None
+        self.section = None
 
     @property
     def feedback_at(self):
@@ -223,6 +280,9 @@ class ControllerNode(Node):
         self.per_u = section.torque_per_u_nm()
 
     def on_set_parameters(self, params):
+        refused = self.structural_change(params)
+        if refused:
+            return SetParametersResult(successful=False, reason=refused)
         values = values_of(self, self._names)
         for p in params:
             if p.name not in values:
@@ -232,6 +292,8 @@ class ControllerNode(Node):
             section = controller_section(values)
         except ParameterError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
+        if self.loop is None or self._reconfigure:
+            return SetParametersResult(successful=True)   # built at configure / activate
         # all or nothing: the new controllers start bumplessly on the current measurement
         self.section = section
         self._build(section)
@@ -290,6 +352,7 @@ class ControllerNode(Node):
                                        "clamped", throttle_duration_sec=1.0)
                 d = min(hi, max(lo, d))
             self.setpoint[a] = d
+            self.commanded.add(a)
 
     # --- services ----------------------------------------------------------------------
     def on_reset(self, request, response):
@@ -466,6 +529,9 @@ class ControllerNode(Node):
         return out
 
     def publish_diagnostics(self):
+        if not self.active:
+            self._publish_idle_status()
+            return
         # relay commands go out while a node other than a recorder subscribes (a plant in
         # relay mode, an operator's echo): for a recording they would repeat the relay
         # column of controller/state, at the cost of 500 messages a second to record
@@ -517,10 +583,27 @@ class ControllerNode(Node):
         vals.update(duplicates=self.duplicates, setpoints_received=self.setpoints_received,
                     ticks=self.ticks, overruns=self.overruns, missed_cycles=self.loop.missed,
                     non_finite_outputs=self.loop.non_finite,
-                    enabled=self.enabled,
+                    enabled=self.enabled, lifecycle_state=self.lifecycle_state,
                     controller_type=self.section.core.controller_type,
                     scheduling=realtime.describe())
         vals.update({k: round(v, 3) for k, v in self.loop_stats().items()})
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in vals.items()]
+        msg = DiagnosticArray(status=[st])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(msg)
+
+    def _publish_idle_status(self):
+        """/diagnostics while not active: WARN, the lifecycle state, no commands sent."""
+        state = self.lifecycle_state
+        text = {"unconfigured": "unconfigured: no commands (configure, then activate)",
+                "inactive": "inactive: no commands; zero torque and relay off were sent, "
+                            "the drive's loss action holds the axes"}
+        st = DiagnosticStatus(name="adrc_attitude: controller", hardware_id="turntable",
+                              level=DiagnosticStatus.WARN,
+                              message=text.get(state, f"{state}: no commands"))
+        vals = {"lifecycle_state": state, "scheduling": realtime.describe()}
+        if self.config_error is not None:
+            vals["configure_error"] = str(self.config_error)
         st.values = [KeyValue(key=k, value=str(v)) for k, v in vals.items()]
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = self.get_clock().now().to_msg()

@@ -139,43 +139,77 @@ def _settings(args, phase_text: str, timing_text: str = "", fixed=None):
             "fixed": dict(sorted((fixed or {}).items()))}
 
 
+SCHEMA_TRIES = 20          # workers creating one server's schema at once: retry this often
+SETTINGS_WAIT_S = 30.0     # how long a worker waits for the study's creator to describe it
+
+
 def _storage(url):
     import optuna
+    import sqlalchemy.exc
     # heartbeats are Optuna-experimental, and meant for study.optimize; this tool records
     # them itself around each batch (work), which is what they are for
     warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
     warnings.filterwarnings("ignore", message="Heartbeat of storage")
-    try:
-        return optuna.storages.RDBStorage(url, heartbeat_interval=HEARTBEAT_S,
-                                          grace_period=GRACE_S)
-    except Exception as exc:            # SQLAlchemy's errors name the URL's problem
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise TuneError(f"cannot open storage {url!r}: {msg}") from None
+    for attempt in range(SCHEMA_TRIES):
+        try:
+            return optuna.storages.RDBStorage(url, heartbeat_interval=HEARTBEAT_S,
+                                              grace_period=GRACE_S)
+        except (sqlalchemy.exc.IntegrityError, sqlalchemy.exc.ProgrammingError) as exc:
+            # two workers creating Optuna's tables on a fresh server at once: the second's
+            # CREATE waits for the first's transaction, then fails on the catalogue's unique
+            # keys (PostgreSQL: "pg_type_typname_nsp_index"). The tables exist by then.
+            if attempt + 1 == SCHEMA_TRIES:
+                raise TuneError(f"cannot open storage {url!r}: {_first_line(exc)}") from None
+            time.sleep(0.1 * (attempt + 1))
+        except Exception as exc:            # SQLAlchemy's errors name the URL's problem
+            raise TuneError(f"cannot open storage {url!r}: {_first_line(exc)}") from None
+
+
+def _first_line(exc):
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
 
 
 def _open_study(url, name, settings, population, seed, start=None):
+    """Create the study, or join it. Only the worker that created it (or resumes one that
+    was never described) stores the settings and enqueues the start trial; a worker that
+    joins waits for them, so workers started at the same instant agree on one study."""
     import optuna
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     storage = _storage(url)
     sampler = optuna.samplers.NSGAIISampler(population_size=population, seed=seed)
+    kw = dict(storage=storage, study_name=name, sampler=sampler)
     try:
-        study = optuna.create_study(storage=storage, study_name=name, sampler=sampler,
-                                    directions=["minimize"] * len(tuning.OBJECTIVES),
-                                    load_if_exists=True)
+        try:
+            study = optuna.create_study(directions=["minimize"] * len(tuning.OBJECTIVES),
+                                        **kw)
+            created = True
+        except optuna.exceptions.DuplicatedStudyError:
+            study = optuna.load_study(**kw)
+            created = False
     except Exception as exc:
-        raise TuneError(f"cannot open study {name!r} in {url!r}: "
-                        f"{str(exc).splitlines()[0]}") from None
-    stored = study.user_attrs.get("settings")
+        raise TuneError(f"cannot open study {name!r} in {url!r}: {_first_line(exc)}") from None
+    stored = None if created else _wait_for_settings(study)
     if stored is None:
-        study.set_user_attr("settings", settings)
         if start:     # the phase's own gains, clipped into the ranges, are the first trial
             study.enqueue_trial(start, user_attrs={"start": "the phase file's gains, "
                                                             "clipped into the ranges"})
+        study.set_user_attr("settings", settings)     # last: a joining worker waits for it
     elif stored != settings:
         diff = sorted(k for k in settings if stored.get(k) != settings[k])
         raise TuneError(f"study {name!r} was made with other settings ({', '.join(diff)}); "
                         "pass another --study or the same settings")
     return study
+
+
+def _wait_for_settings(study):
+    """The settings the study's creator stored, waited for up to ``SETTINGS_WAIT_S``; None
+    if it never stored them (a creator that died before: this worker takes over)."""
+    deadline = time.monotonic() + SETTINGS_WAIT_S
+    while True:
+        stored = study.user_attrs.get("settings")
+        if stored is not None or time.monotonic() > deadline:
+            return stored
+        time.sleep(0.2)
 
 
 def _alive(study):
@@ -268,6 +302,29 @@ def _generation(study, storage, phase, runs, ranges, target, population, batch, 
         study.tell(t, values)
         done.append(t.number)
     return False
+
+
+def _settle(study):
+    """Wait until no trial of the study is running (another machine's last batch), failing
+    the stale ones as Optuna's heartbeat rule allows; bounded by the heartbeat's grace."""
+    from optuna.trial import TrialState
+    import optuna
+    deadline = time.monotonic() + GRACE_S + 2 * HEARTBEAT_S
+    while time.monotonic() < deadline:
+        optuna.storages.fail_stale_trials(study)
+        if not study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+            return
+        time.sleep(0.5)
+
+
+def _by_worker(study):
+    """Complete trials per worker (host:pid) that evaluated them."""
+    from optuna.trial import TrialState
+    out = {}
+    for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+        w = t.user_attrs.get("worker", "?")
+        out[w] = out.get(w, 0) + 1
+    return out
 
 
 def evaluated(study):
@@ -375,6 +432,7 @@ def main(argv=None):
         print(f"tune: stopped; the study is kept in {url}: run the same command to resume",
               file=sys.stderr)
         return 130
+    _settle(study)              # other machines' trials in flight: chosen from all of them
     wall = time.monotonic() - t0
     ev = evaluated(study)
     if not ev:
@@ -387,7 +445,6 @@ def main(argv=None):
                            tuning.design(args.held_out // 2, args.held_out - args.held_out // 2,
                                          args.seed + tuning.HELD_OUT_OFFSET, args.wide),
                            timing=model)[0]
-    n_asked = len(study.get_trials(deepcopy=False))
     header = [
         f"Tuned by: tune {phase_path} --controller {args.controller} --trials {args.trials} "
         f"--seed {args.seed}" + (f" --actuator {args.actuator}" if args.actuator else "")
@@ -397,7 +454,7 @@ def main(argv=None):
         + (f" --max-switching {args.max_switching:g}" if args.max_switching else "")
         + (f" --min-wide {args.min_wide:g}" if args.min_wide is not None else ""),
         f"study {name!r} (NSGA-II, population {args.population}), {args.trials} complete "
-        f"trials ({n_asked} asked), chosen trial #{best.number}",
+        f"trials, chosen trial #{best.number}",
         f"design: {args.nominal} nominal + {args.mild} mild-joint runs"
         + (f" + {args.wide} wide-joint runs" if args.wide else "")
         + (f", controller ticks from the timing model {args.timing}" if args.timing else "")
@@ -412,14 +469,14 @@ def main(argv=None):
         + (f", wide pass {held.wide_pass_share:.3f}" if held.wide_runs else "")
         + f", switching {held.switches_per_s:.2f} /s (nominal "
         f"{held.nominal_switches_per_s:.2f} /s), settle {held.settle_s:.3f} s",
-        f"search wall time {wall:.0f} s with {args.workers} worker(s)",
         "",
     ]
     tuning.write_tuned(phase_path, out, args.controller, values, header,
                        f"tuned ({name} #{best.number})", actuator=args.actuator, fixed=fixed)
     summary = {"study": name, "storage": url, "out": str(out), "trial": best.number,
                "params": values, "design": e.__dict__, "held_out": held.__dict__,
-               "wall_s": round(wall, 1), "workers": args.workers}
+               "wall_s": round(wall, 1), "workers": args.workers,
+               "trials_by_worker": _by_worker(study)}
     print(json.dumps(json_safe(summary), indent=1))
     return 0
 
