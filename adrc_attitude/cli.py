@@ -11,8 +11,8 @@ from adrc_attitude.recording.bag import BagError
 def run_main(main, argv=None):
     """Call ``main(argv)``; a known input error prints one line to stderr and exits 2.
     A tool that joins the DDS graph (bench, replay, the benchmarks) does so with the
-    project's Fast DDS profile (:func:`sim_plant.dds.use_dds_profile`)."""
-    from sim_plant.dds import use_dds_profile
+    project's Fast DDS profile (:func:`adrc_attitude.base.dds.use_dds_profile`)."""
+    from adrc_attitude.base.dds import use_dds_profile
     use_dds_profile()
     try:
         return main(argv)

@@ -8,9 +8,9 @@ order of ``axes``.
 """
 from dataclasses import dataclass, fields
 
-from .typed import check_finite_floats, finite, from_mapping, require
+from adrc_attitude.base.axes import AXES
+from adrc_attitude.base.typed import check_finite_floats, finite, from_mapping, require
 
-AXES = ("rx", "ry", "rz")   # body x, y, z of Euler's equation
 LOSS_ACTIONS = ("brake", "coast")
 
 

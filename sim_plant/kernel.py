@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from . import noise
-from .compiled import HAVE_NUMBA, jit, prange
+from adrc_attitude.base.compiled import HAVE_NUMBA, jit, prange
 from .noise import R as ZIG_R, TWO53, ZIG_F, ZIG_X, normal as _normal_py
 
 

@@ -21,10 +21,10 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, Header, Int8MultiArray
 
-from . import realtime
-from .managed import ManagedNode
-from .ros import declare, declare_from, declare_realtime, spin_node, values_of
-from .typed import require
+from adrc_attitude.base import realtime
+from adrc_attitude.base.managed import ManagedNode
+from adrc_attitude.base.ros import declare, declare_from, declare_realtime, spin_node, values_of
+from adrc_attitude.base.typed import require
 from .config import PlantConfig
 from . import kernel
 from .drive import Drive

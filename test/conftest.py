@@ -18,7 +18,7 @@ if str(ROOT) not in sys.path:
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 # this process is a DDS participant too (probes, injectors): it takes the project's Fast DDS
 # profile (config/dds/), as the processes it starts do
-from sim_plant.dds import use_dds_profile  # noqa: E402
+from adrc_attitude.base.dds import use_dds_profile  # noqa: E402
 use_dds_profile()
 
 
@@ -34,7 +34,7 @@ def next_domain_id():
     """A ROS_DOMAIN_ID of this test process's own: pytest-xdist workers or parallel runs of
     the suite do not hear each other (base from the pid, then one per call). The
     shared-memory ports a killed participant left on it go first (as ``ros_env`` does)."""
-    from sim_plant.dds import remove_stale_shm
+    from adrc_attitude.base.dds import remove_stale_shm
     _domain[0] += 1
     domain = 10 + (os.getpid() * 7 + _domain[0]) % 80
     remove_stale_shm(domain)

@@ -1,6 +1,6 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""How the kernels are compiled (:mod:`sim_plant.compiled`): a cached kernel that calls a
+"""How the kernels are compiled (:mod:`adrc_attitude.base.compiled`): a cached kernel that calls a
 kernel of another file is rebuilt when that file changes.
 
 Reference: what a fresh process computes after the edit (the callee's new value), against
@@ -14,14 +14,14 @@ import textwrap
 
 import pytest
 
-from sim_plant.compiled import HAVE_NUMBA, source_stamp
+from adrc_attitude.base.compiled import HAVE_NUMBA, source_stamp
 
 from conftest import ROOT
 
 pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba is what caches")
 
 CALLEE = """
-from sim_plant.compiled import jit
+from adrc_attitude.base.compiled import jit
 
 @jit()
 def g():
@@ -30,7 +30,7 @@ def g():
 
 CALLERS = """
 import callee
-from sim_plant.compiled import jit
+from adrc_attitude.base.compiled import jit
 
 @jit(depends=(callee.__file__,))
 def follows():

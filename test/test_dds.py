@@ -13,8 +13,8 @@ import time
 
 import pytest
 
-from sim_plant.dds import (DDS_PROFILE, DDS_PROFILE_ENV, SHM_PROFILE, dds_profile,
-                           use_dds_profile)
+from adrc_attitude.base.dds import (DDS_PROFILE, DDS_PROFILE_ENV, SHM_PROFILE, dds_profile,
+                                    use_dds_profile)
 
 
 def test_a_process_gets_the_default_profile_unless_it_opts_in_or_chose_one():
@@ -149,7 +149,7 @@ def test_a_killed_participants_port_goes_before_the_next_graph_on_its_domain():
     """A SIGKILLed participant leaves its port file; Fast DDS would open it again, with the
     default 512-message queue it was made with, for the next participant of that number."""
     from conftest import next_domain_id
-    from sim_plant.dds import domain_ports, remove_stale_shm
+    from adrc_attitude.base.dds import domain_ports, remove_stale_shm
     from adrc_attitude.nodes.processes import ros_env
     domain = next_domain_id()
     env = ros_env(domain)
@@ -186,7 +186,7 @@ def test_a_port_whose_lock_someone_holds_stays_though_no_process_here_maps_it(tm
     """The lock is what a participant in another container (sharing /dev/shm, invisible in
     this /proc) would hold: its port is kept. Released, the port is stale and goes."""
     import fcntl
-    from sim_plant.dds import domain_ports, remove_stale_shm
+    from adrc_attitude.base.dds import domain_ports, remove_stale_shm
     port = f"fastrtps_port{domain_ports(7)[11]}"
     for f in (port, port + "_el", f"sem.{port}_mutex"):
         (tmp_path / f).write_bytes(b"\0" * 64)
@@ -207,7 +207,7 @@ def test_stale_segments_go_and_held_or_young_ones_stay(tmp_path):
     profile) goes once it is old enough and nobody holds its lock; a held one and a young
     one stay, and so does anything else in the folder."""
     import fcntl
-    from sim_plant.dds import remove_stale_shm
+    from adrc_attitude.base.dds import remove_stale_shm
     old, held, young = "fastrtps_0123456789abcdef", "fastrtps_fedcba9876543210", \
         "fastrtps_00000000000000aa"
     for name in (old, held, young):

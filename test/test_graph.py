@@ -68,7 +68,7 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     paper = sorted(p.name for p in (ROOT / "config" / "paper").glob("*.yaml"))
     assert sorted(os.listdir(os.path.join(share, "config", "paper"))) == paper and paper
     # the Fast DDS profiles the nodes pick up when started like ``ros2 run``
-    from sim_plant.dds import PROFILES, dds_profile
+    from adrc_attitude.base.dds import PROFILES, dds_profile
     for name in PROFILES:
         assert dds_profile(name) == os.path.join(share, name)
         assert open(dds_profile(name)).read() == (ROOT / name).read_text()

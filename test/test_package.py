@@ -89,7 +89,7 @@ def _imports_of_file(path):
 
 # adrc_attitude's rooms, lowest first: a room imports only from the rooms before it and
 # from itself (``cli`` is the tools' and nodes' shared error plumbing, above recording)
-ROOMS = ("core", "sim", "recording", "cli", "nodes", "tools")
+ROOMS = ("base", "core", "sim", "recording", "cli", "nodes", "tools")
 
 
 def _room(name):
@@ -98,13 +98,18 @@ def _room(name):
 
 
 def test_imports_point_one_way():
-    """sim_plant is the lower layer: it imports nothing of adrc_attitude. In adrc_attitude
-    the rooms point one way: core (the laws) <- sim (phase files, run loops, scoring,
-    timing, campaign) <- recording <- nodes <- tools. core, sim and recording import no
-    rclpy or message package."""
+    """The controller never needs the simulator: ``base`` (what both use) and ``core``
+    (the laws) import nothing of sim_plant, and sim_plant imports nothing of adrc_attitude
+    but ``base``. In adrc_attitude the rooms point one way: base <- core <- sim (phase
+    files, run loops, scoring, timing, campaign: the simulator's users) <- recording <-
+    nodes <- tools. core, sim and recording import no rclpy or message package."""
     wrong = []
     for mod, names in _imports_of("sim_plant").items():
-        wrong += [(mod, n) for n in names if n.split(".")[0] == "adrc_attitude"]
+        wrong += [(mod, n) for n in names if n.split(".")[0] == "adrc_attitude"
+                  and _room(n) != "base"]
+    for room in ("base", "core"):
+        for mod, names in _imports_of(f"adrc_attitude/{room}").items():
+            wrong += [(mod, n) for n in names if n.split(".")[0] == "sim_plant"]
     # sim and recording may look files up through the ament index (no rclpy): the
     # installed phase files, the .msg definitions
     no_ros = {"core": set(), "sim": {"ament_index_python"},

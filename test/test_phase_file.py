@@ -1,7 +1,11 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
 """Malformed phase files are refused with a message naming the file, section and parameter;
-the command line prints that one line and exits 2 (no traceback)."""
+the command line prints that one line and exits 2 (no traceback); what README.md and
+docs/SCENARIOS.md state of the shipped gains is what the files hold."""
+import dataclasses
+import math
+import re
 import subprocess
 import sys
 
@@ -105,3 +109,42 @@ def test_the_plan_covers_its_seconds_in_control_periods():
     assert controller_section({"rate_hz": 500.0}).plan_steps == 25
     assert controller_section({"rate_hz": 500.0, "command_plan_s": 0.0}).plan_steps == 0
     assert controller_section({"rate_hz": 500.0, "output_mode": "relay"}).plan_steps == 0
+
+
+# `name: value` in backticks: how README.md and docs/SCENARIOS.md state a shipped gain
+STATED = re.compile(r"`([a-z][a-z0-9_]*): ([^`]+)`")
+
+
+def _shipped(path, name):
+    """The controller's value of ``name`` in a shipped file: the file's, else the default
+    the node declares (None: not a controller parameter)."""
+    from adrc_attitude.core.config import ControllerConfig
+    from adrc_attitude.sim.phase import CONTROLLER_NODE_PARAMS
+    params = yaml.safe_load(path.read_text())["controller"]["ros__parameters"]
+    if name in params:
+        return params[name]
+    if name in CONTROLLER_NODE_PARAMS:
+        return CONTROLLER_NODE_PARAMS[name]
+    fields = {f.name: f for f in dataclasses.fields(ControllerConfig)}
+    return fields[name].default if name in fields else None
+
+
+@pytest.mark.parametrize("doc", ["README.md", "docs/SCENARIOS.md"])
+def test_every_stated_gain_is_the_shipped_files(doc):
+    """Each `name: value` the document states of a controller parameter holds in every
+    shipped phase file (the file's line, or the node's default where the file has none)."""
+    stated = [(n, v) for n, v in STATED.findall((ROOT / doc).read_text())
+              if _shipped(PHASE_FILES[0], n) is not None]
+    wrong = []
+    for name, text in stated:
+        value = yaml.safe_load(text)
+        for path in PHASE_FILES:
+            have = _shipped(path, name)
+            same = (math.isclose(float(have), float(value), rel_tol=1e-9)
+                    if isinstance(value, (int, float)) and not isinstance(value, bool)
+                    else have == value)
+            if not same:
+                wrong.append(f"{doc}: `{name}: {text}`, {path.name} has {have!r}")
+    assert not wrong, "\n".join(wrong)
+    if doc == "README.md":
+        assert len(stated) >= 4, stated     # the statements are found at all

@@ -245,6 +245,6 @@ def test_with_no_command_a_coasting_drive_gives_zero_torque():
 
 
 def test_a_bad_loss_action_is_refused_by_name():
-    from sim_plant.typed import ParameterError
+    from adrc_attitude.base.typed import ParameterError
     with pytest.raises(ParameterError, match="loss_action"):
         plant(loss_action="stop")

@@ -1,6 +1,6 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""Real-time scheduling of the loop nodes' processes (sim_plant/realtime.py,
+"""Real-time scheduling of the loop nodes' processes (adrc_attitude/base/realtime.py,
 docs/realtime.md): the request validated, granted where the OS allows it (every thread,
 later ones too), refused cleanly where it does not, and a runaway thread at priority put
 back at normal priority (or killed) by the kernel's RLIMIT_RTTIME."""
@@ -13,7 +13,7 @@ import time
 
 import pytest
 
-from sim_plant.realtime import RUNAWAY_KILL_S, RUNAWAY_S, ParameterError, Realtime
+from adrc_attitude.base.realtime import RUNAWAY_KILL_S, RUNAWAY_S, ParameterError, Realtime
 
 
 def _may_raise_priority():
@@ -70,7 +70,7 @@ def test_a_phase_file_may_carry_it_and_a_bad_value_names_the_section(tmp_path):
 
 STATE_OF_THREADS = """
 import os, threading, time
-from sim_plant import realtime
+from adrc_attitude.base import realtime
 started = threading.Event()
 before = threading.Thread(target=lambda: started.wait(5.0)); before.start()
 state = realtime.apply(realtime.Realtime(thread_priority=PRIO, lock_memory=True))
@@ -111,7 +111,7 @@ def test_refused_it_says_so_and_runs_at_normal_priority():
 
 RUNAWAY = """
 import os, sys, time
-from sim_plant import realtime
+from adrc_attitude.base import realtime
 said = []
 realtime.apply(realtime.Realtime(thread_priority=10, lock_memory=False), on_demote=said.append)
 t0 = time.monotonic()
@@ -136,7 +136,7 @@ def test_a_runaway_python_loop_at_priority_is_put_back_at_normal_priority():
 @pytest.mark.skipif(not _may_raise_priority(), reason="this user may not raise its priority")
 def test_a_runaway_that_python_cannot_interrupt_is_killed_by_the_kernel():
     code = """
-    from sim_plant import realtime
+    from adrc_attitude.base import realtime
     realtime.apply(realtime.Realtime(thread_priority=10, lock_memory=False))
     sum(range(10 ** 12))                    # one C call: no Python signal handler runs
     """

@@ -10,7 +10,7 @@ from the phase file; both go through :func:`ControllerConfig.from_mapping`.
 from dataclasses import dataclass, field, fields
 
 from .errors import ParameterError, require
-from sim_plant.typed import check_finite_floats, from_mapping
+from adrc_attitude.base.typed import check_finite_floats, from_mapping
 from .neso import euler_stable, hurwitz, linear_error_poly
 
 CONTROLLER_TYPES = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")

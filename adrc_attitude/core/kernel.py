@@ -18,7 +18,7 @@ functions run as Python, slower and identical in result.
 """
 import math
 
-from sim_plant.compiled import HAVE_NUMBA, jit as _jit  # noqa: F401 (HAVE_NUMBA: said)
+from adrc_attitude.base.compiled import HAVE_NUMBA, jit as _jit  # noqa: F401 (HAVE_NUMBA: said)
 
 # --- the controller kinds, as the kernel's numbers ---------------------------------------
 KINDS = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")

@@ -25,11 +25,11 @@ from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core.loop import ControlLoop
 from adrc_attitude.sim.phase import CONTROLLER_NODE_PARAMS, controller_section
 from adrc_attitude.recording.seq import seq_label
-from sim_plant import realtime
-from sim_plant.managed import ManagedNode
-from sim_plant.ros import (declare, declare_from, declare_realtime, param_value, spin_node,
-                           values_of)
-from sim_plant.config import AXES
+from adrc_attitude.base import realtime
+from adrc_attitude.base.managed import ManagedNode
+from adrc_attitude.base.ros import (declare, declare_from, declare_realtime, param_value,
+                                    spin_node, values_of)
+from adrc_attitude.base.axes import AXES
 
 RAD2DEG = 180.0 / math.pi
 NODE_DOCS = {
@@ -123,7 +123,7 @@ def joint_efforts(msg, wanted):
 
 
 class ControllerNode(ManagedNode):
-    """The attitude loop under the ROS 2 lifecycle (sim_plant/managed.py): configure
+    """The attitude loop under the ROS 2 lifecycle (adrc_attitude/base/managed.py): configure
     builds the controllers and the topics, activate starts the control timer on the
     current measurement, deactivate sends zero torque and relay off and stops it."""
 
@@ -148,7 +148,7 @@ class ControllerNode(ManagedNode):
         self.diag_timer = self.create_timer(0.5, self.publish_diagnostics)
         self.start()
 
-    # --- lifecycle (sim_plant/managed.py) ----------------------------------------------
+    # --- lifecycle (adrc_attitude/base/managed.py) ----------------------------------------------
     def configure(self):
         self.section = controller_section(values_of(self, self._names))   # raises if bad
         self.axes = self.section.axes

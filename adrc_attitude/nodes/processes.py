@@ -28,13 +28,13 @@ def command_for(exe):
 
 def ros_env(domain_id):
     """The environment of a process the project starts on ``domain_id``: DDS on this host,
-    the project's Fast DDS profile (:func:`sim_plant.dds.use_dds_profile`); the domain's
+    the project's Fast DDS profile (:func:`adrc_attitude.base.dds.use_dds_profile`); the domain's
     stale shared-memory ports (a killed participant's) are removed first."""
     env = dict(os.environ)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
-    from sim_plant.dds import remove_stale_shm, use_dds_profile
+    from adrc_attitude.base.dds import remove_stale_shm, use_dds_profile
     remove_stale_shm(domain_id)
     return use_dds_profile(env)
 

@@ -27,7 +27,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
-from sim_plant.ros import declare, spin_node, values_of
+from adrc_attitude.base.ros import declare, spin_node, values_of
 
 
 def message_class(type_name):

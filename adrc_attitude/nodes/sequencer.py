@@ -22,7 +22,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Header
 
 from adrc_attitude.sim.schedule import schedule_section
-from sim_plant.ros import declare, spin_node, values_of
+from adrc_attitude.base.ros import declare, spin_node, values_of
 
 
 WAIT_POLL_S = 0.05          # [s] how often the subscriber is looked for before the start

@@ -15,7 +15,7 @@ import math
 
 from adrc_attitude.core import kernel as C
 from sim_plant import kernel as K, noise
-from sim_plant.compiled import inlined, jit, prange
+from adrc_attitude.base.compiled import inlined, jit, prange
 
 RAD2DEG = 180.0 / math.pi
 # the kernels this loop is built of (its cache follows their files), and the ones it calls

@@ -7,7 +7,7 @@ the nodes build, so a file refused here is refused by the nodes too.
 
 Sections: ``controller`` (node parameters plus every :class:`ControllerConfig` field),
 ``plant`` (:class:`PlantConfig`); both may also hold the process's real-time parameters
-(:data:`sim_plant.realtime.PARAMS`, validated here, used only by the live nodes);
+(:data:`adrc_attitude.base.realtime.PARAMS`, validated here, used only by the live nodes);
 ``sequencer`` (the setpoint schedule) and ``scoring`` (acceptance figures; no node reads
 it).
 """
@@ -21,7 +21,7 @@ from adrc_attitude.core.config import ControllerConfig
 from adrc_attitude.core.errors import ParameterError, finite, require
 from sim_plant.config import AXES, LOSS_ACTIONS, PlantConfig
 from sim_plant.plant import COMMAND_TIMEOUT_S
-from sim_plant.realtime import pop_realtime
+from adrc_attitude.base.realtime import pop_realtime
 
 from .schedule import Schedule, schedule_section  # noqa: F401 (the phase's section)
 

@@ -5,7 +5,7 @@ validation. Light on purpose: the sequencer node imports it, and nothing of the 
 law or the plant's kernels."""
 from dataclasses import dataclass
 
-from sim_plant.typed import finite, require
+from adrc_attitude.base.typed import finite, require
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,7 @@
 
 Four bare rclpy processes, one per node of a bench run (plant, controller, recorder,
 sequencer), with the same topics, QoS, rates and message sizes and the same executor
-(:func:`sim_plant.ros.make_executor`), and no computation: each publisher sends, at its
+(:func:`adrc_attitude.base.ros.make_executor`), and no computation: each publisher sends, at its
 topic's rate in the recording, one message of that recording (deserialized once, so each
 send serialises as the node's does); each subscription's callback returns at once; the
 bare recorder subscribes to everything, raw, as the recorder does, and writes nothing.
@@ -108,7 +108,7 @@ def _bare_node(role, spec):
 
 def bare_main(role, spec_path):
     import rclpy
-    from sim_plant.ros import make_executor
+    from adrc_attitude.base.ros import make_executor
     spec = json.loads(pathlib.Path(spec_path).read_text())
     rclpy.init()
     node = _bare_node(role, spec)

@@ -173,7 +173,7 @@ def batch_section(phase, runs):
     thread), measured in this process and their ratio. The variants are timed in turn,
     :data:`REPEAT` rounds, each figure its best: a slow spell of the shared machine then
     slows one round of every variant, not every round of one."""
-    from sim_plant.compiled import set_threads
+    from adrc_attitude.base.compiled import set_threads
     # the first run of a process pays for loading the kernels, the thread pool's start
     # and the first touch of its arrays: a scalar run and a small batch first, so that no
     # variant carries that

@@ -216,7 +216,7 @@ def main(argv=None):
     import argparse
     import json
     import os
-    from sim_plant.dds import DDS_PROFILE, dds_profile
+    from adrc_attitude.base.dds import DDS_PROFILE, dds_profile
     p = argparse.ArgumentParser(prog="stress", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="what", required=True)
     sub.add_parser("bystander", help="one bystander, until stopped")

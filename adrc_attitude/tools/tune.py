@@ -38,7 +38,7 @@ from adrc_attitude.sim.phase import PhaseFileError, load_phase
 from adrc_attitude.sim.simulation import with_actuator, with_controller
 from adrc_attitude.sim import tuning
 from adrc_attitude.sim.scoring import json_safe
-from sim_plant.compiled import set_threads
+from adrc_attitude.base.compiled import set_threads
 
 HEARTBEAT_S = 10
 GRACE_S = 60

@@ -142,9 +142,9 @@ def param_value(p: Parameter):
 
 
 def declare_realtime(node):
-    """Declare the real-time parameters (:data:`sim_plant.realtime.PARAMS`) on a loop node;
-    its :class:`~sim_plant.realtime.Realtime` request, which :func:`spin_node` applies once
-    the node is built."""
+    """Declare the real-time parameters (:data:`.realtime.PARAMS`) on a loop node; its
+    :class:`~.realtime.Realtime` request, which :func:`spin_node` applies once the node is
+    built."""
     for name, (default, doc) in realtime.PARAMS.items():
         declare(node, name, default, doc, read_only=True,
                 ptype=ParameterType.PARAMETER_INTEGER_ARRAY if name == "cpu_affinity"

@@ -25,8 +25,8 @@ def dds_profile(name=DDS_PROFILE):
         candidates.append(os.path.join(get_package_share_directory("adrc_attitude"), name))
     except (ImportError, LookupError, ValueError, OSError):
         pass
-    candidates.append(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
-        __file__))), name))
+    here = os.path.dirname(os.path.abspath(__file__))          # <tree>/adrc_attitude/base
+    candidates.append(os.path.join(os.path.dirname(os.path.dirname(here)), name))
     return next((c for c in candidates if os.path.isfile(c)), None)
 
 
