@@ -16,6 +16,7 @@ setup(
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml") + glob("config/*.json")),
         ("share/" + package_name + "/config/paper", glob("config/paper/*.yaml")),
+        ("share/" + package_name + "/config/onoff", glob("config/onoff/*.yaml")),
         ("share/" + package_name + "/config/dds", glob("config/dds/*.xml")),
     ] + [
         ("share/" + package_name + "/" + d, glob(d + "/*.yaml"))
@@ -46,6 +47,7 @@ setup(
             "live-acceptance = adrc_attitude.tools.live_acceptance:entry",
             "tune = adrc_attitude.tools.tune:entry",
             "benchmarks = adrc_attitude.tools.benchmarks:entry",
+            "ablation = adrc_attitude.tools.ablation:entry",
         ],
     },
 )

@@ -67,7 +67,8 @@ def params_args(path):
 # `live` (processes over DDS on this host). CI runs them all; `pytest -m unit` is the fast
 # loop. The tier follows the module (and one benchmark smoke test that starts processes).
 NODE_MODULES = {"test_controller_node", "test_fuzz", "test_plant_node"}
-LIVE_MODULES = {"test_graph", "test_faults", "test_recorder", "test_replay", "test_lifecycle"}
+LIVE_MODULES = {"test_graph", "test_faults", "test_recorder", "test_replay", "test_lifecycle",
+                "test_relay_live"}
 LIVE_TESTS = {"test_loop_benchmark_reports_every_figure",
               "test_with_the_profile_a_participant_opens_no_shared_memory_port"}
 

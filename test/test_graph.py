@@ -21,7 +21,7 @@ from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay",
                "rerun", "simulate", "compare", "phase-plane", "robustness", "timing",
-               "live-acceptance", "tune", "benchmarks")
+               "live-acceptance", "tune", "benchmarks", "ablation")
 
 
 @pytest.fixture(scope="module")
@@ -58,15 +58,16 @@ def test_every_executable_and_phase_file_is_installed(install, monkeypatch):
     share = get_package_share_directory("adrc_attitude")
     assert sorted(os.listdir(os.path.join(share, "config"))) == sorted(
         [p.name for p in PHASE_FILES]
-        + ["foxglove_layout.json", "timing_live_2core.json", "timing_stalls.json", "tuned",
-           "paper", "dds"])
+        + ["foxglove_layout.json", "timing_live_2core.json", "timing_live_tails.json",
+           "timing_stalls.json", "tuned", "paper", "onoff", "dds"])
     shipped = sorted(p.relative_to(ROOT / "config").as_posix()
                      for p in (ROOT / "config" / "tuned").glob("*/*.yaml"))
     installed = sorted(f"tuned/{c}/{f}" for c in os.listdir(os.path.join(share, "config", "tuned"))
                        for f in os.listdir(os.path.join(share, "config", "tuned", c)))
     assert installed == shipped and shipped
-    paper = sorted(p.name for p in (ROOT / "config" / "paper").glob("*.yaml"))
-    assert sorted(os.listdir(os.path.join(share, "config", "paper"))) == paper and paper
+    for d in ("paper", "onoff"):
+        files = sorted(p.name for p in (ROOT / "config" / d).glob("*.yaml"))
+        assert sorted(os.listdir(os.path.join(share, "config", d))) == files and files, d
     # the Fast DDS profiles the nodes pick up when started like ``ros2 run``
     from adrc_attitude.base.dds import PROFILES, dds_profile
     for name in PROFILES:

@@ -111,13 +111,16 @@ def test_shipped_phases_hold_with_at_most_5_transitions_per_second(path, seed):
 @pytest.mark.parametrize("path", PHASE_FILES, ids=lambda p: p.stem)
 @pytest.mark.parametrize("seed", [None, 5])
 def test_on_off_actuator_meets_the_acceptance_with_few_designed_pulses(path, seed):
-    """``--actuator relay`` on every shipped phase: the acceptance met and at most 10
-    transitions/s once settled (the target for an on/off actuator; docs/CHATTER.md's floor
-    for these disturbances is 1.5-3.6 /s), with pulses longer than one sample (the Schmitt
-    trigger's were one or two, docs/CHATTER.md "Why it chatters")."""
+    """``--actuator relay`` on every shipped phase, with the gains it runs there
+    (config/onoff/): the acceptance met and at most 10 transitions/s once settled (the
+    target for an on/off actuator; docs/CHATTER.md's floor for these disturbances is 1.5-3.6
+    /s), with pulses longer than one sample (the Schmitt trigger's were one or two,
+    docs/CHATTER.md "Why it chatters")."""
+    from adrc_attitude.sim.phase import for_actuator
     from adrc_attitude.sim.scoring import switching
     from adrc_attitude.sim.simulation import with_actuator
-    phase = with_actuator(load_phase(path), "relay")
+    assert for_actuator(path, "relay").parent.name == "onoff"
+    phase = with_actuator(load_phase(for_actuator(path, "relay")), "relay")
     plant = phase.plant.from_mapping({"seed": seed}, base=phase.plant) if seed else None
     logs = run_phase(phase, plant)
     for s in score_run(phase, logs):

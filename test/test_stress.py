@@ -76,3 +76,26 @@ def test_each_stress_kind_keeps_its_table_and_the_report_above_it(tmp_path):
     assert sorted(tables) == ["kill", "term"]
     assert "| phase2_separation_hold | 2 of 2 | 7.0 |" in tables["kill"]
     assert "| phase2_separation_hold | 0 of 2 | 25.0 |" in tables["term"]    # over 20 ms
+
+
+def test_the_on_off_section_and_the_stress_section_are_each_kept(tmp_path):
+    """live-acceptance --actuator relay writes its own section; a stress set written after
+    keeps it, and it stays before "Under stress", both after the plain runs."""
+    import argparse
+    from adrc_attitude.tools.live_acceptance import (ONOFF_HEADING, STRESS_HEADING,
+                                                     write_onoff, write_stress)
+    out = tmp_path / "LIVE.md"
+    out.write_text("# Live acceptance\n\nthe plain runs\n")
+    sw = [{"axis": "ry", "over_floor": 1.4, "transitions_per_s": 5.0}]
+    onoff = {"phase2_separation_hold": (PHASE2, [({**_live(6.0), "switching": sw}, None)])}
+    stress = {"phase2_separation_hold": (PHASE2, [(_live(6.0), None)])}
+    write_stress(argparse.Namespace(out=str(out), stress="kill", runs=1), stress, 60.0)
+    write_onoff(argparse.Namespace(out=str(out), actuator="relay", runs=1), onoff, 60.0)
+    write_stress(argparse.Namespace(out=str(out), stress="term", runs=1), stress, 60.0)
+    text = out.read_text()
+    assert text.startswith("# Live acceptance\n\nthe plain runs\n")
+    assert text.count(ONOFF_HEADING) == 1 and text.count(STRESS_HEADING) == 1
+    assert text.index(ONOFF_HEADING) < text.index(STRESS_HEADING)
+    assert "### kill:" in text and "### term:" in text
+    assert "| phase2_separation_hold | 1 of 1 | 0.0010 |" in text
+    assert "| ry 1.40 |" in text

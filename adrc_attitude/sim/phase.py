@@ -39,6 +39,19 @@ CONTROLLER_NODE_PARAMS = {
 MAX_PLAN_S = 1.0                         # [s] the longest plan a tick may send
 
 
+ONOFF_DIR = "onoff"      # beside a phase file: its gains tuned for the on/off actuator
+
+
+def for_actuator(path, actuator) -> pathlib.Path:
+    """The phase file to run ``path`` on ``actuator`` from: for the on/off actuator
+    (``relay``) the file of the same name in ``onoff/`` beside it, where there is one (the
+    same scenario with gains tuned for that actuator, ``tune --actuator relay``); else
+    ``path`` itself."""
+    path = pathlib.Path(path)
+    onoff = path.parent / ONOFF_DIR / path.name
+    return onoff if actuator == "relay" and onoff.is_file() else path
+
+
 def config_dir() -> pathlib.Path:
     """The folder of the shipped phase files: ``config/`` of the source tree when running
     from it, else the installed ``share/adrc_attitude/config`` (through the ament index)."""

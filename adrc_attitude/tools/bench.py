@@ -23,7 +23,7 @@ import sys
 import time
 
 from adrc_attitude.cli import run_main
-from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.phase import for_actuator, load_phase
 from adrc_attitude.sim.scoring import format_table, verdict
 from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, stop
 from adrc_attitude.sim.wire import score_wire
@@ -109,7 +109,10 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
     run_dir = pathlib.Path(run_dir if keep else tempfile.mkdtemp(prefix="bench-"))
     run_dir.mkdir(parents=True, exist_ok=True)
     if actuator:
-        _on_actuator(phase_file, run_dir / "phase.yaml", actuator)
+        src = for_actuator(phase_file, actuator)
+        if src != pathlib.Path(phase_file):
+            print(f"bench: the {actuator} actuator's gains from {src}", file=log, flush=True)
+        _on_actuator(src, run_dir / "phase.yaml", actuator)
         phase_file = run_dir / "phase.yaml"
         phase = load_phase(phase_file)
     else:
@@ -197,44 +200,52 @@ def main(argv=None):
     phase, scores, loop, (data, counts, gaps) = run_bench(args.phase_file, domain,
                                                           run_dir=run_dir,
                                                           actuator=args.actuator)
-    md = None
-    if run_dir is not None:
-        from adrc_attitude.tools.report import write_report
-        from adrc_attitude.sim.wire import series
-        md = write_report(run_dir, phase, scores, series(phase, data), counts, gaps)
+    from adrc_attitude.sim.wire import series
+    from adrc_attitude.tools.report import switching_rows, write_report
+    ser = series(phase, data)
+    switching = switching_rows(phase, ser)
+    md = write_report(run_dir, phase, scores, ser, counts, gaps) if run_dir else None
     loop["recorded_messages"] = sum(counts.values())
     ok, why = verdict(scores)
     keys = ("rate_hz", "period_err_p50_us", "period_err_p99_us", "period_err_max_us", "overruns",
             "missed_cycles", "ticks") + tuple(k for k in loop if k.startswith("cpu_"))
     stats = {k: loop.get(k) for k in keys}
     if args.json:
-        print(json.dumps({"phase": phase.name,
-                          "controller": phase.controller.core.controller_type,
-                          "passed": ok, "reasons": why, "loop": stats,
-                          "run_dir": str(run_dir) if run_dir else None,
-                          "topics": counts,
-                          "sequence": {t: g["sequence"] for t, g in gaps.items()
-                                       if "sequence" in g},
-                          "steps": [s.as_dict() for s in scores]}, indent=1))
+        from adrc_attitude.sim.scoring import json_safe
+        print(json.dumps(json_safe({
+            "phase": phase.name, "controller": phase.controller.core.controller_type,
+            "actuator": phase.plant.actuator_mode, "passed": ok, "reasons": why,
+            "loop": stats, "run_dir": str(run_dir) if run_dir else None, "topics": counts,
+            "sequence": {t: g["sequence"] for t, g in gaps.items() if "sequence" in g},
+            "steps": [s.as_dict() for s in scores], "switching": switching}), indent=1))
     else:
-        print(format_table(scores, f"phase {phase.name}, controller "
-                                   f"{phase.controller.core.controller_type}, live graph over "
-                                   "DDS, scored from the recording"))
-        cpus = ", ".join(f"{k[4:-4]} {v} %" for k, v in stats.items()
-                         if k.startswith("cpu_") and k != "cpu_total_pct")
-        print(f"loop: target {phase.controller.core.rate_hz:.0f} Hz, achieved "
-              f"{stats['rate_hz']} Hz; period error p50 {stats['period_err_p50_us']} us, p99 "
-              f"{stats['period_err_p99_us']} us, max {stats['period_err_max_us']} us; "
-              f"late ticks {stats['overruns']} of {stats['ticks']}, control periods caught up "
-              f"{stats['missed_cycles']}")
-        print(f"CPU of one core over the schedule: {cpus}; all {stats['cpu_total_pct']} %")
-        lost = ", ".join(f"{t} {g['sequence']['lost']} of {g['sequence']['published']}"
-                         for t, g in sorted(gaps.items()) if "sequence" in g)
-        print(f"lost in the recording (sequence numbers): {lost}")
-        print(f"acceptance: {'PASS' if ok else 'FAIL: ' + '; '.join(why)}")
+        _print_console(phase, scores, stats, gaps, switching, ok, why)
         if run_dir is not None:
             print(f"recorded: {run_dir} ({loop['recorded_messages']} messages; report {md})")
     return 0 if ok else 1
+
+
+def _print_console(phase, scores, stats, gaps, switching, ok, why):
+    from adrc_attitude.sim.scoring import switching_table
+    print(format_table(scores, f"phase {phase.name}, controller "
+                               f"{phase.controller.core.controller_type} on the "
+                               f"{phase.plant.actuator_mode} actuator, live graph over DDS, "
+                               "scored from the recording"))
+    if switching:
+        print("relay switching once settled, against the floor (docs/CHATTER.md):")
+        print("\n".join(switching_table(switching)))
+    cpus = ", ".join(f"{k[4:-4]} {v} %" for k, v in stats.items()
+                     if k.startswith("cpu_") and k != "cpu_total_pct")
+    print(f"loop: target {phase.controller.core.rate_hz:.0f} Hz, achieved "
+          f"{stats['rate_hz']} Hz; period error p50 {stats['period_err_p50_us']} us, p99 "
+          f"{stats['period_err_p99_us']} us, max {stats['period_err_max_us']} us; "
+          f"late ticks {stats['overruns']} of {stats['ticks']}, control periods caught up "
+          f"{stats['missed_cycles']}")
+    print(f"CPU of one core over the schedule: {cpus}; all {stats['cpu_total_pct']} %")
+    lost = ", ".join(f"{t} {g['sequence']['lost']} of {g['sequence']['published']}"
+                     for t, g in sorted(gaps.items()) if "sequence" in g)
+    print(f"lost in the recording (sequence numbers): {lost}")
+    print(f"acceptance: {'PASS' if ok else 'FAIL: ' + '; '.join(why)}")
 
 
 def entry():

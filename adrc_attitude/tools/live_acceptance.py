@@ -4,6 +4,7 @@
 
     live-acceptance [--runs N] [--seeds M] [--out LIVE.md] [--dir runs/live]
     live-acceptance --stress {kill,term,busy} [--runs N] [--out LIVE.md]
+    live-acceptance --actuator relay [--runs N] [--out LIVE.md]
 
 Runs every phase ``N`` times in a row as ``scripts/run.sh`` does (the bench: plant,
 controller, sequencer and recorder as processes over DDS, scored from the recording),
@@ -18,10 +19,12 @@ processes); no offline draws. Every run's longest interval between two sent
 ``turntable/effort_command`` and ``controller/state`` messages (the writers' send times in
 the recording) is reported, and a run whose command interval exceeds the plant's hold time
 fails. The report's "Under stress" section holds one table per kind, kept when the other
-sections are written anew.
+sections are written anew. With ``--actuator relay`` every run is on the on/off actuator
+with its own gains, in the section "On the on/off actuator", also kept.
 """
 import argparse
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -29,12 +32,14 @@ import sys
 import threading
 import time
 
-from adrc_attitude.sim.phase import config_dir, load_phase
-from adrc_attitude.sim.simulation import run_phase, score_run
+from adrc_attitude.sim.phase import config_dir, for_actuator, load_phase
+from adrc_attitude.sim.simulation import run_phase, score_run, with_actuator
 
 PHASES = ("phase1_attitude_setting", "phase2_separation_hold", "phase3_docking_initial")
 RELIABLE = ("/controller/state", "/plant/truth", "/attitude/setpoint")
 STRESS_HEADING = "## Under stress"
+ONOFF_HEADING = "## On the on/off actuator"
+KEPT_HEADINGS = (ONOFF_HEADING, STRESS_HEADING)     # in this order, after the plain runs
 
 
 def worst_stall_ms(live, phase):
@@ -67,7 +72,7 @@ def recording_check(live):
     return lost, share, same
 
 
-def bench_once(phase_file, runs_dir, stress=None, domain_id=None):
+def bench_once(phase_file, runs_dir, stress=None, domain_id=None, actuator=None):
     """One run as a user starts it (its own process); the bench's JSON. ``stress``: a
     :class:`~adrc_attitude.tools.stress.Stress` started when the bench says the phase runs
     and stopped when the bench ends (then ``domain_id`` must be the stress's)."""
@@ -75,6 +80,8 @@ def bench_once(phase_file, runs_dir, stress=None, domain_id=None):
            "--runs", str(runs_dir)]
     if domain_id is not None:
         cmd += ["--domain-id", str(domain_id)]
+    if actuator:
+        cmd += ["--actuator", actuator]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     err = []
 
@@ -117,11 +124,14 @@ def send_intervals(live, phase):
     return longest_send_intervals(bag, t0, t0 + phase.schedule.duration_s)
 
 
-def run_phase_live(f, runs, runs_dir, stress_kind=None):
+def run_phase_live(f, runs, runs_dir, stress_kind=None, actuator=None):
     """``(phase name, (file, rows))``: ``runs`` recorded runs of the phase file ``f``, each
-    row ``(bench JSON, settling against offline)``, under ``stress_kind`` if given."""
+    row ``(bench JSON, settling against offline)``, under ``stress_kind`` if given, on
+    ``actuator`` if given (its gains: :func:`adrc_attitude.sim.phase.for_actuator`)."""
     from adrc_attitude.tools.stress import Stress
-    phase = load_phase(f)
+    phase = load_phase(for_actuator(f, actuator))
+    if actuator:
+        phase = with_actuator(phase, actuator)
     offline = {(s.axis, round(s.t_start_s, 1)): s
                for s in score_run(phase, run_phase(phase))}
     rows = []
@@ -130,7 +140,7 @@ def run_phase_live(f, runs, runs_dir, stress_kind=None):
         if stress_kind:
             domain = 40 + (os.getpid() + i) % 50
             stress = Stress(stress_kind, domain, phase.schedule.duration_s)
-        live = bench_once(f, runs_dir, stress, domain)
+        live = bench_once(f, runs_dir, stress, domain, actuator)
         d_settle = max((abs(s["settling_time_s"] -
                             offline[(s["axis"], round(s["t_start_s"], 1))].settling_time_s)
                         for s in live.get("steps", []) if s["settling_time_s"] is not None
@@ -147,6 +157,7 @@ def run_phase_live(f, runs, runs_dir, stress_kind=None):
         lp = live.get("loop", {})
         sent = live.get("longest_sent_ms", {})
         print(f"{phase.name} run {i + 1}/{runs}{' under ' + stress_kind if stress_kind else ''}"
+              f"{' on the ' + actuator + ' actuator' if actuator else ''}"
               f": {'PASS' if live.get('passed') else 'FAIL'}; late ticks "
               f"{lp.get('overruns')}, latest tick {live.get('worst_late_ms', 0):.1f} ms "
               f"late, longest command interval {sent.get('/turntable/effort_command')} ms, "
@@ -171,6 +182,9 @@ def main(argv=None):
     p.add_argument("--stress", choices=sorted(KINDS),
                    help="run under this stress (no offline draws): " +
                    "; ".join(f"{k}: {v}" for k, v in KINDS.items()))
+    p.add_argument("--actuator", choices=("relay",),
+                   help="relay: every run on the on/off actuator with its own gains "
+                        "(config/onoff/), no offline draws; its own section of the report")
     p.add_argument("--dir", default="runs/live", help="where the runs are recorded")
     p.add_argument("--out", default="results/LIVE.md", help="the report to write")
     args = p.parse_args(argv)
@@ -180,13 +194,19 @@ def main(argv=None):
         [config_dir() / f"{n}.yaml" for n in PHASES]
     runs_dir = pathlib.Path(args.dir) / time.strftime("%Y%m%d-%H%M%S")
     t_start = time.time()
-    results = dict(run_phase_live(f, args.runs, runs_dir, args.stress) for f in files)
+    if args.stress and args.actuator:
+        p.error("--stress and --actuator are separate sets of runs: give one")
+    results = dict(run_phase_live(f, args.runs, runs_dir, args.stress, args.actuator)
+                   for f in files)
     lives = [live for _, rows in results.values() for live, _ in rows]
     ok = all(live.get("passed") for live in lives)
     ok = ok and all(live.get("recording", (1,))[0] == 0 for live in lives)
     if args.stress:
         write_stress(args, results, time.time() - t_start)
         return 0 if ok and all(command_held(live) for live in lives) else 1
+    if args.actuator:
+        write_onoff(args, results, time.time() - t_start)
+        return 0 if ok else 1
     # the timing of every recording, pooled, and each phase offline under draws of it
     bags = [str(pathlib.Path(live["run_dir"]) / "bag") for live in lives
             if live.get("run_dir")]
@@ -267,9 +287,7 @@ def write(args, results, draws, model, wall_s):
                       f"{lost} | {100 * share:.2f} % | {same} | "
                       f"`{live.get('run_dir', live.get('error', ''))}` |")
     out = pathlib.Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    _, stress = _sections(out)
-    out.write_text("\n".join(md) + "\n" + (f"\n{stress}" if stress else ""))
+    _write_sections(out, "\n".join(md), _sections(out)[1])
     _kept_model(out).write_bytes(pathlib.Path(model).read_bytes())
     print(f"wrote {out}", file=sys.stderr)
 
@@ -281,10 +299,20 @@ def _sent(live):
 
 
 def _sections(out):
-    """``(the report before STRESS_HEADING, from it on)`` of an existing report."""
+    """``(the report before its kept sections, {heading: section})`` of an existing report:
+    the on/off actuator's and the stress runs' sections are each written by their own
+    command and kept when another writes."""
     text = out.read_text() if out.is_file() else ""
-    i = text.find(STRESS_HEADING)
-    return (text, "") if i < 0 else (text[:i], text[i:])
+    at = sorted((text.find(h), h) for h in KEPT_HEADINGS if text.find(h) >= 0)
+    ends = [i for i, _ in at[1:]] + [len(text)]
+    return (text[:at[0][0]] if at else text,
+            {h: text[i:j].rstrip() + "\n" for (i, h), j in zip(at, ends)})
+
+
+def _write_sections(out, head, kept):
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tails = [kept[h] for h in KEPT_HEADINGS if h in kept]
+    out.write_text("\n".join([head.rstrip() + "\n"] * bool(head.strip()) + tails))
 
 
 def stress_tables(section):
@@ -300,8 +328,8 @@ def write_stress(args, results, wall_s):
     from sim_plant.plant import COMMAND_TIMEOUT_S
     from adrc_attitude.tools.stress import KINDS
     out = pathlib.Path(args.out)
-    head, stress = _sections(out)
-    kinds = stress_tables(stress)
+    head, kept = _sections(out)
+    kinds = stress_tables(kept.get(STRESS_HEADING, ""))
     md = [f"### {args.stress}: {KINDS[args.stress]}", "",
           f"Written by `scripts/live_acceptance.sh --stress {args.stress} --runs {args.runs}` "
           f"on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, in {wall_s / 60:.1f} "
@@ -340,9 +368,8 @@ def write_stress(args, results, wall_s):
                       f"`{live.get('run_dir', live.get('error', ''))}` |")
     kinds[args.stress] = "\n".join(md) + "\n"
     body = "\n".join(kinds[k] for k in KINDS if k in kinds)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text((head.rstrip() + "\n\n" if head.strip() else "") + STRESS_HEADING
-                   + "\n\n" + body)
+    kept[STRESS_HEADING] = STRESS_HEADING + "\n\n" + body
+    _write_sections(out, head, kept)
     print(f"wrote {out}", file=sys.stderr)
 
 
@@ -353,3 +380,48 @@ def entry():
 
 if __name__ == "__main__":
     entry()
+
+
+def write_onoff(args, results, wall_s):
+    """The on/off actuator's section of the report (the rest kept): per phase the runs
+    passed, the worst steady-state error, and each settled segment's switching against the
+    floor of docs/CHATTER.md, from the bench's JSON of each recording."""
+    out = pathlib.Path(args.out)
+    head, kept = _sections(out)
+    md = [ONOFF_HEADING, "",
+          f"Written by `scripts/live_acceptance.sh --actuator relay --runs {args.runs}` on "
+          f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, in {wall_s / 60:.1f} min. "
+          "Each run is `scripts/run.sh PHASE --actuator relay`: the plant's on/off actuator, "
+          "`turntable/relay_command` over DDS, the gains of `config/onoff/PHASE` (tuned for "
+          "it), recorded and scored from the recording. Switching: transitions per second "
+          "once settled over the floor of an ideal limit cycle for the segment's disturbance "
+          "(docs/CHATTER.md).", "",
+          "| phase | runs passed | worst steady-state error [deg] | worst overshoot [deg] | "
+          "switching over the floor, per settled segment (max) | median | transitions/s "
+          "(max) |", "|---|---|---|---|---|---|---|"]
+    for name, (_, rows) in results.items():
+        lives = [live for live, _ in rows]
+        n_ok = sum(bool(x.get("passed")) and x.get("recording", (1,))[0] == 0 for x in lives)
+        st = [s for x in lives for s in x.get("steps", [])]
+        sw = [r for x in lives for r in x.get("switching", [])]
+        ratios = sorted(r["over_floor"] for r in sw if r.get("over_floor") is not None)
+        md.append(f"| {name} | {n_ok} of {len(lives)} | "
+                  f"{max((s['steady_state_error_deg'] or 0.0 for s in st), default=math.nan):.4f}"
+                  f" | {max((s.get('overshoot_deg') or 0.0 for s in st), default=math.nan):.4f} | "
+                  f"{max(ratios, default=math.nan):.2f} | "
+                  f"{ratios[len(ratios) // 2] if ratios else math.nan:.2f} | "
+                  f"{max((r['transitions_per_s'] for r in sw), default=math.nan):.1f} |")
+    md += ["", "| phase | run | result | steady-state error [deg] (worst) | over the floor "
+           "per segment | late ticks | recording |", "|---|---|---|---|---|---|---|"]
+    for name, (_, rows) in results.items():
+        for i, (live, _) in enumerate(rows):
+            ss = max((s["steady_state_error_deg"] or 0.0 for s in live.get("steps", [])),
+                     default=math.nan)
+            ratio = ", ".join(f"{r['axis']} {r['over_floor']:.2f}"
+                              for r in live.get("switching", []))
+            md.append(f"| {name} | {i + 1} | {'PASS' if live.get('passed') else 'FAIL'} | "
+                      f"{ss:.4f} | {ratio or '-'} | {live.get('loop', {}).get('overruns')} | "
+                      f"`{live.get('run_dir', live.get('error', ''))}` |")
+    kept[ONOFF_HEADING] = "\n".join(md) + "\n"
+    _write_sections(out, head, kept)
+    print(f"wrote {out} ({ONOFF_HEADING[3:]})", file=sys.stderr)

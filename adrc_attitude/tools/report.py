@@ -22,6 +22,15 @@ from adrc_attitude.sim.scoring import format_table, verdict
 from adrc_attitude.sim.wire import score_wire, series
 
 
+def switching_rows(phase, ser):
+    """Per settled segment of every axis of a recording's series: transitions per second,
+    the floor (docs/CHATTER.md), their ratio and the pulse widths
+    (:func:`adrc_attitude.sim.scoring.switching`)."""
+    from adrc_attitude.sim.scoring import switching
+    return [r for a, d in ser.items()
+            for r in switching(phase, a, d["t"], d["relay"], d["dist_deg_s2"], d["times_s"])]
+
+
 def write_report(out_dir, phase, scores, ser, counts, gaps):
     from adrc_attitude.sim.plots import plot_axis, plot_error_phase_plane
     out = pathlib.Path(out_dir)
@@ -56,9 +65,8 @@ def write_report(out_dir, phase, scores, ser, counts, gaps):
         pub, lost, dup = (q["published"], q["lost"], q["duplicates"]) if q else ("-",) * 3
         md.append(f"| `{t}` | {n} | {pub} | {lost} | {dup} | {g.get('median_period_ms')} | "
                   f"{g.get('gaps')} | {g.get('longest_gap_ms')} |")
-    from adrc_attitude.sim.scoring import switching, switching_table
-    rows = [r for a, d in ser.items()
-            for r in switching(phase, a, d["t"], d["relay"], d["dist_deg_s2"], d["times_s"])]
+    from adrc_attitude.sim.scoring import switching_table
+    rows = switching_rows(phase, ser)
     if rows:
         md += ["", "Relay switching once settled (from each step plus the settling limit to "
                "the next; the floor is the ideal one-sided limit cycle for the segment's "

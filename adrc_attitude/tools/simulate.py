@@ -15,7 +15,7 @@ import sys
 
 from adrc_attitude.cli import parse_overrides, run_main
 from adrc_attitude.core.config import CONTROLLER_TYPES
-from adrc_attitude.sim.phase import load_phase
+from adrc_attitude.sim.phase import for_actuator, load_phase
 from adrc_attitude.sim.scoring import (format_table, json_safe, switching, switching_table,
                                        verdict)
 from adrc_attitude.sim.simulation import run_phase, score_run, with_actuator, with_controller
@@ -110,7 +110,7 @@ def repeat(phase, plant_cfg, args):
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
-    phase = load_phase(args.phase_file)
+    phase = load_phase(for_actuator(args.phase_file, args.actuator))
     phase = with_controller(phase, args.controller, **parse_overrides(args.set))
     if args.actuator:
         phase = with_actuator(phase, args.actuator)

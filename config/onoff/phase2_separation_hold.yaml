@@ -1,0 +1,68 @@
+# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller enhanced --trials 400 --seed 0 --actuator relay --timing config/timing_live_tails.json --set observer_input=applied --wide 32 --max-switching 9.2
+# study 'phase2_separation_hold-enhanced-relay-s0' (NSGA-II, population 10), 400 complete trials, chosen trial #157
+# design: 8 nominal + 16 mild-joint runs + 32 wide-joint runs, controller ticks from the timing model config/timing_live_tails.json; objectives of the chosen trial: pass 0.958, wide pass 0.281, switching 11.15 /s (2.57x floor; nominal 9.13 /s), effort 1.519, settle 0.000 s
+# held-out design (80 runs, other seeds and draws): pass 0.917, wide pass 0.125, switching 9.80 /s (nominal 8.81 /s), settle 0.000 s
+#
+# Phase 2: separation test, hold the connector's yaw (paper Table 3; docs/SCENARIOS.md "Phase 2").
+# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+controller:
+  ros__parameters:
+    axes: [ry]
+    inertia_kgm2: [200.0]
+    rate_hz: 500.0                      # what the Python graph holds on 2 cores (README)
+    feedback_timeout_s: 0.05
+    setpoint_min_deg: -30.0
+    setpoint_max_deg: 30.0
+    controller_type: enhanced  # tuned (phase2_separation_hold-enhanced-relay-s0 #157); was enhanced
+    a_c_deg_s2: 14.0                    # Table 3
+    r_deg_s2: 8.42394  # tuned (phase2_separation_hold-enhanced-relay-s0 #157); was 1.0
+    h0: 0.1                             # Table 3
+    e_max_deg: 0.01                     # Table 3
+    theta_d0_deg: 0.001                 # Table 3
+    k_d_deg_per_deg_s2: 0.01            # Table 3
+    theta_d_max_deg: 0.004              # project's clamp
+    beta01: -60.0                       # Table 3
+    beta02: -1000.0                     # Table 3
+    beta03: -60.0                       # Table 3
+    delta_deg: 0.0109842  # tuned (phase2_separation_hold-enhanced-relay-s0 #157); was 0.005
+    switching_tau_s: 0.12
+    observer_input: applied  # set by tune --set; was sent
+    neso_omega_o_rad_s: 33.7745  # tuned (phase2_separation_hold-enhanced-relay-s0 #157)
+    pulse_band_deg: 0.00385815  # tuned (phase2_separation_hold-enhanced-relay-s0 #157)
+    output_mode: relay  # tuned (phase2_separation_hold-enhanced-relay-s0 #157)
+plant:
+  ros__parameters:
+    axes: [ry]
+    inertia_kgm2: [200.0]
+    torque_limit_nm: [48.869]           # I * a_c = 200 * 14 deg/s^2
+    relay_torque_nm: [48.869]
+    plant_rate_hz: 2500.0
+    seed: 2
+    disturbance_axes: [ry]
+    bias_deg_s2: 0.5
+    sine_amp_deg_s2: 0.3
+    sine_freq_hz: 0.5
+    noise_rms_deg_s2: 0.05
+    noise_bandwidth_hz: 5.0
+    coulomb_deg_s2: 0.05
+    event_times_s: [10.0]               # separation impulse
+    event_durations_s: [0.2]
+    event_magnitudes_deg_s2: [5.0]
+    sensor_rate_hz: 500.0
+    sensor_noise_deg: 0.0005
+    sensor_quantisation_deg: 0.0001
+    actuator_mode: relay  # tuned (phase2_separation_hold-enhanced-relay-s0 #157)
+sequencer:
+  ros__parameters:
+    axes: [ry]
+    duration_s: 20.0
+    times_s: [0.0]
+    targets_deg:
+      ry: [0.0]
+scoring:
+  ros__parameters:
+    tolerance_deg: 0.01
+    settle_limit_s: 3.0
+    overshoot_limit_deg: 0.01
+    hold_window_s: [2.0, 10.0]
+    recovery_events_s: [10.0]
