@@ -252,3 +252,18 @@ def test_a_bad_file_fails_configure_with_its_name(tmp_path):
     finally:
         op.close()
         stop(ctrl)
+
+
+def test_a_plain_start_is_active():
+    """``ros2 run adrc_attitude controller --ros-args --params-file F`` (autostart true):
+    active without a lifecycle manager, and sending commands (zero: no plant answers)."""
+    domain = next_domain_id()
+    ctrl = start("controller", domain)
+    op = Operator(domain)
+    try:
+        assert op.state("controller") == "active"
+        op.spin(0.5)
+        assert op.commands and all(u == [0.0, 0.0] for _, u in op.commands)
+    finally:
+        op.close()
+        assert stop(ctrl) == 0

@@ -128,3 +128,16 @@ def test_imports_point_one_way():
     top = sorted(p.name for p in (ROOT / "adrc_attitude").glob("*.py"))
     assert top == ["__init__.py", "cli.py"], f"modules outside a room: {top}"
     assert not wrong, f"imports against the layering: {wrong}"
+
+
+def test_nothing_follows_a_main_guard():
+    """``python -m MODULE`` runs the guard's body where it stands: a function defined after
+    ``if __name__ == "__main__":`` does not exist yet when the tool calls it (a report
+    writer there once lost a 19-minute live-acceptance run at its last line)."""
+    late = []
+    for path in SOURCES:
+        body = ast.parse(path.read_text()).body
+        for k, node in enumerate(body):
+            if isinstance(node, ast.If) and "__main__" in ast.unparse(node.test):
+                late += [f"{path.relative_to(ROOT)}:{n.lineno}" for n in body[k + 1:]]
+    assert not late, f"statements after the main guard: {late}"

@@ -212,8 +212,10 @@ class ControllerNode(ManagedNode):
         # sample it takes, with nothing of before the deactivate (no sample, clock, command
         # or plan to catch up on or predict with). Setpoints an operator sent stay; an axis
         # that only held where it was holds where it is now.
-        self.loop = None
+        old, self.loop = self.loop, None
         self._build(self.section)
+        if old is not None:         # a new epoch (controller/state's reset count) goes on
+            self.loop.epoch, self.loop.missed = old.epoch + 1, old.missed
         self.measured = {}
         self.setpoint = {a: d for a, d in self.setpoint.items() if a in self.commanded}
         self._last_tick = None

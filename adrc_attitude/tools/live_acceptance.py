@@ -373,15 +373,6 @@ def write_stress(args, results, wall_s):
     print(f"wrote {out}", file=sys.stderr)
 
 
-def entry():
-    from adrc_attitude.cli import run_main
-    sys.exit(run_main(main))
-
-
-if __name__ == "__main__":
-    entry()
-
-
 def write_onoff(args, results, wall_s):
     """The on/off actuator's section of the report (the rest kept): per phase the runs
     passed, the worst steady-state error, and each settled segment's switching against the
@@ -425,3 +416,12 @@ def write_onoff(args, results, wall_s):
     kept[ONOFF_HEADING] = "\n".join(md) + "\n"
     _write_sections(out, head, kept)
     print(f"wrote {out} ({ONOFF_HEADING[3:]})", file=sys.stderr)
+
+
+def entry():
+    from adrc_attitude.cli import run_main
+    sys.exit(run_main(main))
+
+
+if __name__ == "__main__":
+    entry()
