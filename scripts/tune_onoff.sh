@@ -22,7 +22,10 @@ mkdir -p runs/tune config/onoff
 most() {
   case "$(basename "$1" .yaml)" in
     phase1_attitude_setting) echo "--max-switching 5.4 --trials $trials" ;;
-    phase2_separation_hold) echo "--max-switching 9.2 --trials $((2 * trials))" ;;
+    # phase 2's shipped on/off settings (docs/MATH.md 5b): the pulses' own observer and
+    # the filter on z3 that sizes them, against the separation impulse
+    phase2_separation_hold) echo "--max-switching 9.2 --trials $((2 * trials)) \
+      --set pulse_omega_o_rad_s=60 --set pulse_filter_s=0.1" ;;
     phase3_docking_initial) echo "--max-switching 2.8 --trials $trials" ;;
   esac
 }

@@ -1,7 +1,7 @@
-# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller enhanced --trials 400 --seed 0 --actuator relay --timing config/timing_live_tails.json --set observer_input=applied --wide 32 --max-switching 9.2
-# study 'phase2_separation_hold-enhanced-relay-s0' (NSGA-II, population 10), 400 complete trials, chosen trial #157
-# design: 8 nominal + 16 mild-joint runs + 32 wide-joint runs, controller ticks from the timing model config/timing_live_tails.json; objectives of the chosen trial: pass 0.958, wide pass 0.281, switching 11.15 /s (2.57x floor; nominal 9.13 /s), effort 1.519, settle 0.000 s
-# held-out design (80 runs, other seeds and draws): pass 0.917, wide pass 0.125, switching 9.80 /s (nominal 8.81 /s), settle 0.000 s
+# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller enhanced --trials 400 --seed 0 --actuator relay --timing config/timing_live_tails.json --set pulse_omega_o_rad_s=60 --set pulse_filter_s=0.1 --set observer_input=applied --wide 32 --max-switching 9.2
+# study 'phase2_separation_hold-enhanced-relay-s0' (NSGA-II, population 10), 400 complete trials, chosen trial #283
+# design: 8 nominal + 16 mild-joint runs + 32 wide-joint runs, controller ticks from the timing model config/timing_live_tails.json; objectives of the chosen trial: pass 0.958, wide pass 0.406, switching 11.57 /s (2.66x floor; nominal 8.71 /s), effort 1.577, settle 0.000 s
+# held-out design (80 runs, other seeds and draws): pass 0.938, wide pass 0.250, switching 10.63 /s (nominal 9.05 /s), settle 0.000 s
 #
 # Phase 2: separation test, hold the connector's yaw (paper Table 3; docs/SCENARIOS.md "Phase 2").
 # Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
@@ -13,9 +13,9 @@ controller:
     feedback_timeout_s: 0.05
     setpoint_min_deg: -30.0
     setpoint_max_deg: 30.0
-    controller_type: enhanced  # tuned (phase2_separation_hold-enhanced-relay-s0 #157); was enhanced
+    controller_type: enhanced  # tuned (phase2_separation_hold-enhanced-relay-s0 #283); was enhanced
     a_c_deg_s2: 14.0                    # Table 3
-    r_deg_s2: 8.42394  # tuned (phase2_separation_hold-enhanced-relay-s0 #157); was 1.0
+    r_deg_s2: 3.5003  # tuned (phase2_separation_hold-enhanced-relay-s0 #283); was 1.0
     h0: 0.1                             # Table 3
     e_max_deg: 0.01                     # Table 3
     theta_d0_deg: 0.001                 # Table 3
@@ -24,12 +24,14 @@ controller:
     beta01: -60.0                       # Table 3
     beta02: -1000.0                     # Table 3
     beta03: -60.0                       # Table 3
-    delta_deg: 0.0109842  # tuned (phase2_separation_hold-enhanced-relay-s0 #157); was 0.005
+    delta_deg: 0.00815131  # tuned (phase2_separation_hold-enhanced-relay-s0 #283); was 0.005
     switching_tau_s: 0.12
     observer_input: applied  # set by tune --set; was sent
-    neso_omega_o_rad_s: 33.7745  # tuned (phase2_separation_hold-enhanced-relay-s0 #157)
-    pulse_band_deg: 0.00385815  # tuned (phase2_separation_hold-enhanced-relay-s0 #157)
-    output_mode: relay  # tuned (phase2_separation_hold-enhanced-relay-s0 #157)
+    neso_omega_o_rad_s: 2.41449  # tuned (phase2_separation_hold-enhanced-relay-s0 #283)
+    pulse_band_deg: 0.00453405  # tuned (phase2_separation_hold-enhanced-relay-s0 #283)
+    output_mode: relay  # tuned (phase2_separation_hold-enhanced-relay-s0 #283)
+    pulse_omega_o_rad_s: 60.0  # set by tune --set
+    pulse_filter_s: 0.1  # set by tune --set
 plant:
   ros__parameters:
     axes: [ry]
@@ -51,7 +53,7 @@ plant:
     sensor_rate_hz: 500.0
     sensor_noise_deg: 0.0005
     sensor_quantisation_deg: 0.0001
-    actuator_mode: relay  # tuned (phase2_separation_hold-enhanced-relay-s0 #157)
+    actuator_mode: relay  # tuned (phase2_separation_hold-enhanced-relay-s0 #283)
 sequencer:
   ros__parameters:
     axes: [ry]
