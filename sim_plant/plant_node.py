@@ -324,9 +324,7 @@ class PlantNode(ManagedNode):
                          KeyValue(key="scheduling", value=realtime.describe())]
             if self.config_error is not None:
                 st.values.append(KeyValue(key="configure_error", value=str(self.config_error)))
-            msg = DiagnosticArray(status=[st])
-            msg.header.stamp = self.get_clock().now().to_msg()
-            self.pub_diag.publish(msg)
+            self._send_status(st)
             return
         st.level = DiagnosticStatus.WARN if self.drive.timed_out else DiagnosticStatus.OK
         st.message = (f"no command: {LOSS_TEXT[self.cfg.loss_action]}" if self.drive.timed_out
@@ -340,6 +338,9 @@ class PlantNode(ManagedNode):
         if self.last_brake is not None:
             st.values += [KeyValue(key="brake_from_deg_s", value=f"{self.last_brake[0]:.3f}"),
                           KeyValue(key="brake_to_rest_s", value=f"{self.last_brake[1]:.4f}")]
+        self._send_status(st)
+
+    def _send_status(self, st):
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(msg)
