@@ -319,3 +319,45 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     # while its receive times show the pause
     assert gaps["/controller/state"]["longest_gap_ms"] > 500
     assert rosbags_counts(tmp_path / "bag") == {t: n for t, n in counts.items() if n}
+
+
+def children(pid):
+    """The pids whose parent is ``pid`` (Linux /proc)."""
+    out = []
+    for d in os.listdir("/proc"):
+        try:
+            with open(f"/proc/{d}/stat") as f:
+                if int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
+                    out.append(int(d))
+        except (OSError, ValueError, IndexError):
+            pass
+    return out
+
+
+def test_a_bench_stopped_with_sigterm_stops_its_nodes(tmp_path):
+    """``kill PID`` of a running bench (a CI job cancelled, a supervisor's stop, a kill from
+    another terminal) stops the recorder, plant, controller and sequencer it started."""
+    env = processes.ros_env(next_domain_id())
+    bench_proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.tools.bench",
+                                   str(PHASE3), "--runs", str(tmp_path / "runs")],
+                                  env=env, cwd=str(ROOT), stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.PIPE, text=True)
+    try:
+        seen, t_end = "", time.monotonic() + 90
+        while "running" not in seen and time.monotonic() < t_end:
+            line = bench_proc.stderr.readline()
+            assert line or bench_proc.poll() is None, "bench ended before it ran the phase"
+            seen = line
+        assert "running" in seen, "bench did not start the phase in 90 s"
+        time.sleep(1.5)                     # the sequencer starts just after that line
+        kids = children(bench_proc.pid)
+        assert len(kids) >= 4, kids         # recorder, plant, controller, sequencer
+        bench_proc.terminate()
+        assert bench_proc.wait(timeout=60) == 143
+        time.sleep(0.5)
+        alive = [k for k in kids if os.path.exists(f"/proc/{k}")
+                 and open(f"/proc/{k}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"]
+        assert alive == [], f"left running after bench's SIGTERM: {alive}"
+    finally:
+        if bench_proc.poll() is None:
+            bench_proc.kill()

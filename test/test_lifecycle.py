@@ -173,10 +173,18 @@ def test_every_transition_over_dds(graph):
     assert max(abs(x) for x in first) <= max(abs(x) for _, u in fresh for x in u) + 0.1, first
 
 
+def ensure_active(op, who):
+    """Walk ``who`` to active from wherever an earlier test left it, so each test also runs
+    alone (``-k``)."""
+    if op.state(who) == "unconfigured":
+        assert op.transition(who, "configure")[0]
+    if op.state(who) != "active":
+        assert op.transition(who, "activate")[0]
+
+
 def test_structural_parameters_wait_for_inactive(graph):
     op, _plant, _ctrl = graph
-    if op.state("controller") != "active":
-        assert op.transition("controller", "activate")[0]
+    ensure_active(op, "controller")
     res = op.set_param("rate_hz", 250.0)
     assert not res.successful and "inactive" in res.reason, res.reason
     assert op.transition("controller", "deactivate")[0]
@@ -208,7 +216,10 @@ def test_cleanup_and_a_refused_configure(graph):
 
 
 def test_the_plant_pauses_while_inactive(graph):
+    # the plant publishes only while commands hold: an active controller feeds it
     op, _plant, _ctrl = graph
+    ensure_active(op, "controller")
+    op.spin(0.5)
     assert op.transition("plant", "deactivate")[0]
     assert op.state("plant") == "inactive"
     op.spin(0.2)

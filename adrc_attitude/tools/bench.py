@@ -14,6 +14,7 @@ process's CPU share. Nothing of the bench listens beside the recorder. DDS stays
 host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``) on a domain of its own.
 """
 import argparse
+import dataclasses
 import json
 import os
 import pathlib
@@ -113,8 +114,10 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
         if src != pathlib.Path(phase_file):
             print(f"bench: the {actuator} actuator's gains from {src}", file=log, flush=True)
         _on_actuator(src, run_dir / "phase.yaml", actuator)
+        # the rewritten file's stem is "phase": the run keeps the phase's own name
+        name = phase.name
         phase_file = run_dir / "phase.yaml"
-        phase = load_phase(phase_file)
+        phase = dataclasses.replace(load_phase(phase_file), name=name)
     else:
         shutil.copyfile(phase_file, run_dir / "phase.yaml")
     args = ["--ros-args", "--params-file", str(phase_file)]
