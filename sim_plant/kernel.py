@@ -4,24 +4,17 @@
 
 One run of the plant (all its axes) is a row of: parameters ``PP[run, axis, Q_*]``, state
 ``SS[run, axis, X_*]``, disturbance events ``EV[run, axis, event, (t0, duration,
-magnitude)]``, the noise streams' bases ``BASES[run, axis, (disturbance, angle, rate)]``
-and the sensor's delay line ``HIST[run, slot, axis, (angle, rate)]``. :func:`run_rows`
-advances every row by whole substeps, in parallel over the rows; the scalar plant
-(:class:`sim_plant.plant.Plant`, one row) and the batch plant (:class:`sim_plant.batch.
-BatchPlant`, many) are views of these arrays. Runs advance in lockstep: substep ``k`` is at
-``t = k h``, and every noise draw is a pure function of its stream and an index that
-follows from ``k`` (:mod:`sim_plant.noise`), so a run of a batch is the same run alone.
+magnitude)]``, noise bases ``BASES[run, axis, (disturbance, angle, rate)]`` and the sensor's
+delay line ``HIST[run, slot, axis, (angle, rate)]``. :func:`run_rows` advances every row by
+whole substeps, in parallel; the scalar plant (one row) and the batch plant (many) are views
+of these arrays. Substep ``k`` is at ``t = k h`` and every noise draw is a pure function of
+its stream and ``k`` (:mod:`sim_plant.noise`), so a run of a batch is the same run alone.
 
-Per axis and substep (docs/MATH.md section 1, docs/SCENARIOS.md for the disturbance):
-disturbance ``bias + amp sin(w t) + noise + events + injected / I``; actuator (saturated
-torque with a first-order lag, or an on/off relay with a minimum on-time); dynamics
-``I theta_dd = T_c + T_d`` (decoupled) or Euler's equation with the gyroscopic term
-(coupled); Coulomb friction with stiction, stopping the axis inside a substep where the rate
-crosses zero; the sensor's delay line, Gaussian noise and quantisation on every
-``sensor_every``-th substep. With each sample goes the drive's report of the torque it was
-set to over the sample's interval (its mean, ``X_APPLIED``): the command as it held it,
-limited, timed out, and in relay mode the relay's state; not the gain error or the lag.
-"""
+Per axis and substep (docs/MATH.md section 1): the disturbance, the actuator (saturated
+torque with a first-order lag, or an on/off relay with a minimum on-time), the dynamics
+(decoupled, or Euler's equation with the gyroscopic term), Coulomb friction with stiction,
+and every ``sensor_every``-th substep the sensor (delay, noise, quantisation) with the
+drive's report of the torque it held over the sample's interval (``X_APPLIED``)."""
 import math
 
 import numpy as np
@@ -202,14 +195,14 @@ def move(c, angle, w0, acc, h):
 
 
 @_jit()
-def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, scratch):
-    """Substep ``k`` (from ``t = k h`` to ``(k+1) h``) of one row (``scratch``: 3 x axes),
+def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, work):
+    """Substep ``k`` (from ``t = k h`` to ``(k+1) h``) of one row (``work``: 3 x axes),
     every axis at once (the coupled rigid body needs all rates)."""
     n = PP.shape[0]
     t = k * h
-    ext = scratch[0]
-    tq = scratch[1]
-    extra = scratch[2]
+    ext = work[0]
+    tq = work[1]
+    extra = work[2]
     for i in range(n):
         q = PP[i]
         x = SS[i]
@@ -278,7 +271,7 @@ def axis_run(q, x, ev, bases, hist, i, k0, steps, h, relay_mode, every):
         if phase == every:
             phase = 0
             m += 1
-            # the slot of substep k + 1 - delay; before the line has run that long, a slot
+            # the slot of substep k + 1 - delay; until the line has run that long, a slot
             # not yet written, which holds the start's angle as slot 0 does (sample())
             back = jj - delay
             read_sensor(q, x, bases, hist, i, back if back >= 0 else back + slots, m)
@@ -299,10 +292,10 @@ def advance_row(pp, ss, ev, bases, hist, k0, steps, h, coupled, relay_mode, body
             axis_run(pp[i], ss[i], ev[i], bases[i], hist, i, k0, steps, h, relay_mode, every)
         return
     slots = hist.shape[0]
-    scratch = np.empty((3, pp.shape[0]))
+    work = np.empty((3, pp.shape[0]))
     for j in range(steps):
         k = k0 + j
-        substep(pp, ss, ev, bases, hist, k, h, coupled, relay_mode, body, slots, scratch)
+        substep(pp, ss, ev, bases, hist, k, h, coupled, relay_mode, body, slots, work)
         if (k + 1) % every == 0:
             sample(pp, ss, bases, hist, k + 1, slots, (k + 1) // every)
             for i in range(pp.shape[0]):

@@ -4,21 +4,14 @@
 ``(key, k)``.
 
 The plant kernel (:mod:`sim_plant.kernel`) computes draw ``k`` of a stream where it needs
-it. Because a draw depends on nothing but its key and its index, a run of a batch sees the
-numbers it would see alone, so it can be replayed alone in the scalar simulator from its
-seed.
-
-Draw ``k``: the splitmix64 finaliser of ``hash(key) + k`` (mod 2^64) gives 64 bits, from
-which Marsaglia and Tsang's ziggurat (256 layers of equal area ``V`` under ``exp(-x^2/2)``,
-the tail beyond ``R`` sampled exactly) makes one standard normal: the low 8 bits choose
-the layer, bit 8 the sign, the top 53 the abscissa. About 99 % of draws end there, with a
-comparison and a product; the rest (a wedge or the tail) take further 64-bit words from
-the same finaliser applied to the word before plus the golden-ratio increment, so a draw
-stays a pure function of ``(key, k)``. Box-Muller (a logarithm, a root and a cosine per
-draw) cost the plant's substep most of its time. :func:`normal` is the plain-Python
-statement of the method: the reference the tests check the kernel's compiled draw
-against, and the draw itself where numba is absent.
-"""
+it, so a run of a batch sees the numbers it would see alone and can be replayed alone from
+its seed. Draw ``k``: the splitmix64 finaliser of ``hash(key) + k`` gives 64 bits, from
+which Marsaglia and Tsang's ziggurat (256 layers) makes one standard normal: the low 8 bits
+choose the layer, bit 8 the sign, the top 53 the abscissa. The rare wedge or tail draws
+take further words from the same finaliser, so a draw stays a pure function of ``(key,
+k)``; Box-Muller cost the plant's substep most of its time. :func:`normal` is the
+plain-Python statement of the method: the reference the tests check the compiled draw
+against, and the draw itself where numba is absent."""
 import math
 
 

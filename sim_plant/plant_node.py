@@ -275,13 +275,13 @@ class PlantNode(ManagedNode):
     def on_tick(self):
         self.advance_to(time.monotonic())
         if self.drive.timed_out:
-            # Silent while no command holds (before the first, and once commands stop for
+            # Silent while no command holds (until the first, and once commands stop for
             # command_timeout_s; the world moves on, plant/truth goes on): a controller that
             # took a measurement before its commands reach the plant closes a loop that is
             # open, and its observer winds up. A controller publishes zero torque while it
             # has no feedback, so its first command that arrives opens the feedback: a
             # handshake. Discovery runs each way on its own time: a restarted plant's first
-            # feedback came 0.5-0.7 s before the first command reached it (the step back
+            # feedback came 0.5-0.7 s ahead of the first command reached it (the step back
             # overshot by 0.17-0.25 deg), and a restarted controller's commands reached the
             # running plant 1.8 s after its feedback started (an oscillation of 1.7 deg).
             self._publish_truth()

@@ -5,6 +5,7 @@ a dependency in package.xml, the license of package.xml is the LICENSE file's an
 source file says so."""
 import ast
 import pathlib
+import re
 import sys
 import xml.etree.ElementTree as ET
 
@@ -133,7 +134,7 @@ def test_imports_point_one_way():
 def test_nothing_follows_a_main_guard():
     """``python -m MODULE`` runs the guard's body where it stands: a function defined after
     ``if __name__ == "__main__":`` does not exist yet when the tool calls it (a report
-    writer there once lost a 19-minute live-acceptance run at its last line)."""
+    writer placed there loses a whole live-acceptance run at its last line)."""
     late = []
     for path in SOURCES:
         body = ast.parse(path.read_text()).body
@@ -141,3 +142,45 @@ def test_nothing_follows_a_main_guard():
             if isinstance(node, ast.If) and "__main__" in ast.unparse(node.test):
                 late += [f"{path.relative_to(ROOT)}:{n.lineno}" for n in body[k + 1:]]
     assert not late, f"statements after the main guard: {late}"
+
+
+PRODUCT = sorted(p for d in ("adrc_attitude", "sim_plant") for p in (ROOT / d).rglob("*.py"))
+MAX_FUNCTION_LINES = 80
+MAX_MODULE_DOCSTRING_LINES = 15
+# words that tell a story of the code's past rather than what it is (its history is git's
+# and the CHANGELOG's)
+HISTORY = re.compile(r"\b(tried|reverted|used to|not kept|scratch|before the)\b", re.I)
+
+
+def test_functions_and_module_docstrings_fit_in_ones_head():
+    long_fns, long_docs = [], []
+    for path in PRODUCT:
+        tree = ast.parse(path.read_text())
+        doc = ast.get_docstring(tree) or ""
+        if len(doc.splitlines()) > MAX_MODULE_DOCSTRING_LINES:
+            long_docs.append(f"{path.relative_to(ROOT)} ({len(doc.splitlines())} lines)")
+        for n in ast.walk(tree):
+            if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                size = n.end_lineno - n.lineno + 1
+                if size > MAX_FUNCTION_LINES:
+                    long_fns.append(f"{path.relative_to(ROOT)}:{n.lineno} {n.name} ({size})")
+    assert not long_fns, f"functions over {MAX_FUNCTION_LINES} lines: {long_fns}"
+    assert not long_docs, f"module docstrings over {MAX_MODULE_DOCSTRING_LINES} lines: " \
+        f"{long_docs}"
+
+
+def test_docs_and_docstrings_carry_no_history():
+    texts = [ROOT / "README.md"] + sorted((ROOT / "docs").rglob("*.md"))
+    found = []
+    for path in texts:
+        found += [f"{path.relative_to(ROOT)}:{k}: {m.group(0)!r}"
+                  for k, line in enumerate(path.read_text().splitlines(), 1)
+                  for m in HISTORY.finditer(line)]
+    for path in PRODUCT:
+        tree = ast.parse(path.read_text())
+        for n in [tree] + [n for n in ast.walk(tree) if isinstance(
+                n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))]:
+            doc = ast.get_docstring(n) or ""
+            found += [f"{path.relative_to(ROOT)}:{getattr(n, 'lineno', 1)}: {m.group(0)!r}"
+                      for m in HISTORY.finditer(doc)]
+    assert not found, f"history words in docs or docstrings: {found}"

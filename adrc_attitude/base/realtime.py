@@ -4,23 +4,15 @@
 does it: a SCHED_FIFO priority, memory locked, an optional CPU affinity; and a guard so a
 runaway thread at that priority cannot starve the machine. No ROS import.
 
-Which threads: every thread of the process, the ones Fast DDS started for the participant
-included (its receive threads deliver the feedback the timer acts on), and, through
-inheritance, every thread they start later. Measured on the 2-core machine with two busy
-processes beside the recorded graph: the loop's ticks and the plant's samples both have
-to be on time (docs/realtime.md).
-
-The guard: ``RLIMIT_RTTIME``. A thread at real-time priority that runs for
-:data:`RUNAWAY_S` without once blocking gets SIGXCPU from the kernel; the handler puts the
-whole process back at normal priority (and says so). A thread stuck where Python cannot
-run the handler is killed at :data:`RUNAWAY_KILL_S`, and a killed controller leaves the
-drive to its loss action. The kernel's own RT throttling (``kernel.sched_rt_runtime_us``,
-95 % by default) stays as a second floor.
-
-Where the OS refuses (no permission, an rtprio limit below the priority, a memlock limit),
+Every thread of the process is raised, Fast DDS's receive threads included (they deliver
+the feedback the timer acts on), and threads started later inherit it (docs/realtime.md).
+The guard is ``RLIMIT_RTTIME``: a thread that runs :data:`RUNAWAY_S` at real-time priority
+without blocking gets SIGXCPU, and the handler puts the process back at normal priority
+(and says so); one stuck where Python cannot run the handler is killed at
+:data:`RUNAWAY_KILL_S`, leaving the drive to its loss action. The kernel's RT throttling
+stays as a second floor. Where the OS refuses (no permission, an rtprio or memlock limit),
 :func:`apply` returns what was refused and the process runs at normal priority; it never
-raises for that.
-"""
+raises for that."""
 import dataclasses
 import os
 import resource

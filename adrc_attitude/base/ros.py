@@ -91,7 +91,7 @@ def declare(node, name, default, description, ptype=None, float_range=None, read
 def _integer_to_double(node, name, ptype):
     """A params-file integer given for a double (``rate_hz: 500``) is taken as that double,
     as the phase-file reader takes it. rclpy would refuse the type; the override is
-    converted before the declaration reads it (rclpy keeps overrides in
+    converted ahead of the declaration reads it (rclpy keeps overrides in
     ``Node._parameter_overrides``, its only store of them)."""
     overrides = getattr(node, "_parameter_overrides", None)
     if ptype != ParameterType.PARAMETER_DOUBLE or not isinstance(overrides, dict):

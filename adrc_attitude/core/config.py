@@ -141,65 +141,83 @@ class ControllerConfig:
         # the rules of the blocks the selected controller runs, and only those: a relay
         # at 200 Hz is not refused for observer gains it never uses
         kind = self.controller_type
-        if kind in ADRC + ("ladrc", "pid"):                               # the NTD
-            require(self.r_deg_s2 > 0.0, "r_deg_s2", "must be > 0", self.r_deg_s2)
-            require(self.r_deg_s2 < self.a_c_deg_s2 * self.u_max, "r_deg_s2",
-                    "must be < a_c_deg_s2 * u_max: with r = a_c no authority is left for the "
-                    "disturbance and the profile cannot be followed (docs/MATH.md section 3)",
-                    self.r_deg_s2)
-            require(self.ntd_mode in ("fhan", "sign"), "ntd_mode", "must be 'fhan' or 'sign'",
-                    self.ntd_mode)
-        if kind in ADRC:              # the NESO, the adaptive deadband and the hysteresis
-            for name in ("beta01", "beta02", "beta03"):
-                require(getattr(self, name) < 0.0, name,
-                        "must be < 0 (the paper's sign convention)", getattr(self, name))
-            require(self.delta_deg > 0.0, "delta_deg", "must be > 0", self.delta_deg)
-            for name in ("fal_alpha1", "fal_alpha2", "fal_alpha3"):
-                require(0.0 < getattr(self, name) <= 1.0, name, "must be in (0, 1]",
-                        getattr(self, name))
-            require(self.neso_omega_o_rad_s >= 0.0, "neso_omega_o_rad_s", "must be >= 0",
-                    self.neso_omega_o_rad_s)
-            try:
-                poly = linear_error_poly(*self.neso_gains, self.delta_deg,
-                                         self.fal_alpha1, self.fal_alpha2, self.fal_alpha3)
-                routh = hurwitz(*poly)
-                euler = routh and euler_stable(*poly, self.dt_s)
-            except (OverflowError, ZeroDivisionError):
-                raise ParameterError("beta01, beta02, beta03",
-                                     "observer gains too large to analyse (overflow); "
-                                     "no such observer can run at any rate") from None
-            require(routh, "beta01, beta02, beta03",
-                    "observer gains fail Routh-Hurwitz: need b1*k1 * b2*k2 > b3*k3 with "
-                    "b_i = -beta0i, k_i = delta_deg**(alpha_i - 1) (docs/MATH.md section 4)",
-                    tuple(round(c, 6) for c in poly))
-            require(euler, "beta01, beta02, beta03",
-                    f"observer too fast for rate_hz = {self.rate_hz}: its forward-Euler "
-                    "discretisation is unstable (raise rate_hz or lower the gains)",
-                    tuple(round(c, 6) for c in poly))
-            require(self.theta_d0_deg > 0.0, "theta_d0_deg", "must be > 0", self.theta_d0_deg)
-            require(self.k_d_deg_per_deg_s2 >= 0.0, "k_d_deg_per_deg_s2", "must be >= 0",
-                    self.k_d_deg_per_deg_s2)
-            require(self.theta_d_max_deg >= self.theta_d0_deg, "theta_d_max_deg",
-                    "must be >= theta_d0_deg", self.theta_d_max_deg)
-            require(0.0 <= self.h0 < 1.0, "h0", "must be in [0, 1)", self.h0)
-            require(self.e_max_deg > 0.0, "e_max_deg", "must be > 0", self.e_max_deg)
-            require(self.switching_tau_s >= 0.0, "switching_tau_s", "must be >= 0",
-                    self.switching_tau_s)
-            for name in ("pulse_band_deg", "pulse_filter_s", "pulse_omega_o_rad_s"):
-                require(getattr(self, name) >= 0.0, name, "must be >= 0", getattr(self, name))
-            require(self.fine_omega_c_rad_s >= 0.0, "fine_omega_c_rad_s", "must be >= 0",
-                    self.fine_omega_c_rad_s)
-            require(self.fine_omega_c_rad_s * self.dt_s < 1.0, "fine_omega_c_rad_s",
-                    "must be < rate_hz (poles beyond the sampling rate)",
-                    self.fine_omega_c_rad_s)
-            require(self.relay_stage in RELAY_STAGES, "relay_stage",
-                    f"must be one of {', '.join(RELAY_STAGES)}", self.relay_stage)
-            if self.relay_stage == "pulses":
-                require(kind == "enhanced", "relay_stage",
-                        "'pulses' is the enhanced controller's stage; the literal controller "
-                        "is the paper's trigger", self.relay_stage)
-                require(self.pulse_band_deg > 0.0, "pulse_band_deg",
-                        "must be > 0 with relay_stage: pulses", self.pulse_band_deg)
+        if kind in ADRC + ("ladrc", "pid"):
+            self._check_ntd()
+        if kind in ADRC:
+            self._check_neso()
+            self._check_adaptive_relay()
+        self._check_comparators()
+
+    def _check_ntd(self):
+        require(self.r_deg_s2 > 0.0, "r_deg_s2", "must be > 0", self.r_deg_s2)
+        require(self.r_deg_s2 < self.a_c_deg_s2 * self.u_max, "r_deg_s2",
+                "must be < a_c_deg_s2 * u_max: with r = a_c no authority is left for the "
+                "disturbance and the profile cannot be followed (docs/MATH.md section 3)",
+                self.r_deg_s2)
+        require(self.ntd_mode in ("fhan", "sign"), "ntd_mode", "must be 'fhan' or 'sign'",
+                self.ntd_mode)
+
+    def _check_neso(self):
+        """The NESO's gains: signs, and a linearised error dynamics that is stable in
+        continuous time (Routh-Hurwitz) and under forward Euler at ``rate_hz``."""
+        for name in ("beta01", "beta02", "beta03"):
+            require(getattr(self, name) < 0.0, name,
+                    "must be < 0 (the paper's sign convention)", getattr(self, name))
+        require(self.delta_deg > 0.0, "delta_deg", "must be > 0", self.delta_deg)
+        for name in ("fal_alpha1", "fal_alpha2", "fal_alpha3"):
+            require(0.0 < getattr(self, name) <= 1.0, name, "must be in (0, 1]",
+                    getattr(self, name))
+        require(self.neso_omega_o_rad_s >= 0.0, "neso_omega_o_rad_s", "must be >= 0",
+                self.neso_omega_o_rad_s)
+        try:
+            poly = linear_error_poly(*self.neso_gains, self.delta_deg,
+                                     self.fal_alpha1, self.fal_alpha2, self.fal_alpha3)
+            routh = hurwitz(*poly)
+            euler = routh and euler_stable(*poly, self.dt_s)
+        except (OverflowError, ZeroDivisionError):
+            raise ParameterError("beta01, beta02, beta03",
+                                 "observer gains too large to analyse (overflow); "
+                                 "no such observer can run at any rate") from None
+        require(routh, "beta01, beta02, beta03",
+                "observer gains fail Routh-Hurwitz: need b1*k1 * b2*k2 > b3*k3 with "
+                "b_i = -beta0i, k_i = delta_deg**(alpha_i - 1) (docs/MATH.md section 4)",
+                tuple(round(c, 6) for c in poly))
+        require(euler, "beta01, beta02, beta03",
+                f"observer too fast for rate_hz = {self.rate_hz}: its forward-Euler "
+                "discretisation is unstable (raise rate_hz or lower the gains)",
+                tuple(round(c, 6) for c in poly))
+
+    def _check_adaptive_relay(self):
+        """The adaptive deadband, the hysteresis, the switching line and the relay stage."""
+        kind = self.controller_type
+        require(self.theta_d0_deg > 0.0, "theta_d0_deg", "must be > 0", self.theta_d0_deg)
+        require(self.k_d_deg_per_deg_s2 >= 0.0, "k_d_deg_per_deg_s2", "must be >= 0",
+                self.k_d_deg_per_deg_s2)
+        require(self.theta_d_max_deg >= self.theta_d0_deg, "theta_d_max_deg",
+                "must be >= theta_d0_deg", self.theta_d_max_deg)
+        require(0.0 <= self.h0 < 1.0, "h0", "must be in [0, 1)", self.h0)
+        require(self.e_max_deg > 0.0, "e_max_deg", "must be > 0", self.e_max_deg)
+        require(self.switching_tau_s >= 0.0, "switching_tau_s", "must be >= 0",
+                self.switching_tau_s)
+        for name in ("pulse_band_deg", "pulse_filter_s", "pulse_omega_o_rad_s"):
+            require(getattr(self, name) >= 0.0, name, "must be >= 0", getattr(self, name))
+        require(self.fine_omega_c_rad_s >= 0.0, "fine_omega_c_rad_s", "must be >= 0",
+                self.fine_omega_c_rad_s)
+        require(self.fine_omega_c_rad_s * self.dt_s < 1.0, "fine_omega_c_rad_s",
+                "must be < rate_hz (poles beyond the sampling rate)",
+                self.fine_omega_c_rad_s)
+        require(self.relay_stage in RELAY_STAGES, "relay_stage",
+                f"must be one of {', '.join(RELAY_STAGES)}", self.relay_stage)
+        if self.relay_stage == "pulses":
+            require(kind == "enhanced", "relay_stage",
+                    "'pulses' is the enhanced controller's stage; the literal controller "
+                    "is the paper's trigger", self.relay_stage)
+            require(self.pulse_band_deg > 0.0, "pulse_band_deg",
+                    "must be > 0 with relay_stage: pulses", self.pulse_band_deg)
+
+    def _check_comparators(self):
+        """The baseline relays', LADRC's and PID's own gains."""
+        kind = self.controller_type
         if kind in ("relay", "relay_rate"):
             require(self.relay_theta_d_deg > 0.0, "relay_theta_d_deg", "must be > 0",
                     self.relay_theta_d_deg)

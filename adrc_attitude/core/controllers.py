@@ -3,23 +3,18 @@
 """The per-axis controllers: the paper's enhanced ADRC and the comparators of docs/SCENARIOS.md.
 
 Each law is written once, in :mod:`adrc_attitude.core.kernel`; this module turns a
-:class:`ControllerConfig` into the kernel's parameter vector (:func:`params`) and wraps one
-axis as an :class:`AxisController` with ``step(setpoint_deg, measured_deg) -> u``
-(normalised command in [-u_max, u_max], the one actually applied and fed back to its own
-observer) and ``reset(measured_deg)`` (bumpless: references and observers start on the
-measurement). After a step, ``state()`` gives the internal signals in the order of
-:data:`STATE_FIELDS`; a signal a controller does not have reads 0.0.
+:class:`ControllerConfig` into the kernel's parameters (:func:`params`) and wraps one axis
+as an :class:`AxisController`: ``step(setpoint_deg, measured_deg) -> u`` (the normalised
+command applied and fed back to its own observer), ``reset(measured_deg)`` (bumpless) and
+``state()`` (the signals of :data:`STATE_FIELDS`, 0.0 where a law has none).
 
-- ``enhanced``: NTD -> NESO -> adaptive deadband/hysteresis relay on ``s = e + tau*e_dot``,
-  ``e = x1 - z1``, ``e_dot = x2 - z2``, plus compensation ``-z3/a_c`` (docs/MATH.md section 5).
-- ``literal``: the same blocks with the paper's switching on the position error alone
-  (``s = e``), kept to show that it overshoots and limit-cycles.
-- ``relay``, ``relay_rate``: the baseline relay of paper section 3 on ``e = v - y``, the
-  second with a rate term from a filtered derivative of ``y``.
-- ``ladrc``: linear ADRC, Gao's bandwidth tuning, ZOH-discretised current-estimator ESO.
-- ``pid``: PID on the NTD profile, poles at a triple ``-omega``, conditional-integration
-  anti-windup, filtered derivative.
-"""
+- ``enhanced``: NTD -> NESO -> adaptive deadband/hysteresis relay on ``s = e + tau*e_dot``
+  plus compensation ``-z3/a_c`` (docs/MATH.md section 5); ``literal``: the paper's switching
+  on ``s = e`` alone, kept to show that it overshoots and limit-cycles.
+- ``relay``, ``relay_rate``: the baseline relay of paper section 3, the second with a rate
+  term.
+
+``ladrc`` is linear ADRC (Gao's bandwidth tuning), ``pid`` PID on the NTD profile."""
 import math
 
 import numpy as np

@@ -61,7 +61,7 @@ STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stal
 # steps took the measurement (-1: none was new, every step predicted), epoch counts
 # resets: with them a recording can be fed through the core again (adrc_attitude.tools.rerun).
 # feedback_age_s is the feedback-to-command latency of the tick: from the stamp of the
-# sample used to the command; feedback_transport_s the part of it before the sample arrived
+# sample used for the command; feedback_transport_s the part of it until the sample arrived
 # here (the rest is the wait for the timer). NaN for unstamped feedback. applied_u is the
 # input (normalised) the step that took the sample integrated, matched to the drive's
 # reported impulse (core/loop.py InputMatch), NaN when none was (no new sample, or one
@@ -209,7 +209,7 @@ class ControllerNode(ManagedNode):
 
     def activate(self):
         # bumpless, as a fresh start: a new loop that starts every axis on the first
-        # sample it takes, with nothing of before the deactivate (no sample, clock, command
+        # sample it takes, with nothing from ahead of the deactivate (no sample, clock, command
         # or plan to catch up on or predict with). Setpoints an operator sent stay; an axis
         # that only held where it was holds where it is now.
         old, self.loop = self.loop, None
@@ -387,7 +387,7 @@ class ControllerNode(ManagedNode):
                 del self.periods[:2500]
         self._last_tick = now
         if not self.loop.fresh(now):
-            # after a stall of this process the timer runs before the samples queued
+            # after a stall of this process the timer runs ahead of the samples queued
             # meanwhile: take them now, so the tick judges the newest one
             self._take_queued_feedback()
         n = len(self.axes)

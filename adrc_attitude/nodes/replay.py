@@ -140,7 +140,7 @@ def main(argv=None):
     p.add_argument("--loop", action="store_true", help="start again at the end")
     p.add_argument("--clock", action="store_true", help="publish /clock with the bag's time")
     p.add_argument("--wait-s", type=float, default=1.0,
-                   help="[s] at most this long for subscribers to match before the first "
+                   help="[s] at most this long for subscribers to match ahead of the first "
                         "message; playing starts once every topic has one")
     args = p.parse_args(own)
     if not args.rate > 0:
@@ -165,7 +165,7 @@ def main(argv=None):
         pubs, clock_pub = make_publishers(node, channels, args.clock)
         wait_for_subscribers(node, pubs, args.wait_s)
         n = play(pubs, msgs, args.rate, args.start, args.loop, clock_pub)
-        # reliable subscribers must have everything before the publishers go away
+        # reliable subscribers must have everything by the time the publishers go away
         from rclpy.duration import Duration
         for pub in pubs.values():
             pub.wait_for_all_acked(Duration(seconds=2.0))

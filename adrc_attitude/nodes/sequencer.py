@@ -25,7 +25,7 @@ from adrc_attitude.sim.schedule import schedule_section
 from adrc_attitude.base.ros import declare, spin_node, values_of
 
 
-WAIT_POLL_S = 0.05          # [s] how often the subscriber is looked for before the start
+WAIT_POLL_S = 0.05          # [s] how often the subscriber is looked for until the start
 
 
 class SequencerNode(Node):

@@ -46,7 +46,7 @@ def read_bag(bag_dir):
     try:
         with open(path, "rb") as f:
             # front to back, not through the summary: a bag cut short by a kill has none
-            # (its footer is garbage), and everything before the cut is still read
+            # (its footer is garbage), and everything up to the cut is still read
             reader = NonSeekingReader(f, decoder_factories=[DecoderFactory()])
             for schema, channel, message, decoded in reader.iter_decoded_messages(
                     topics=None, log_time_order=False):

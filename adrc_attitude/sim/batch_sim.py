@@ -33,7 +33,7 @@ class BatchLog:
     angle_deg: np.ndarray    # (steps, runs, axes) true angle
     u: np.ndarray            # (steps, runs, axes) normalised command (None unless recorded)
     relay: np.ndarray        # (steps, runs, axes) relay state (None unless recorded)
-    initial_setpoint_deg: np.ndarray  # (runs, axes) setpoint before the first schedule time
+    initial_setpoint_deg: np.ndarray  # (runs, axes) setpoint until the first schedule time
 
 
 def scalar_phase(phase: Phase, plant_cfg, controller_cfg) -> Phase:

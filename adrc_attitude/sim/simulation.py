@@ -136,124 +136,150 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     the nodes' own logic (the controller's :class:`adrc_attitude.core.loop.ControlLoop`;
     the plant integrating up to each of its ticks with the command it holds, its
     ``loss_action`` once no command came for ``command_timeout_s`` (default the plant
-    node's), pausing
-    only after a stall longer than
-    ``plant_catch_up_s``, default the plant node's). The loop
-    starts ``timeline.lead_s`` before the schedule, holding the initial attitude, as the
-    live graph does. Logged at the plant's ticks (the truth the live graph publishes),
-    on the schedule's time base, from its start."""
-    from sim_plant import Plant
-    from sim_plant.drive import Drive
-    from sim_plant.plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S
-    from adrc_attitude.core.loop import ControlLoop
-    cap = MAX_CATCH_UP_S if plant_catch_up_s is None else float(plant_catch_up_s)
-    if command_timeout_s is None:
-        command_timeout_s = COMMAND_TIMEOUT_S
-    ctrl = phase.controller
-    cfg = ctrl.core
-    plant = Plant(plant_cfg or phase.plant)
-    h = plant.h
-    idx = [plant.axes.index(a) for a in ctrl.axes]
-    controllers = [make_axis_controller(cfg) for _ in ctrl.axes]
-    relay_mode = plant.cfg.actuator_mode == "relay"
-    # a torque plan goes out where the plant node would subscribe to one
-    plan_steps = 0 if relay_mode else ctrl.plan_steps
-    loop = ControlLoop(controllers, cfg.dt_s, ctrl.feedback_timeout_s,
-                       hold_s=ctrl.actuator_hold_s, plan_steps=plan_steps,
-                       brake=(plant_cfg or phase.plant).loss_action == "brake")
-    per_u = ctrl.torque_per_u_nm()
-    initial = [plant.angle[i] * RAD2DEG for i in idx]
-    sched = phase.schedule
-    dur = sched.duration_s
-    lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
-    # events in time order: plant ticks (0), commands arriving at the plant (1), samples
-    # arriving at the controller (2), controller ticks (3)
-    lead = float(timeline.lead_s)
-    ev = [(float(t) - lead, 0, k) for k, t in enumerate(timeline.plant_s)
-          if 0.0 <= t <= dur + lead]
-    ev += [(float(t) - lead, 3, k) for k, t in enumerate(timeline.tick_s)
-           if 0.0 <= t <= dur + lead]
-    heapq.heapify(ev)
-    na = len(ctrl.axes)
-    rows_t, SP, ANG, MEAS, TQ, DIST, ST = [], [], [], [], [], [], []
-    cmd = [0.0] * plant.n
-    t0 = -lead                     # the plant's steady time of sim time 0
-    plant.shift_events(-t0)        # the events on the schedule's clock, as the node has them
-    drive = Drive(command_timeout_s)   # what the plant applies between commands
-    last_plant = -lead             # the plant's last tick
-    deferred = None                # a command that arrived while the plant was stalled
-    stall_s = 1.5 / plant.cfg.sensor_rate_hz
-    last_sp = [min(hi, max(lo, x)) for x in initial]
-    torques = [0.0] * na
-    samples = {}                   # sample id -> (stamp, measured degrees)
-    commands = {}
+    node's), pausing only after a stall longer than ``plant_catch_up_s``, default the plant
+    node's). The loop starts ``timeline.lead_s`` ahead of the schedule, holding the initial
+    attitude, as the live graph does. Logged at the plant's ticks (the truth the live graph
+    publishes), on the schedule's time base, from its start."""
+    run = _TimedRun(phase, timeline, plant_cfg, plant_catch_up_s, command_timeout_s)
+    handlers = (run.plant_tick, run.command_arrives, run.sample_arrives, run.controller_tick)
+    while run.ev:
+        t, kind, k = heapq.heappop(run.ev)
+        handlers[kind](t, k)
+    return run.logs()
 
-    def run_to(now):               # the plant integrates up to ``now`` with what the drive holds
-        for n, values in drive.segments(plant.k, int((now - t0) / h + 1e-9), t0, h):
+
+class _TimedRun:
+    """The state of one :func:`run_phase_timed` run, and what each of its events does.
+
+    Events in time order: plant ticks (0), commands arriving at the plant (1), samples
+    arriving at the controller (2), controller ticks (3)."""
+
+    def __init__(self, phase, timeline, plant_cfg, plant_catch_up_s, command_timeout_s):
+        from sim_plant import Plant
+        from sim_plant.drive import Drive
+        from sim_plant.plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S
+        from adrc_attitude.core.loop import ControlLoop
+        self.cap = MAX_CATCH_UP_S if plant_catch_up_s is None else float(plant_catch_up_s)
+        if command_timeout_s is None:
+            command_timeout_s = COMMAND_TIMEOUT_S
+        self.timeline = timeline
+        self.ctrl = ctrl = phase.controller
+        self.cfg = cfg = ctrl.core
+        self.plant = plant = Plant(plant_cfg or phase.plant)
+        self.h = plant.h
+        self.idx = [plant.axes.index(a) for a in ctrl.axes]
+        self.controllers = [make_axis_controller(cfg) for _ in ctrl.axes]
+        self.relay_mode = plant.cfg.actuator_mode == "relay"
+        # a torque plan goes out where the plant node would subscribe to one
+        self.plan_steps = 0 if self.relay_mode else ctrl.plan_steps
+        self.loop = ControlLoop(self.controllers, cfg.dt_s, ctrl.feedback_timeout_s,
+                                hold_s=ctrl.actuator_hold_s, plan_steps=self.plan_steps,
+                                brake=(plant_cfg or phase.plant).loss_action == "brake")
+        self.per_u = ctrl.torque_per_u_nm()
+        self.initial = [plant.angle[i] * RAD2DEG for i in self.idx]
+        self.sched = phase.schedule
+        dur = self.sched.duration_s
+        self.lo, self.hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
+        lead = float(timeline.lead_s)
+        ev = [(float(t) - lead, 0, k) for k, t in enumerate(timeline.plant_s)
+              if 0.0 <= t <= dur + lead]
+        ev += [(float(t) - lead, 3, k) for k, t in enumerate(timeline.tick_s)
+               if 0.0 <= t <= dur + lead]
+        heapq.heapify(ev)
+        self.ev = ev
+        self.na = len(ctrl.axes)
+        self.rows = {"t": [], "sp": [], "ang": [], "meas": [], "tq": [], "dist": [], "st": []}
+        self.cmd = [0.0] * plant.n
+        self.t0 = -lead                # the plant's steady time of sim time 0
+        plant.shift_events(-self.t0)   # the events on the schedule's clock, as the node has
+        self.drive = Drive(command_timeout_s)   # what the plant applies between commands
+        self.last_plant = -lead        # the plant's last tick
+        self.deferred = None           # a command that arrived while the plant was stalled
+        self.stall_s = 1.5 / plant.cfg.sensor_rate_hz
+        self.last_sp = [min(self.hi, max(self.lo, x)) for x in self.initial]
+        self.torques = [0.0] * self.na
+        self.samples = {}              # sample id -> (stamp, measured degrees, applied)
+        self.commands = {}
+
+    def run_to(self, now):
+        """The plant integrates up to ``now`` with what the drive holds."""
+        plant = self.plant
+        for n, values in self.drive.segments(plant.k, int((now - self.t0) / self.h + 1e-9),
+                                             self.t0, self.h):
             plant.command(values)      # None: no command holds, the drive's loss action
             plant.run(n)
 
-    while ev:
-        t, kind, k = heapq.heappop(ev)
-        if kind == 0:              # plant tick: integrate to t, publish a sample
-            due = int((t - t0) / h + 1e-9) - plant.k
-            if due * h > cap:      # a stall longer than the plant catches up: pause
-                t0 += due * h - cap
-                plant.shift_events(-t0)
-            run_to(t)
-            last_plant = t
-            if deferred is not None:   # the plant node takes them after its timer
-                drive.take(deferred[0], t, deferred[1], cfg.dt_s)
-                deferred = None
-            meas = [plant.measured[i][0] * RAD2DEG for i in idx]
-            applied = plant.applied
-            samples[k] = (t, meas, [applied[i] / q for i, q in zip(idx, per_u)])
-            heapq.heappush(ev, (t + float(timeline.feedback_transport_s[k]), 2, k))
-            if t < 0.0:            # before the schedule: not scored
-                continue
-            rows_t.append(t)
-            SP.append(list(last_sp))
-            ANG.append([plant.angle[i] * RAD2DEG for i in idx])
-            MEAS.append(meas)
-            TQ.append(list(torques))
-            DIST.append([plant.dist_acc[i] * RAD2DEG for i in idx])
-            ST.append([c.state() for c in controllers])
-        elif kind == 1:            # a command (and its plan) arrives: it acts from now on
-            c = commands.pop(k)
-            if t - last_plant > stall_s:
-                # the plant's process is stalled: after it, its timer runs first and
-                # integrates the stall with what the drive held before it
-                deferred = c
-            else:
-                run_to(t)
-                drive.take(c[0], t, c[1], cfg.dt_s)
-        elif kind == 2:            # a sample arrives at the controller
-            stamp, meas, applied = samples.pop(k)
-            loop.feedback(meas, t, stamp, applied)
-        else:                      # controller tick
-            sp = [min(hi, max(lo, sched.target_at(a, t, initial[j])))
-                  for j, a in enumerate(ctrl.axes)]
-            last_sp = sp
-            us = loop.tick(t, sp)
-            if us is None:         # stale feedback: zero torque, relay off
-                us = [0.0] * na
-                rel = [0] * na
-            else:
-                rel = [c.relay_state for c in controllers]
+    def plant_tick(self, t, k):
+        """Integrate to ``t``, publish a sample; log the truth once the schedule runs."""
+        plant, idx, h = self.plant, self.idx, self.h
+        due = int((t - self.t0) / h + 1e-9) - plant.k
+        if due * h > self.cap:         # a stall longer than the plant catches up: pause
+            self.t0 += due * h - self.cap
+            plant.shift_events(-self.t0)
+        self.run_to(t)
+        self.last_plant = t
+        if self.deferred is not None:  # the plant node takes them after its timer
+            self.drive.take(self.deferred[0], t, self.deferred[1], self.cfg.dt_s)
+            self.deferred = None
+        meas = [plant.measured[i][0] * RAD2DEG for i in idx]
+        applied = plant.applied
+        self.samples[k] = (t, meas, [applied[i] / q for i, q in zip(idx, self.per_u)])
+        heapq.heappush(self.ev, (t + float(self.timeline.feedback_transport_s[k]), 2, k))
+        if t < 0.0:                    # ahead of the schedule: not scored
+            return
+        r = self.rows
+        r["t"].append(t)
+        r["sp"].append(list(self.last_sp))
+        r["ang"].append([plant.angle[i] * RAD2DEG for i in idx])
+        r["meas"].append(meas)
+        r["tq"].append(list(self.torques))
+        r["dist"].append([plant.dist_acc[i] * RAD2DEG for i in idx])
+        r["st"].append([c.state() for c in self.controllers])
+
+    def command_arrives(self, t, k):
+        """A command (and its plan) arrives: it acts from now on."""
+        c = self.commands.pop(k)
+        if t - self.last_plant > self.stall_s:
+            # the plant's process is stalled: after it, its timer runs first and
+            # integrates the stall with what the drive held before it
+            self.deferred = c
+        else:
+            self.run_to(t)
+            self.drive.take(c[0], t, c[1], self.cfg.dt_s)
+
+    def sample_arrives(self, t, k):
+        stamp, meas, applied = self.samples.pop(k)
+        self.loop.feedback(meas, t, stamp, applied)
+
+    def controller_tick(self, t, k):
+        """The node's tick: setpoints, the loop, the command and its plan on their way."""
+        ctrl, na, idx, per_u, cmd = self.ctrl, self.na, self.idx, self.per_u, self.cmd
+        sp = [min(self.hi, max(self.lo, self.sched.target_at(a, t, self.initial[j])))
+              for j, a in enumerate(ctrl.axes)]
+        self.last_sp = sp
+        us = self.loop.tick(t, sp)
+        if us is None:                 # stale feedback: zero torque, relay off
+            us = [0.0] * na
+            rel = [0] * na
+        else:
+            rel = [c.relay_state for c in self.controllers]
+        for j, i in enumerate(idx):
+            cmd[i] = float(rel[j]) if self.relay_mode else us[j] * per_u[j]
+        self.torques = [u * q for u, q in zip(us, per_u)]
+        plan = None
+        if self.loop.plans is not None:   # none while stale
+            plan = [list(cmd) for _ in range(self.plan_steps)]
             for j, i in enumerate(idx):
-                cmd[i] = float(rel[j]) if relay_mode else us[j] * per_u[j]
-            torques = [u * q for u, q in zip(us, per_u)]
-            plan = None
-            if loop.plans is not None:   # none while stale
-                plan = [list(cmd) for _ in range(plan_steps)]
-                for j, i in enumerate(idx):
-                    for m, u in enumerate(loop.plans[j]):
-                        plan[m][i] = float(u) * per_u[j]
-            commands[k] = (list(cmd), plan)
-            heapq.heappush(ev, (t + float(timeline.command_transport_s[k]), 1, k))
-    T = np.asarray(rows_t)
-    SP, ANG, MEAS, TQ, DIST = (np.asarray(x, dtype=float).reshape(len(T), na)
-                               for x in (SP, ANG, MEAS, TQ, DIST))
-    ST = np.asarray(ST, dtype=float).reshape(len(T), na, len(STATE_FIELDS))
-    return {a: AxisLog(T, SP[:, j], ANG[:, j], MEAS[:, j], TQ[:, j], DIST[:, j], ST[:, j])
-            for j, a in enumerate(ctrl.axes)}
+                for m, u in enumerate(self.loop.plans[j]):
+                    plan[m][i] = float(u) * per_u[j]
+        self.commands[k] = (list(cmd), plan)
+        heapq.heappush(self.ev, (t + float(self.timeline.command_transport_s[k]), 1, k))
+
+    def logs(self):
+        na, r = self.na, self.rows
+        T = np.asarray(r["t"])
+        SP, ANG, MEAS, TQ, DIST = (np.asarray(r[x], dtype=float).reshape(len(T), na)
+                                   for x in ("sp", "ang", "meas", "tq", "dist"))
+        ST = np.asarray(r["st"], dtype=float).reshape(len(T), na, len(STATE_FIELDS))
+        return {a: AxisLog(T, SP[:, j], ANG[:, j], MEAS[:, j], TQ[:, j], DIST[:, j], ST[:, j])
+                for j, a in enumerate(self.ctrl.axes)}

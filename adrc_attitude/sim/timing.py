@@ -2,27 +2,17 @@
 # SPDX-License-Identifier: Apache-2.0
 """The live graph's timing, as the offline simulator can replay it (pure numpy, no ROS).
 
-Offline, every control period is exactly ``1/rate_hz`` and the controller reads a sample
-taken that instant. Live, two free-running timers (the plant's and the controller's) fire
-late now and then, the machine stalls both at once, samples and commands take time to
-cross DDS. A :class:`Timeline` holds one run's worth of that:
+Offline, every control period is exactly ``1/rate_hz``. Live, two free-running timers fire
+late now and then, the machine stalls both at once, and samples and commands take time to
+cross DDS. A :class:`Timeline` holds one run's worth of that: ``tick_s`` (the controller's
+timer), ``plant_s`` (the plant's), ``feedback_transport_s`` and ``command_transport_s``
+(DDS, each way), ``lead_s`` (how long the loop ran ahead of the schedule's start).
 
-- ``tick_s``: when the controller's timer fired;
-- ``plant_s``: when the plant's timer fired (it integrates up to then and publishes);
-- ``feedback_transport_s``: per plant sample, publish to arrival at the controller;
-- ``command_transport_s``: per tick, publish to arrival at the plant;
-- ``lead_s``: how long the closed loop ran before the schedule started (live, the plant's
-  clock starts at the first command and the schedule once every node has subscribed: the
-  observer has converged and the disturbance profile has moved on by then).
-
-A timeline comes from a recording (:func:`timeline_from_wire`: the run replayed as it
-happened) or is drawn from a :class:`TimingModel`: parametric (a share of late ticks and
-their length, whole-graph stalls, transport ranges) or empirical (the lateness and
-transport samples measured from recordings, :func:`model_from_wires`, resampled, with the
-stalls longer than :data:`STALL_S` drawn apart at the rate they occurred). Timers
-are modelled as rclpy's are: a tick is on a grid of the period, late by some amount, and a
-tick later than a whole period skips the slots it overran.
-"""
+A timeline comes from a recording (:func:`timeline_from_wire`) or is drawn from a
+:class:`TimingModel`: parametric, or empirical (:func:`model_from_wires`: the recordings'
+lateness and transport samples resampled, with the stalls longer than :data:`STALL_S` drawn
+apart at the rate they occurred). Timers are modelled as rclpy's: a tick is on a grid of
+the period, late by some amount, and a tick later than a whole period skips its slots."""
 from dataclasses import asdict, dataclass
 import json
 import math
@@ -57,7 +47,7 @@ class TimingModel:
     stall_s: float = 0.025              # their length
     feedback_transport_s: tuple = (1e-4, 5e-4)   # U(lo, hi)
     command_transport_s: tuple = (1e-4, 5e-4)
-    lead_s: tuple = (0.0, 0.0)          # U(lo, hi): the loop runs this long before the
+    lead_s: tuple = (0.0, 0.0)          # U(lo, hi): the loop runs this long ahead of the
     #                                     schedule (live: 0.4-1.5 s of DDS discovery)
     controller_lateness_s: tuple = ()   # empirical samples (from recordings)
     plant_lateness_s: tuple = ()

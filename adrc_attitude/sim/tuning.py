@@ -1,27 +1,20 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""What ``tune`` optimises, with no optimiser in it: the scenario design, the evaluation
-of candidate gains on the batch simulator, the choice of the best trial and the tuned
-phase file.
+"""What ``tune`` optimises, with no optimiser in it: the scenario design, the evaluation of
+candidate gains on the batch simulator, the choice of the best trial and the tuned file.
 
-- A **design** is a fixed list of runs ``(factors, seed)``: nominal runs that differ in
-  their noise seed, runs with every factor of the campaign's mild joint design
-  (:data:`adrc_attitude.sim.campaign.JOINT_MILD`: inertia, authority, noise, quantisation,
-  delay, saturation, disturbance, late ticks) drawn at once, and optionally runs of its
-  wide joint design (:data:`adrc_attitude.sim.campaign.JOINT`, where many runs cannot pass:
-  they measure robustness, not acceptance). Every candidate meets the same runs (common
-  random numbers), so two candidates differ by their gains only.
-- :func:`evaluate` runs every candidate on every run of the design in one lockstep batch
-  and returns, per candidate, the objectives in their order of importance: the share of
-  nominal and mild runs that fail the phase's acceptance, the share of wide runs that fail
-  it, relay transitions per second (settled, worst axis; nominal and mild runs) over the
-  floor of an ideal limit cycle for the phase's disturbance
+- A **design** is a fixed list of runs ``(factors, seed)``: nominal runs, runs of the
+  campaign's mild joint design (:data:`adrc_attitude.sim.campaign.JOINT_MILD`) and
+  optionally of its wide one (:data:`adrc_attitude.sim.campaign.JOINT`, which measures
+  robustness, not acceptance). Every candidate meets the same runs (common random numbers).
+- :func:`evaluate` runs every candidate on every run in one lockstep batch and returns the
+  objectives in their order of importance: the share of nominal and mild runs that fail,
+  the share of wide runs that fail, settled relay transitions per second over the floor
   (:func:`adrc_attitude.sim.scoring.switching_floor_per_s`), the effort ``int |u| dt``, and
   the worst settling time.
-- :func:`choose` picks one trial from the evaluated ones in that order; a cap on the
-  nominal runs' switching (``max_switching``, a test procedure's limit) comes before the
-  wide runs.
-"""
+
+:func:`choose` picks one trial in that order; a cap on the nominal runs' switching
+(``max_switching``, a test procedure's limit) comes ahead of the wide runs."""
 from dataclasses import dataclass
 import math
 import pathlib

@@ -44,7 +44,7 @@ def close_graph(procs, ex, node, ctx):
 def wait_until_controlling(domain_id, procs, timeout_s):
     """Block until the controller reports on /diagnostics that it is controlling (feedback
     flows, commands go out). The only subscription of the bench: /diagnostics, a few
-    messages a second; its node and context are gone before the run starts, so nothing of
+    messages a second; its node and context are gone by the time the run starts, so nothing of
     the bench listens beside the recorder."""
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus

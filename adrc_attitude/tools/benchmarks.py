@@ -3,25 +3,17 @@
 """``python -m adrc_attitude.tools.benchmarks``: what the control step costs and how fast the
 offline simulator runs, measured now, written to BENCHMARKS.md with the machine it ran on.
 
-- Controller step, per axis: every variant of the core, and in the same run the step of
-  the PyPI ``adrc`` package's linear ADRC (1.0.3, if installed: scripts/bench.sh installs
-  it). Its wheel only imports with its own folder on ``sys.path`` (``from TD import TD``).
-  Steps are timed in blocks of 100 with ``perf_counter_ns``; median and p99 of the block
-  means, in microseconds.
-- Offline simulator: axis-steps per second and the real-time factor of each phase, scalar
-  and batch (:mod:`adrc_attitude.sim.batch_sim`), and the batch/scalar ratio per variant.
-- The ROS loop at 100, 500 and 1000 Hz with plant and recorder running
-  (:mod:`adrc_attitude.tools.loop_bench`), and the recorder as the rate rises until it loses
-  messages (:mod:`adrc_attitude.tools.recorder_bench`), with every node's peak memory.
-- Growth: the tick's cost with the number of axes, the batch simulator's throughput with
-  the batch size, and time and memory with the run length.
-- A profile (pyinstrument, if installed) of the batch simulator's step.
-- ``tune``: the wall time of 40 trials on phase 1 with one worker and with two.
+- the controller step per axis, every variant, beside the PyPI ``adrc`` package's LADRC
+  (if installed), timed in blocks of 100 (median and p99 of the block means, us);
+- the offline simulator, scalar and batch: axis-steps per second and the batch/scalar ratio;
+- the ROS loop at 100, 500 and 1000 Hz (:mod:`adrc_attitude.tools.loop_bench`), the
+  recorder's limit (:mod:`adrc_attitude.tools.recorder_bench`), peak memory;
+- growth with axes, batch size and run length; a profile of the batch step (pyinstrument);
+- the recorded graph's CPU against bare rclpy nodes with its topics
+  (:mod:`adrc_attitude.tools.bare_graph`); ``tune``'s wall time with one and two workers.
 
-``--only batch`` or ``--only tune`` measures one section and prints it (``--json``).
-
-Numbers only; nothing here asserts a time.
-"""
+``--only SECTION`` measures one section and prints it (``--json``). Numbers only; nothing
+here asserts a time."""
 import argparse
 import datetime
 import importlib.metadata
@@ -31,6 +23,7 @@ import pathlib
 import platform
 import sys
 import time
+import types
 import resource
 from dataclasses import replace
 
@@ -322,7 +315,7 @@ def only(section, args):
     return 0
 
 
-def main(argv=None):
+def _parser():
     p = argparse.ArgumentParser(prog="benchmarks", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", default="BENCHMARKS.md")
     p.add_argument("--steps", type=int, default=20000, help="controller steps per variant")
@@ -337,12 +330,11 @@ def main(argv=None):
     p.add_argument("--only", choices=SECTIONS, help="measure one section and print it "
                    "(BENCHMARKS.md is not written)")
     p.add_argument("--json", action="store_true", help="with --only: print JSON")
-    args = p.parse_args(argv)
-    if args.only:
-        return only(args.only, args)
-    if args.json:
-        p.error("--json needs --only SECTION")
-    quick = args.quick
+    return p
+
+
+def _measure_steps(res, args):
+    """Every controller's step and the PyPI package's, timed (``res.rows``, ``res.t_med``)."""
     _warm()
     phase = load_phase(CONFIG / "phase1_attitude_setting.yaml")
     cfg = phase.controller.core
@@ -360,7 +352,13 @@ def main(argv=None):
         time_steps(theirs, sp[:2000], y[:2000])
         t_med, t_p99 = time_steps(theirs, sp, y)
         print(f"step PyPI adrc 1.0.3 median {t_med:6.2f} us  p99 {t_p99:6.2f} us", flush=True)
-    # --- simulators ---------------------------------------------------------------------
+    res.phase, res.cfg, res.sp, res.y = phase, cfg, sp, y
+    res.rows, res.t_med, res.t_p99 = rows, t_med, t_p99
+
+
+def _measure_sims(res, args):
+    """The scalar simulator per phase, the batch against it, the kernels' start, tune."""
+    quick, phase = args.quick, res.phase
     sims = []
     for f in sorted(CONFIG.glob("phase*.yaml")):
         ph = load_phase(f)
@@ -385,7 +383,14 @@ def main(argv=None):
     for r in tune_rows:
         print(f"tune {r['trials']} trials, {r['workers']} worker(s): {r['wall_s']:.1f} s",
               flush=True)
-    # --- growth -------------------------------------------------------------------------
+    res.sims, res.B, res.short, res.batch_rows = sims, B, short, batch_rows
+    res.per_kind, res.one_thread = per_kind, one_thread
+    res.kern, res.tune_rows = kern, tune_rows
+
+
+def _measure_growth(res, args):
+    """The tick with the number of axes, the batch with its size, both with the run's length."""
+    quick, phase, cfg, sp, y, B = args.quick, res.phase, res.cfg, res.sp, res.y, res.B
     axes_rows = [(n, tick_cost(cfg, n, sp[:5000], y[:5000])) for n in (1, 2, 3)]
     sizes = (1, 10, 100) if quick else (1, 10, 100, 1000, 4000)
     size_rows = []
@@ -404,20 +409,31 @@ def main(argv=None):
         print(f"run length {L} s: scalar {s_el:.2f} s, batch of "
               f"{10 if quick else 500} {b_el:.2f} s, peak {peak:.0f} MB", flush=True)
     prof = None if quick else profile_batch(_shorter(phase, 1.0), B)
-    # --- ROS --------------------------------------------------------------------------
+    res.axes_rows, res.size_rows, res.len_rows, res.prof = axes_rows, size_rows, len_rows, prof
+
+
+def _measure_ros(res, args):
+    """The ROS loop at each rate, its controller's profile, the recorder, the graph's CPU."""
+    quick = args.quick
     loop_rows, rec_rows, rec_cpu, ctrl_prof, graph_rows = [], [], [], None, []
     if not args.no_ros:
         from adrc_attitude.tools.loop_bench import run_loop
         domain = 20 + os.getpid() % 60
         for hz in (float(x) for x in args.loop_rates.split(",")):
             loop_rows.append(run_loop(hz, args.loop_seconds, domain, log=sys.stdout))
-        from adrc_attitude.tools.loop_bench import SLOW_RATE_OVERRIDES, profile_controller
+        from adrc_attitude.tools.loop_bench import profile_controller
         ctrl_prof = profile_controller(max(float(x) for x in args.loop_rates.split(",")),
                                        10.0, domain)
         from adrc_attitude.tools.recorder_bench import cpu_at_bench_rate, main as recorder_bench
         rec_cpu = cpu_at_bench_rate()
         rec_rows = recorder_bench()
         graph_rows = graph_section(quick=quick)
+    res.loop_rows, res.rec_rows, res.rec_cpu = loop_rows, rec_rows, rec_cpu
+    res.ctrl_prof, res.graph_rows = ctrl_prof, graph_rows
+
+
+def _md_steps(res, args, argv):
+    rows, t_med, t_p99 = res.rows, res.t_med, res.t_p99
     m = machine()
     md = ["# Benchmarks", "",
           "Written by `scripts/bench.sh` (`python -m adrc_attitude.tools.benchmarks"
@@ -440,8 +456,15 @@ def main(argv=None):
                 "only imports with its own folder on `sys.path` (its modules import each other by "
                 "bare name); the benchmark puts it there.") if math.isfinite(t_med)
            else "PyPI adrc not installed.", "",
-           "## Offline simulator, scalar (one core, whole phases)", "",
-           "| phase | axis-steps/s | real-time factor | wall [s] |", "|---|---|---|---|"]
+           ]
+    return md
+
+
+def _md_sims(res):
+    sims, per_kind, B, short, phase, one_thread, cfg = (res.sims, res.per_kind, res.B, res.short,
+                                                        res.phase, res.one_thread, res.cfg)
+    md = ["## Offline simulator, scalar (one core, whole phases)", "",
+          "| phase | axis-steps/s | real-time factor | wall [s] |", "|---|---|---|---|"]
     md += [f"| {n} | {a:,.0f} | {r:.1f} | {e:.2f} |" for n, a, r, e in sims]
     best = max(r for _, _, _, r in per_kind)
     enh_b = dict((k, (s_, b_, r_)) for k, s_, b_, r_ in per_kind)["enhanced"]
@@ -463,6 +486,12 @@ def main(argv=None):
            "The batch runs each run's control periods in one compiled loop "
            "(`adrc_attitude/sim/batch_kernel.py`) over the kernels the scalar simulator calls "
            "once per period from Python; the two agree bit for bit (test/test_batch.py)."]
+    return md
+
+
+def _md_kernels_and_tune(res):
+    kern, tune_rows = res.kern, res.tune_rows
+    md = []
     md += ["", "## Control-law kernels (numba, `adrc_attitude/core/kernel.py`)", "",
            "A fresh process imports the kernels and compiles every one (`kernel.warm()`, "
            "which the controller node calls before its timer starts), first on an empty "
@@ -493,6 +522,12 @@ def main(argv=None):
            f"this machine: {tune_rows[0]['wall_s'] / tune_rows[1]['wall_s']:.2f}x faster "
            "(each worker evaluates its own population's batch; the machine has "
            f"{os.cpu_count()} cores)."]
+    return md
+
+
+def _md_growth(res, args):
+    quick, axes_rows, size_rows, len_rows = args.quick, res.axes_rows, res.size_rows, res.len_rows
+    md = []
     md += ["", "## Growth", "", "Controller tick (enhanced, scalar core) with the number of axes:",
            "", "| axes | tick [us] | per axis [us] |", "|---|---|---|"]
     md += [f"| {n} | {t:.2f} | {t / n:.2f} |" for n, t in axes_rows]
@@ -509,6 +544,12 @@ def main(argv=None):
     md += ["", "The rows run in order of length, so the peak RSS column is the largest "
            "footprint so far; the batch's log is steps x runs x axes x 4 bytes (20 s, 500 runs, "
            "2 axes: 40 MB)."]
+    return md
+
+
+def _md_loop(res, args):
+    from adrc_attitude.tools.loop_bench import SLOW_RATE_OVERRIDES
+    loop_rows, md = res.loop_rows, []
     if loop_rows:
         md += ["", f"## The ROS loop (plant, controller and recorder processes over DDS, "
                f"holding phase 3's axes, {args.loop_seconds:g} s per rate)", "",
@@ -544,6 +585,11 @@ def main(argv=None):
                    f"which {r['transport_p99_us']:.0f} before it arrived: the rest is the "
                    "wait for the next tick, up to one period, since the timer and the "
                    "plant's sensor are not synchronised)."]
+    return md
+
+
+def _md_recorder_and_graph(res):
+    rec_rows, rec_cpu, graph_rows, md = res.rec_rows, res.rec_cpu, res.graph_rows, []
     if rec_rows:
         md += ["", "## Recorder (a process recording 4 reliable JointState topics, 3 s per rate)",
                "", "| asked [msg/s] | sent [msg/s] | recorded [msg/s] | written [MB/s] | lost [%] "
@@ -583,6 +629,11 @@ def main(argv=None):
                f"{sorted(r['graph']['total'] for r in graph_rows)[len(graph_rows) // 2]} %; "
                "the bare graph alone: "
                f"{sorted(r['bare']['total'] for r in graph_rows)[len(graph_rows) // 2]} %)."]
+    return md
+
+
+def _md_profiles(res):
+    ctrl_prof, prof, B, md = res.ctrl_prof, res.prof, res.B, []
     if ctrl_prof:
         lines = [ln for ln in ctrl_prof.splitlines() if ln.strip()]
         md += ["", "## Profile of the controller process at the highest rate (pyinstrument, "
@@ -590,6 +641,24 @@ def main(argv=None):
     if prof:
         md += ["", "## Profile of the batch simulator (pyinstrument, phase 1, 1 s, "
                f"{B} runs)", "", "```", prof.strip(), "```"]
+    return md
+
+
+def main(argv=None):
+    p = _parser()
+    args = p.parse_args(argv)
+    if args.only:
+        return only(args.only, args)
+    if args.json:
+        p.error("--json needs --only SECTION")
+    res = types.SimpleNamespace()
+    _measure_steps(res, args)
+    _measure_sims(res, args)
+    _measure_growth(res, args)
+    _measure_ros(res, args)
+    md = (_md_steps(res, args, argv) + _md_sims(res) + _md_kernels_and_tune(res)
+          + _md_growth(res, args) + _md_loop(res, args) + _md_recorder_and_graph(res)
+          + _md_profiles(res))
     md.append("")
     pathlib.Path(args.out).write_text("\n".join(md))
     print(f"wrote {args.out}")

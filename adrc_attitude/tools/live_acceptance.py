@@ -6,22 +6,14 @@
     live-acceptance --stress {kill,term,busy} [--runs N] [--out LIVE.md]
     live-acceptance --actuator relay [--runs N] [--out LIVE.md]
 
-Runs every phase ``N`` times in a row as ``scripts/run.sh`` does (the bench: plant,
-controller, sequencer and recorder as processes over DDS, scored from the recording),
-then pools the timing of all those recordings into a timing model (``timing.json``) and
-simulates every phase offline under ``M`` draws of it. Writes a Markdown report with
-every run's verdict, settling against offline, the loop's late ticks and every process's
-CPU, and the offline pass counts. Exit 1 unless every run and every draw passes.
-
-With ``--stress KIND`` each run shares the machine with what a bench shares it with
-(:mod:`adrc_attitude.tools.stress`: bystanders SIGKILLed, bystanders stopped politely, busy
-processes); no offline draws. Every run's longest interval between two sent
-``turntable/effort_command`` and ``controller/state`` messages (the writers' send times in
-the recording) is reported, and a run whose command interval exceeds the plant's hold time
-fails. The report's "Under stress" section holds one table per kind, kept when the other
-sections are written anew. With ``--actuator relay`` every run is on the on/off actuator
-with its own gains, in the section "On the on/off actuator", also kept.
-"""
+Runs every phase ``N`` times as ``scripts/run.sh`` does (recorded, scored from the
+recording), pools their timing into a model (``timing.json``) and simulates every phase
+under ``M`` draws of it; writes every verdict, settling against offline, late ticks and CPU
+to a Markdown report. Exit 1 unless every run and draw passes. ``--stress KIND`` shares the
+machine with bystanders or busy processes (:mod:`adrc_attitude.tools.stress`) and fails a
+run whose longest interval between sent commands exceeds the plant's hold time;
+``--actuator relay`` runs the on/off actuator with its own gains. Those two write sections
+of their own ("Under stress", "On the on/off actuator"), kept when the rest is rewritten."""
 import argparse
 import json
 import math

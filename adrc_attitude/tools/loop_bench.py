@@ -1,22 +1,17 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
 """The ROS loop under load: plant, controller and recorder as processes over DDS, the
-controller at a given rate, holding its axes for a given time; measured from what the
-controller publishes (``controller/state`` every tick, all of it received here).
+controller at a given rate, holding its axes; measured from ``controller/state`` (every
+tick, all of it received here):
 
-- achieved rate and period error (p50, p99, max) from the state stamps;
-- late ticks (period > 1.5 control periods) and missed cycles (control periods a late tick
-  had to catch up: ``steps - 1`` summed);
-- feedback-to-command latency (p50, p99): the ``feedback_age_s`` column, from the stamp of
-  the plant sample used to the command computed from it, and the part of it spent before
-  the sample arrived (``feedback_transport_s``, DDS); the rest is the wait for the next
-  tick, up to one period with unsynchronised timers;
-- CPU of each node (share of one core over the measured window) and its peak resident
-  memory (``VmHWM``).
+- achieved rate and period error (p50, p99, max); late ticks (over 1.5 periods) and the
+  control periods they caught up;
+- feedback-to-command latency (p50, p99, ``feedback_age_s``) and its DDS part
+  (``feedback_transport_s``); the rest is the wait for the next tick;
+- CPU of each node over the window and its peak resident memory (``VmHWM``).
 
 The plant's sensor runs at the control rate and its substep at five times it, so every
-tick has a fresh sample. Numbers only: nothing here asserts a time.
-"""
+tick has a fresh sample. Numbers only: nothing here asserts a time."""
 import gc
 import os
 import pathlib
@@ -102,8 +97,53 @@ def profile_controller(rate_hz, seconds, domain_id, phase_file=PHASE):
     return text or None
 
 
-def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=None):
+def _start_graph(procs, env, rate_hz, phase_file, bag_dir):
+    """Recorder (where ``bag_dir`` is given), plant and controller, into ``procs``."""
     import subprocess
+    if bag_dir is not None:
+        procs["recorder"] = subprocess.Popen(
+            command_for("recorder") + ["--ros-args", "-p", f"output_dir:={bag_dir}"],
+            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        time.sleep(1.0)
+    procs["plant"] = subprocess.Popen(command_for("plant") + plant_args(rate_hz, phase_file),
+                                      env=env, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.PIPE)
+    procs["controller"] = subprocess.Popen(command_for("controller") +
+                                           controller_args(rate_hz, phase_file), env=env,
+                                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+
+
+def _figures(rows, fields, rate_hz, wall, phase_file):
+    """The loop's figures from the ``controller/state`` rows received over ``wall`` s."""
+    nf = len(fields)
+    S = np.array([r[:nf] for r in rows if len(r) >= nf])
+    ix = {n: fields.index(n) for n in ("stamp_s", "steps", "feedback_age_s",
+                                       "feedback_transport_s")}
+    stamps = S[:, ix["stamp_s"]]
+    per = np.diff(stamps)
+    dt = 1.0 / rate_hz
+    err = np.abs(per - dt)
+    age = S[:, ix["feedback_age_s"]]
+    tr = S[:, ix["feedback_transport_s"]]
+    age, tr = age[np.isfinite(age)], tr[np.isfinite(tr)]
+    steps = S[:, ix["steps"]]
+    out = {"rate_hz_target": rate_hz, "seconds": round(wall, 1), "ticks": len(stamps),
+           "slow_overrides": needs_slow_overrides(rate_hz, phase_file),
+           "rate_hz": (len(stamps) - 1) / (stamps[-1] - stamps[0]),
+           "period_err_p50_us": float(np.percentile(err, 50) * 1e6),
+           "period_err_p99_us": float(np.percentile(err, 99) * 1e6),
+           "period_err_max_us": float(err.max() * 1e6),
+           "late_ticks": int(np.sum(per > 1.5 * dt)),
+           "missed_cycles": int(np.sum(steps - 1)),
+           "latency_p50_us": float(np.percentile(age, 50) * 1e6),
+           "latency_p99_us": float(np.percentile(age, 99) * 1e6),
+           "transport_p50_us": float(np.percentile(tr, 50) * 1e6),
+           "transport_p99_us": float(np.percentile(tr, 99) * 1e6),
+           "expected_ticks": int(round(wall * rate_hz))}
+    return out
+
+
+def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=None):
     import rclpy
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
@@ -132,19 +172,8 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
     gc.freeze()
     gc.disable()
     try:
-        if record:
-            procs["recorder"] = subprocess.Popen(
-                command_for("recorder") + ["--ros-args", "-p",
-                                           f"output_dir:={pathlib.Path(tmp.name) / 'bag'}"],
-                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-            time.sleep(1.0)
-        procs["plant"] = subprocess.Popen(command_for("plant") + plant_args(rate_hz, phase_file),
-                                          env=env,
-                                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        procs["controller"] = subprocess.Popen(command_for("controller") +
-                                               controller_args(rate_hz, phase_file), env=env,
-                                               stdout=subprocess.DEVNULL,
-                                               stderr=subprocess.PIPE)
+        _start_graph(procs, env, rate_hz, phase_file, pathlib.Path(tmp.name) / "bag" if record
+                     else None)
         t_end = time.monotonic() + 30.0
         while len(rows) < 100 and time.monotonic() < t_end:
             ex.spin_once(timeout_sec=0.05)
@@ -168,31 +197,7 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
         gc.unfreeze()
         close_graph(procs, ex, node, ctx)
         tmp.cleanup()
-    nf = len(fields)
-    S = np.array([r[:nf] for r in rows if len(r) >= nf])
-    ix = {n: fields.index(n) for n in ("stamp_s", "steps", "feedback_age_s",
-                                       "feedback_transport_s")}
-    stamps = S[:, ix["stamp_s"]]
-    per = np.diff(stamps)
-    dt = 1.0 / rate_hz
-    err = np.abs(per - dt)
-    age = S[:, ix["feedback_age_s"]]
-    tr = S[:, ix["feedback_transport_s"]]
-    age, tr = age[np.isfinite(age)], tr[np.isfinite(tr)]
-    steps = S[:, ix["steps"]]
-    out = {"rate_hz_target": rate_hz, "seconds": round(wall, 1), "ticks": len(stamps),
-           "slow_overrides": needs_slow_overrides(rate_hz, phase_file),
-           "rate_hz": (len(stamps) - 1) / (stamps[-1] - stamps[0]),
-           "period_err_p50_us": float(np.percentile(err, 50) * 1e6),
-           "period_err_p99_us": float(np.percentile(err, 99) * 1e6),
-           "period_err_max_us": float(err.max() * 1e6),
-           "late_ticks": int(np.sum(per > 1.5 * dt)),
-           "missed_cycles": int(np.sum(steps - 1)),
-           "latency_p50_us": float(np.percentile(age, 50) * 1e6),
-           "latency_p99_us": float(np.percentile(age, 99) * 1e6),
-           "transport_p50_us": float(np.percentile(tr, 50) * 1e6),
-           "transport_p99_us": float(np.percentile(tr, 99) * 1e6),
-           "expected_ticks": int(round(wall * rate_hz))}
+    out = _figures(rows, fields, rate_hz, wall, phase_file)
     out.update({f"cpu_{n}_pct": round(v, 1) for n, v in cpu.items()})
     out.update({f"peak_rss_{n}_mb": v for n, v in mem.items()})
     if log:

@@ -51,7 +51,7 @@ def rerun(bag, phase, overrides=None):
     # the drive's report the sample step was given (a recording before it had none)
     ia = fields.index("applied_u") if "applied_u" in fields else None
     out = {}
-    # a recording from before the filtered estimate was recorded: it was z3 itself
+    # a recording without the filtered estimate: the stage was fed z3 itself
     state_cols = [fields.index(n if n in fields or n != "z3f_deg_s2" else "z3_deg_s2")
                   for n in STATE_FIELDS]
     for j, a in enumerate(axes):

@@ -4,19 +4,12 @@
 limits, measured. Monte Carlo on the batch simulator, for each comparator and each phase,
 written to ROBUSTNESS.md, ``robustness/*.png`` and ``robustness/runs.json.gz``.
 
-Two designs per phase and controller:
-
-- **sweeps**: one factor at a time at fixed levels, every other factor nominal, ``--seeds``
-  runs per level that differ in their noise seed (and the sign of the added bias);
-- **joint**: ``--joint`` runs with every factor drawn at once, uniformly over the ranges of
-  :data:`JOINT`.
-
-A run *passes* when every segment of every axis meets the phase's acceptance (settling
-under the limit, overshoot and steady-state error within the band, hold error in the
-window), scored by the same ``score_axis`` as every other tool. Every run is listed in
-``runs.json.gz`` with its factors and seed; ``--replay ID`` runs it alone in the scalar
-simulator and prints both scores (they are the same, see ``test/test_robustness.py``).
-"""
+Two designs per phase and controller: **sweeps**, one factor at a time at fixed levels
+with ``--seeds`` runs per level, and **joint**, ``--joint`` runs with every factor drawn at
+once over the ranges of :data:`JOINT`. A run *passes* when every segment of every axis
+meets the phase's acceptance, scored by the same ``score_axis`` as every other tool. Every
+run is listed in ``runs.json.gz`` with its factors and seed; ``--replay ID`` runs it alone
+in the scalar simulator and prints both scores (the same: ``test/test_robustness.py``)."""
 import argparse
 import gzip
 import json
@@ -64,6 +57,17 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
 
     def gains(ph, k):
         return used.get((ph, k), "hand-set")
+    md = _report_head(results, args, elapsed_s, machine)
+    for ph in phases:
+        md += [f"## {ph}", ""]
+        md += _joint_tables(results, ph, kinds, gains)
+        sweep_md, png = _sweep_tables(results, ph, kinds, gains, out_dir, plt)
+        md += sweep_md + _joint_figure(results, ph, kinds, out_dir, plt, png)
+    md += _limits(results, phases)
+    return md
+
+
+def _report_head(results, args, elapsed_s, machine):
     md = ["# Robustness", "",
           "Written by `scripts/robustness.sh` (`python -m adrc_attitude.tools.robustness "
           + " ".join(args.argv) + "`); every figure below comes from that run "
@@ -91,76 +95,90 @@ def write_report(results, args, out_dir: pathlib.Path, elapsed_s: float, machine
            "(sign alternating with the seed); saturation scales the torque limit (1 = I a_c, "
            "the authority the controller assumes); coupled runs Euler's equation on all three "
            "axes, the axes the phase does not control left free.", ""]
-    for ph in phases:
-        md += [f"## {ph}", ""]
-        for design in JOINTS:
-            kind = design.replace("joint_", "") if "_" in design else "wide"
-            md += [f"### Joint Monte Carlo ({kind})",
-                   "", "| controller | gains | pass [%] | settle p50 / p95 [s] | overshoot "
-                   "p50 / p95 [deg] | ss error p50 / p95 [deg] |", "|---|---|---|---|---|---|"]
-            for k in kinds:
-                js = [s for r, s in results if r.phase == ph and r.controller == k and
-                      r.design == design]
-                if not js:
-                    continue
-                st = [s["settle_s"] for s in js]
-                ov = [s["overshoot_deg"] for s in js]
-                ss = [s["ss_error_deg"] for s in js]
-                md.append(f"| {k} | {gains(ph, k)} | "
-                          f"{100 * np.mean([s['passed'] for s in js]):.0f} | "
-                          f"{_fmt(_quant(st, .5))} / {_fmt(_quant(st, .95))} | "
-                          f"{_quant(ov, .5):.4f} / {_quant(ov, .95):.4f} | "
-                          f"{_fmt(_quant(ss, .5), 4)} / {_fmt(_quant(ss, .95), 4)} |")
-            md.append("")
-        md += ["### Sweeps: share of runs passing [%]", ""]
-        fig, axs = plt.subplots(3, 3, figsize=(16, 10))
-        for ax, (f, (label, levels, unit)) in zip(axs.flat, SWEEPS.items()):
-            md += [f"**{f}** ({label})", "",
-                   "| controller | " + " | ".join(f"{v:g}" for v in levels) + " |",
-                   "|---|" + "---|" * len(levels)]
-            for k in kinds:
-                shares = []
-                for lv in levels:
-                    sel = [s for r, s in results if r.phase == ph and r.controller == k and
-                           r.design == f"sweep:{f}" and r.factors[f] == lv]
-                    shares.append(100 * np.mean([s["passed"] for s in sel]) if sel else math.nan)
-                md.append(f"| {k} ({gains(ph, k)}) | " + " | ".join(f"{x:.0f}" for x in shares)
-                          + " |")
-                ax.plot(levels, shares, marker="o", label=k)
-            md.append("")
-            ax.set_title(f)
-            ax.set_xlabel(f"{label} [{unit}]" if unit else label)
-            ax.set_ylabel("pass [%]")
-            ax.set_ylim(-5, 105)
-            ax.grid(True, alpha=0.3)
-        axs.flat[0].legend(fontsize=8)
-        fig.suptitle(f"{ph}: share of runs meeting the acceptance")
-        fig.tight_layout()
-        png = out_dir / f"{ph}_sweeps.png"
-        fig.savefig(png, dpi=80)
-        plt.close(fig)
-        fig, axs = plt.subplots(1, 3, figsize=(15, 4))
-        for ax, key, title in zip(axs, ("settle_s", "overshoot_deg", "ss_error_deg"),
-                                  ("settling [s]", "overshoot [deg]", "steady-state error [deg]")):
-            data = []
-            for k in kinds:
-                v = np.array([s[key] for r, s in results if r.phase == ph and r.controller == k
-                              and r.design == "joint"], dtype=float)
-                data.append(np.where(np.isfinite(v), v, np.nan))
-            ax.boxplot([d[np.isfinite(d)] if np.isfinite(d).any() else [np.nan] for d in data],
-                       tick_labels=kinds)
-            ax.set_title(title + " (wide joint; never-settled runs left out)", fontsize=9)
-            if key != "settle_s" and any((d[np.isfinite(d)] > 0).any() for d in data):
-                ax.set_yscale("log")
-            ax.tick_params(axis="x", rotation=30)
-        fig.suptitle(f"{ph}: joint Monte Carlo distributions")
-        fig.tight_layout()
-        png2 = out_dir / f"{ph}_joint.png"
-        fig.savefig(png2, dpi=80)
-        plt.close(fig)
-        md += [f"![sweeps]({png.relative_to(out_dir.parent)})",
-               f"![joint]({png2.relative_to(out_dir.parent)})", ""]
-    md += _limits(results, phases)
+    return md
+
+
+def _joint_tables(results, ph, kinds, gains):
+    md = []
+    for design in JOINTS:
+        kind = design.replace("joint_", "") if "_" in design else "wide"
+        md += [f"### Joint Monte Carlo ({kind})",
+               "", "| controller | gains | pass [%] | settle p50 / p95 [s] | overshoot "
+               "p50 / p95 [deg] | ss error p50 / p95 [deg] |", "|---|---|---|---|---|---|"]
+        for k in kinds:
+            js = [s for r, s in results if r.phase == ph and r.controller == k and
+                  r.design == design]
+            if not js:
+                continue
+            st = [s["settle_s"] for s in js]
+            ov = [s["overshoot_deg"] for s in js]
+            ss = [s["ss_error_deg"] for s in js]
+            md.append(f"| {k} | {gains(ph, k)} | "
+                      f"{100 * np.mean([s['passed'] for s in js]):.0f} | "
+                      f"{_fmt(_quant(st, .5))} / {_fmt(_quant(st, .95))} | "
+                      f"{_quant(ov, .5):.4f} / {_quant(ov, .95):.4f} | "
+                      f"{_fmt(_quant(ss, .5), 4)} / {_fmt(_quant(ss, .95), 4)} |")
+        md.append("")
+    return md
+
+
+def _sweep_tables(results, ph, kinds, gains, out_dir, plt):
+    """One table per swept factor, and their figure."""
+    md = []
+    md += ["### Sweeps: share of runs passing [%]", ""]
+    fig, axs = plt.subplots(3, 3, figsize=(16, 10))
+    for ax, (f, (label, levels, unit)) in zip(axs.flat, SWEEPS.items()):
+        md += [f"**{f}** ({label})", "",
+               "| controller | " + " | ".join(f"{v:g}" for v in levels) + " |",
+               "|---|" + "---|" * len(levels)]
+        for k in kinds:
+            shares = []
+            for lv in levels:
+                sel = [s for r, s in results if r.phase == ph and r.controller == k and
+                       r.design == f"sweep:{f}" and r.factors[f] == lv]
+                shares.append(100 * np.mean([s["passed"] for s in sel]) if sel else math.nan)
+            md.append(f"| {k} ({gains(ph, k)}) | " + " | ".join(f"{x:.0f}" for x in shares)
+                      + " |")
+            ax.plot(levels, shares, marker="o", label=k)
+        md.append("")
+        ax.set_title(f)
+        ax.set_xlabel(f"{label} [{unit}]" if unit else label)
+        ax.set_ylabel("pass [%]")
+        ax.set_ylim(-5, 105)
+        ax.grid(True, alpha=0.3)
+    axs.flat[0].legend(fontsize=8)
+    fig.suptitle(f"{ph}: share of runs meeting the acceptance")
+    fig.tight_layout()
+    png = out_dir / f"{ph}_sweeps.png"
+    fig.savefig(png, dpi=80)
+    plt.close(fig)
+    return md, png
+
+
+def _joint_figure(results, ph, kinds, out_dir, plt, png):
+    """The wide joint design's distributions, and the links to both figures."""
+    md = []
+    fig, axs = plt.subplots(1, 3, figsize=(15, 4))
+    for ax, key, title in zip(axs, ("settle_s", "overshoot_deg", "ss_error_deg"),
+                              ("settling [s]", "overshoot [deg]", "steady-state error [deg]")):
+        data = []
+        for k in kinds:
+            v = np.array([s[key] for r, s in results if r.phase == ph and r.controller == k
+                          and r.design == "joint"], dtype=float)
+            data.append(np.where(np.isfinite(v), v, np.nan))
+        ax.boxplot([d[np.isfinite(d)] if np.isfinite(d).any() else [np.nan] for d in data],
+                   tick_labels=kinds)
+        ax.set_title(title + " (wide joint; never-settled runs left out)", fontsize=9)
+        if key != "settle_s" and any((d[np.isfinite(d)] > 0).any() for d in data):
+            ax.set_yscale("log")
+        ax.tick_params(axis="x", rotation=30)
+    fig.suptitle(f"{ph}: joint Monte Carlo distributions")
+    fig.tight_layout()
+    png2 = out_dir / f"{ph}_joint.png"
+    fig.savefig(png2, dpi=80)
+    plt.close(fig)
+    md += [f"![sweeps]({png.relative_to(out_dir.parent)})",
+           f"![joint]({png2.relative_to(out_dir.parent)})", ""]
     return md
 
 

@@ -6,20 +6,14 @@
     tune PHASE --controller pid --workers 2 --out config/tuned/phase1_attitude_setting.pid.yaml
     tune PHASE --controller enhanced --storage postgresql://user@db/tuning --study bench-a
 
-The study is multi-objective, NSGA-II (Optuna's ``NSGAIISampler``): the objectives of
-:mod:`adrc_attitude.sim.tuning` (fail share, switching over the floor, effort, settling) are
-of different kinds and pull against each other, NSGA-II keeps the whole Pareto front so
-the final ordered choice (:func:`adrc_attitude.sim.tuning.choose`) is made on evidence, and it
-works in generations: a worker asks a population's worth of trials and the batch simulator
-runs all their candidates together in one lockstep batch, which is where its speed comes
-from. (CMA-ES optimises one scalar and asks one trial at a time.) Candidates that break a
-parameter rule are scored as failing every run.
-
-Studies live in an Optuna RDB storage: SQLite in the run folder by default
-(``runs/tune/<study>/study.db``), or any SQLAlchemy URL. The study stops at ``--trials``
-complete trials however many workers share it; run the same command again to resume an
-interrupted one. The output is a phase file; the input file is never changed.
-"""
+The study is multi-objective NSGA-II: the objectives of :mod:`adrc_attitude.sim.tuning`
+pull against each other, the Pareto front keeps the evidence for the ordered choice
+(:func:`adrc_attitude.sim.tuning.choose`), and a generation's trials run together in one
+lockstep batch. Candidates that break a parameter rule fail every run. Studies live in an
+Optuna RDB storage: SQLite in ``runs/tune/<study>/study.db`` by default, or any SQLAlchemy
+URL shared by several machines. The study stops at ``--trials`` complete trials however many
+workers share it; the same command resumes it. The output is a phase file; the input file
+is never changed."""
 import argparse
 import hashlib
 import json
@@ -91,7 +85,7 @@ def build_parser():
                         "objective after the acceptance (default 0)")
     p.add_argument("--max-switching", type=float, default=None, metavar="X",
                    help="choose among the trials whose nominal runs switch at most X "
-                        "times a second (if any does), before the wide runs count")
+                        "times a second (if any does), ahead of the wide runs")
     p.add_argument("--min-wide", type=float, default=None, metavar="P",
                    help="then among those that pass at least this share of the wide runs "
                         "(if any does; default: the highest share)")
@@ -379,18 +373,9 @@ def _worker_entry(kw):
         pass
 
 
-def main(argv=None):
-    args = build_parser().parse_args(argv)
-    _check(args)
-    phase_path = pathlib.Path(args.phase_file)
-    if not phase_path.is_file():
-        raise PhaseFileError(f"{phase_path}: no such phase file")
-    fixed = parse_overrides(args.set)
-    phase = _phase(phase_path, args.controller, args.actuator, fixed)
+def _out_path(args, phase_path, run_dir):
+    """The tuned file's path, refused where it is the input or exists without ``--force``."""
     stem = phase_path.stem
-    name = args.study or (f"{stem}-{args.controller}"
-                          + (f"-{args.actuator}" if args.actuator else "") + f"-s{args.seed}")
-    run_dir = pathlib.Path(args.run_dir) / name
     out = pathlib.Path(args.out) if args.out else run_dir / f"{stem}.{args.controller}.yaml"
     if out.exists() and out.resolve() == phase_path.resolve():
         raise TuneError(f"--out {out} is the input phase file; it is never changed")
@@ -398,54 +383,29 @@ def main(argv=None):
         raise TuneError(f"--out {out} exists; pass --force to overwrite it")
     if not out.parent.is_dir() and out.parent.exists():
         raise TuneError(f"--out {out}: {out.parent} is not a folder")
-    url = args.storage
-    if url is None:
-        run_dir.mkdir(parents=True, exist_ok=True)
-        url = f"sqlite:///{(run_dir / 'study.db').resolve()}"
-    model = _timing_model(args.timing)                          # fails early
-    settings = _settings(args, phase_path.read_text(),
-                         pathlib.Path(args.timing).read_text() if args.timing else "", fixed)
-    base = phase.controller.core
-    start = {k: min(hi, max(lo, getattr(base, k)))
-             for k, (lo, hi, _log) in _space(phase, args.controller, fixed).items()}
-    study = _open_study(url, name, settings, args.population, args.seed, start)  # fails early
-    kw = dict(url=url, name=name, settings=settings, phase_file=str(phase_path),
-              controller=args.controller, target=args.trials, population=args.population,
-              seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
-              actuator=args.actuator, wide=args.wide, max_switching=args.max_switching,
-              min_wide=args.min_wide, fixed=fixed,
-              threads=max(1, (os.cpu_count() or 1) // args.workers))   # the cores, shared
-    t0 = time.monotonic()
+    return out
+
+
+def _run_workers(kw, workers, quiet):
+    """This process's worker and ``workers - 1`` spawned ones, until the study is done or
+    interrupted (then ``_STOP`` is set)."""
     signal.signal(signal.SIGINT, _on_interrupt)
     ctx = multiprocessing.get_context("spawn")
     procs = [ctx.Process(target=_worker_entry, args=({**kw, "worker": w},))
-             for w in range(1, args.workers)]
+             for w in range(1, workers)]
     for p in procs:
         p.start()
     try:
-        work(**kw, quiet=args.quiet, worker=0)
+        work(**kw, quiet=quiet, worker=0)
     except KeyboardInterrupt:
         _STOP.append(True)
     for p in procs:
         p.join()
-    if _STOP:
-        print(f"tune: stopped; the study is kept in {url}: run the same command to resume",
-              file=sys.stderr)
-        return 130
-    _settle(study)              # other machines' trials in flight: chosen from all of them
-    wall = time.monotonic() - t0
-    ev = evaluated(study)
-    if not ev:
-        raise TuneError(f"study {name!r}: no candidate passed the parameter rules")
-    best, e = tuning.choose(ev, args.max_switching, args.min_wide)
-    # as written to the file (6 significant digits), so the held-out figures are its own
-    values = {k: float(tuning.yaml_number(best.params[k]))
-              for k in _space(phase, args.controller, fixed)}
-    held = tuning.evaluate(phase, [tuning.candidate(phase, values)],
-                           tuning.design(args.held_out // 2, args.held_out - args.held_out // 2,
-                                         args.seed + tuning.HELD_OUT_OFFSET, args.wide),
-                           timing=model)[0]
-    header = [
+
+
+def _header(args, phase_path, name, best, e, held):
+    """The tuned file's header: the command, the study, the chosen trial's figures."""
+    return [
         f"Tuned by: tune {phase_path} --controller {args.controller} --trials {args.trials} "
         f"--seed {args.seed}" + (f" --actuator {args.actuator}" if args.actuator else "")
         + (f" --timing {args.timing}" if args.timing else "")
@@ -471,6 +431,58 @@ def main(argv=None):
         f"{held.nominal_switches_per_s:.2f} /s), settle {held.settle_s:.3f} s",
         "",
     ]
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    _check(args)
+    phase_path = pathlib.Path(args.phase_file)
+    if not phase_path.is_file():
+        raise PhaseFileError(f"{phase_path}: no such phase file")
+    fixed = parse_overrides(args.set)
+    phase = _phase(phase_path, args.controller, args.actuator, fixed)
+    stem = phase_path.stem
+    name = args.study or (f"{stem}-{args.controller}"
+                          + (f"-{args.actuator}" if args.actuator else "") + f"-s{args.seed}")
+    run_dir = pathlib.Path(args.run_dir) / name
+    out = _out_path(args, phase_path, run_dir)
+    url = args.storage
+    if url is None:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        url = f"sqlite:///{(run_dir / 'study.db').resolve()}"
+    model = _timing_model(args.timing)                          # fails early
+    settings = _settings(args, phase_path.read_text(),
+                         pathlib.Path(args.timing).read_text() if args.timing else "", fixed)
+    base = phase.controller.core
+    start = {k: min(hi, max(lo, getattr(base, k)))
+             for k, (lo, hi, _log) in _space(phase, args.controller, fixed).items()}
+    study = _open_study(url, name, settings, args.population, args.seed, start)  # fails early
+    kw = dict(url=url, name=name, settings=settings, phase_file=str(phase_path),
+              controller=args.controller, target=args.trials, population=args.population,
+              seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
+              actuator=args.actuator, wide=args.wide, max_switching=args.max_switching,
+              min_wide=args.min_wide, fixed=fixed,
+              threads=max(1, (os.cpu_count() or 1) // args.workers))   # the cores, shared
+    t0 = time.monotonic()
+    _run_workers(kw, args.workers, args.quiet)
+    if _STOP:
+        print(f"tune: stopped; the study is kept in {url}: run the same command to resume",
+              file=sys.stderr)
+        return 130
+    _settle(study)              # other machines' trials in flight: chosen from all of them
+    wall = time.monotonic() - t0
+    ev = evaluated(study)
+    if not ev:
+        raise TuneError(f"study {name!r}: no candidate passed the parameter rules")
+    best, e = tuning.choose(ev, args.max_switching, args.min_wide)
+    # as written to the file (6 significant digits), so the held-out figures are its own
+    values = {k: float(tuning.yaml_number(best.params[k]))
+              for k in _space(phase, args.controller, fixed)}
+    held = tuning.evaluate(phase, [tuning.candidate(phase, values)],
+                           tuning.design(args.held_out // 2, args.held_out - args.held_out // 2,
+                                         args.seed + tuning.HELD_OUT_OFFSET, args.wide),
+                           timing=model)[0]
+    header = _header(args, phase_path, name, best, e, held)
     tuning.write_tuned(phase_path, out, args.controller, values, header,
                        f"tuned ({name} #{best.number})", actuator=args.actuator, fixed=fixed)
     summary = {"study": name, "storage": url, "out": str(out), "trial": best.number,
