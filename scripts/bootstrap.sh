@@ -5,13 +5,13 @@ set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$top"
 PY="${PYTHON:-python3}"
+mkdir -p log
 if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
 stamp=.venv/.requirements.sha
 want="$(sha256sum requirements.txt | cut -d' ' -f1)"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
-  mkdir -p log
   # pip's own chatter (this machine's mirror warnings) goes to a log; shown if it fails
   .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt \
     > log/pip-install.txt 2>&1 || { tail -40 log/pip-install.txt >&2; exit 1; }

@@ -8,9 +8,13 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from adrc_attitude.sim import tuning
 from adrc_attitude.tools.ablation import FIXED, variants
-from conftest import PHASE_FILES, ROOT
+from support import PHASE_FILES, ROOT
+
+pytestmark = pytest.mark.tool
 
 PHASE2 = [p for p in PHASE_FILES if "phase2" in p.name][0]
 

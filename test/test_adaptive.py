@@ -10,6 +10,8 @@ from adrc_attitude.core.adaptive import AdaptiveRelayShape
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core.relay import SchmittRelay
 
+pytestmark = pytest.mark.unit
+
 # the paper's phase 1 values (config/paper/): theta_D0 0.001 deg, k_d 0.01 deg per deg/s^2,
 # clamp 0.004, h0 0.1, e_max 0.01 deg; the clamp binds from |z3| = (0.004 - 0.001) / 0.01 = 0.3
 SHAPE = dict(theta_d0=0.001, k_d=0.01, theta_d_max=0.004, h0=0.1, e_max=0.01)

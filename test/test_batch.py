@@ -22,7 +22,9 @@ from sim_plant.batch import BatchPlant
 from sim_plant import kernel as PK
 from sim_plant.noise import key_hash, normal
 
-from conftest import CONFIG
+from support import CONFIG
+
+pytestmark = pytest.mark.unit
 
 TOL = 1e-9
 

@@ -2,8 +2,12 @@
 # SPDX-License-Identifier: Apache-2.0
 """The benchmark command runs and writes every variant's row. It asserts no time: the
 numbers are for BENCHMARKS.md, not for the test suite."""
+import pytest
+
 from adrc_attitude.tools import benchmarks
 from adrc_attitude.core import CONTROLLER_TYPES
+
+pytestmark = pytest.mark.live
 
 
 def test_benchmark_command_writes_a_row_per_controller(tmp_path, capsys):
@@ -20,7 +24,7 @@ def test_loop_benchmark_reports_every_figure(tmp_path):
     No figure is compared with a target here (benchmarks print numbers; they assert none)."""
     import math
     from adrc_attitude.tools.loop_bench import run_loop
-    from conftest import next_domain_id
+    from support import next_domain_id
     r = run_loop(200.0, 2.0, next_domain_id())
     for k in ("rate_hz", "period_err_p50_us", "period_err_p99_us", "period_err_max_us",
               "latency_p50_us", "latency_p99_us", "transport_p50_us", "transport_p99_us",

@@ -16,9 +16,10 @@ import pytest
 
 from adrc_attitude.base.compiled import HAVE_NUMBA, source_stamp
 
-from conftest import ROOT
+from support import ROOT
 
-pytestmark = pytest.mark.skipif(not HAVE_NUMBA, reason="numba is what caches")
+pytestmark = [pytest.mark.tool,
+              pytest.mark.skipif(not HAVE_NUMBA, reason="numba is what caches")]
 
 CALLEE = """
 from adrc_attitude.base.compiled import jit

@@ -9,6 +9,8 @@ from adrc_attitude.core.config import CONTROLLER_TYPES, ControllerConfig
 from adrc_attitude.core.errors import ParameterError
 from sim_plant.config import PlantConfig
 
+pytestmark = pytest.mark.unit
+
 BAD_CONTROLLER = [
     ("rate_hz", 0.0), ("rate_hz", float("nan")), ("controller_type", "bangbang"),
     ("output_mode", "pwm"), ("a_c_deg_s2", -1.0), ("u_max", 1.5), ("r_deg_s2", 0.0),

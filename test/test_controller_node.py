@@ -16,7 +16,9 @@ from std_srvs.srv import SetBool, Trigger
 from adrc_attitude.nodes.controller import (ControllerNode, RejectedInput, joint_efforts,
                                             parse_joint_state)
 from adrc_attitude.core.errors import ParameterError
-from conftest import PHASE_FILES, params_args
+from support import PHASE_FILES, params_args
+
+pytestmark = pytest.mark.node
 
 
 def make_node(ros_context, path):
@@ -80,7 +82,7 @@ def test_bad_value_in_the_file_is_refused_with_its_name(ros_context, tmp_path, c
 def test_bad_file_exits_2_from_the_command_line(tmp_path):
     import subprocess
     import sys
-    from conftest import ROOT
+    from support import ROOT
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.nodes.controller",
                         *params_args(bad_file(tmp_path, beta03=5.0))], cwd=ROOT,
                        capture_output=True, text=True, timeout=60)

@@ -10,6 +10,8 @@ import pytest
 from adrc_attitude.core import ControllerConfig, make_axis_controller, CONTROLLER_TYPES
 from adrc_attitude.core.controllers import _current_estimator_gain
 
+pytestmark = pytest.mark.unit
+
 
 @pytest.mark.parametrize("kind", CONTROLLER_TYPES)
 def test_bumpless_start_and_reset(kind):

@@ -16,6 +16,8 @@ import pytest
 from adrc_attitude.base.dds import (DDS_PROFILE, DDS_PROFILE_ENV, SHM_PROFILE, dds_profile,
                                     use_dds_profile)
 
+pytestmark = pytest.mark.live
+
 
 def test_a_process_gets_the_default_profile_unless_it_opts_in_or_chose_one():
     env = use_dds_profile({})
@@ -69,7 +71,7 @@ rclpy.shutdown()
 
 
 def participant_ports(profile):
-    from conftest import next_domain_id
+    from support import next_domain_id
     from adrc_attitude.nodes.processes import ros_env
     env = ros_env(next_domain_id())
     env[DDS_PROFILE_ENV] = profile
@@ -116,7 +118,7 @@ rclpy.shutdown()
 def test_the_default_profile_deepens_the_receive_sockets():
     """A stalled reader's best-effort data waits in its UDP receive socket: the profile asks
     for 8 MB, the kernel grants up to net.core.rmem_max and reports twice that (socket(7))."""
-    from conftest import next_domain_id
+    from support import next_domain_id
     from adrc_attitude.nodes.processes import ros_env
     with open("/proc/sys/net/core/rmem_max") as f:
         rmem_max = int(f.read())
@@ -148,7 +150,7 @@ os.kill(os.getpid(), signal.SIGKILL)
 def test_a_killed_participants_port_goes_before_the_next_graph_on_its_domain():
     """A SIGKILLed participant leaves its port file; Fast DDS would open it again, with the
     default 512-message queue it was made with, for the next participant of that number."""
-    from conftest import next_domain_id
+    from support import next_domain_id
     from adrc_attitude.base.dds import domain_ports, remove_stale_shm
     from adrc_attitude.nodes.processes import ros_env
     domain = next_domain_id()

@@ -6,6 +6,8 @@ import pytest
 
 from sim_plant.drive import Drive
 
+pytestmark = pytest.mark.unit
+
 H = 0.001
 
 

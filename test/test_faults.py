@@ -35,9 +35,12 @@ import time
 
 import pytest
 
-from adrc_attitude.nodes.processes import command_for, ros_env, stop
+from adrc_attitude.nodes import processes
+from adrc_attitude.nodes.processes import ros_env, stop
 from adrc_attitude.nodes.controller import DIAG_WINDOW_S
-from conftest import PHASE_FILES, ROOT, next_domain_id
+from support import PHASE_FILES, ROOT, next_domain_id
+
+pytestmark = pytest.mark.live
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 TARGET = {"rx": 0.3, "rz": -0.2}
@@ -70,9 +73,8 @@ def start(name, domain, *extra, stderr=subprocess.DEVNULL):
     env = ros_env(domain)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
     prio = NORMAL_PRIORITY if name in ("controller", "plant") else ()
-    return subprocess.Popen(command_for(name) + ["--ros-args", "--params-file", str(PHASE3),
-                                                 *prio, *extra],
-                            env=env, cwd=str(ROOT), stdout=subprocess.DEVNULL, stderr=stderr)
+    return processes.start(name, ["--ros-args", "--params-file", str(PHASE3), *prio, *extra],
+                           env, stderr=stderr, cwd=str(ROOT))
 
 
 class Graph:

@@ -10,7 +10,9 @@ import sys
 
 import pytest
 
-from conftest import ROOT
+from support import ROOT
+
+pytestmark = pytest.mark.tool
 
 RUN = ("import sys; from ament_flake8.main import main_with_errors; "
        "rc, errors = main_with_errors(argv=sys.argv[1:]); "

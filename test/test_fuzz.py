@@ -20,8 +20,10 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from adrc_attitude.core import CONTROLLER_TYPES, ControllerConfig, make_axis_controller
 from adrc_attitude.sim.phase import PhaseFileError, load_phase
-from conftest import PHASE_FILES
+from support import PHASE_FILES
 from sim_plant import Plant, PlantConfig
+
+pytestmark = pytest.mark.node
 
 settings.register_profile("suite", max_examples=40, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow,
@@ -121,7 +123,7 @@ def fuzz_nodes():
     import rclpy
     from rclpy.context import Context
     from adrc_attitude.nodes.controller import ControllerNode
-    from conftest import next_domain_id, params_args
+    from support import next_domain_id, params_args
     from sim_plant.plant_node import PlantNode
     path = PHASE_FILES[-1]
     ctx = Context()

@@ -16,7 +16,9 @@ from adrc_attitude.nodes import processes
 from adrc_attitude.tools import bench
 from adrc_attitude.sim.phase import load_phase
 from adrc_attitude.sim.simulation import run_phase, score_run
-from conftest import PHASE_FILES, ROOT, next_domain_id, params_args
+from support import PHASE_FILES, ROOT, next_domain_id, params_args
+
+pytestmark = pytest.mark.live
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay",
@@ -277,20 +279,11 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     domain = next_domain_id()
     env = processes.ros_env(domain)
     args = ["--ros-args", "--params-file", str(PHASE3)]
-    procs = {"recorder": subprocess.Popen(
-        processes.command_for("recorder")
-        + ["--ros-args", "-p", f"output_dir:={tmp_path / 'bag'}"],
-        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)}
+    procs = processes.start_graph(env, args, bag_dir=tmp_path / "bag")
     try:
-        for name in ("plant", "controller"):
-            procs[name] = subprocess.Popen(processes.command_for(name) + args, env=env,
-                                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                           text=True)
         bench.wait_until_controlling(domain, procs, 30.0)
-        seq = procs["sequencer"] = subprocess.Popen(
-            processes.command_for("sequencer") + args
-            + ["-p", "wait_for_nodes:=[controller, recorder_reader]"],
-            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        seq = procs["sequencer"] = processes.start(
+            "sequencer", args + ["-p", "wait_for_nodes:=[controller, recorder_reader]"], env)
         time.sleep(4.0)
         os.kill(procs["recorder"].pid, sig.SIGSTOP)
         time.sleep(1.0)

@@ -19,6 +19,8 @@ from adrc_attitude.core import CONTROLLER_TYPES, ControllerConfig, make_axis_con
 from adrc_attitude.core import kernel as K
 from adrc_attitude.core.controllers import params
 
+pytestmark = pytest.mark.unit
+
 
 @pytest.mark.skipif(not K.HAVE_NUMBA, reason="numba is not installed: the kernel runs as Python")
 @pytest.mark.parametrize("kind", CONTROLLER_TYPES)

@@ -12,8 +12,11 @@ import time
 
 import pytest
 
+from adrc_attitude.nodes import processes
 from adrc_attitude.nodes.processes import command_for, ros_env, stop
-from conftest import PHASE_FILES, ROOT, next_domain_id
+from support import PHASE_FILES, ROOT, next_domain_id
+
+pytestmark = pytest.mark.live
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 WINDOW_S = 0.3              # the commands compared after each activation
@@ -22,10 +25,8 @@ WINDOW_S = 0.3              # the commands compared after each activation
 def start(name, domain, *extra):
     env = ros_env(domain)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
-    return subprocess.Popen(command_for(name) + ["--ros-args", "--params-file", str(PHASE3),
-                                                 *extra],
-                            env=env, cwd=str(ROOT), stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
+    return processes.start(name, ["--ros-args", "--params-file", str(PHASE3), *extra], env,
+                           cwd=str(ROOT))
 
 
 class Operator:

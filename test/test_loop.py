@@ -18,6 +18,8 @@ from adrc_attitude.core.loop import (MATCH_LIMIT, ControlLoop, InputMatch, StepC
 from adrc_attitude.sim.timing import (TimingModel, _grid_ticks, _lateness, draw_timeline,
                                       tick_steps)
 
+pytestmark = pytest.mark.unit
+
 DT = 0.002
 
 
@@ -110,7 +112,7 @@ def test_a_plant_stall_while_braking_resumes_on_the_profile_it_had():
     ``a_c - r - |a_d|`` (~1 deg/s^2) cannot take back in time; measured 0.100 deg here
     (0.210 restarting from the rate): bounded, not within the band."""
     import dataclasses
-    from conftest import PHASE_FILES
+    from support import PHASE_FILES
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.sim.simulation import run_phase_timed, score_run
     from adrc_attitude.sim.timing import Timeline
@@ -368,7 +370,7 @@ RELAY_LAW_GAINS = {"r_deg_s2": 2.95515, "h0": 0.179997, "theta_d0_deg": 0.003780
 
 
 def _docking_scores(timeline, mean=False, plan_s=None, gains=None):
-    from conftest import CONFIG
+    from support import CONFIG
     from dataclasses import replace
     from adrc_attitude.core import loop as L
     from adrc_attitude.sim.phase import load_phase
@@ -396,7 +398,7 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     of the same statistics (the recorded slips dominate it, not the estimate). The ratio is
     asserted on RELAY_LAW_GAINS; with the shipped gains it is 0.031 against 0.032 (0.97)."""
     from dataclasses import replace
-    from conftest import CONFIG
+    from support import CONFIG
     from adrc_attitude.core import loop as L
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.sim.simulation import run_phase
@@ -436,7 +438,7 @@ def test_the_shipped_gains_ride_through_the_recorded_docking_stall(plan_s, loss_
     the shipped fine stage does not have."""
     from dataclasses import replace
     tl = _recorded_timeline("timing_docking_stall.npz")
-    from conftest import CONFIG
+    from support import CONFIG
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.sim.simulation import run_phase, score_run
     phase = load_phase(CONFIG / "phase3_docking_initial.yaml")
@@ -479,7 +481,7 @@ def test_under_a_command_transport_delay_the_applied_input_overshoots_less():
     with the shipped gains the overshoot is 0.0011 against 0.0003 deg, both a tenth of
     the band or less, and the z3 error 0.018 against 0.017: no gain from the report
     there."""
-    from conftest import CONFIG
+    from support import CONFIG
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
     phase = with_controller(load_phase(CONFIG / "phase3_docking_initial.yaml"), None,

@@ -10,6 +10,8 @@ import pytest
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core.neso import NESO, euler_stable, fal, hurwitz, linear_error_poly
 
+pytestmark = pytest.mark.unit
+
 
 def test_fal_values_and_continuity():
     # by the definition: linear slope delta**(alpha-1) inside, |e|**alpha outside
@@ -92,7 +94,7 @@ def test_the_shipped_observers_find_a_disturbance_step_within_a_second(phase_fil
     triple pole does, at ``x90 / w_o`` (x90 = 5.32): 0.36, 0.18 and 0.48 s for the three
     phases, within a second. Exact double integrator, no command, forward Euler at the
     loop's step."""
-    from conftest import CONFIG
+    from support import CONFIG
     from adrc_attitude.sim.phase import load_phase
     cfg = load_phase(CONFIG / phase_file).controller.core
     assert cfg.neso_omega_o_rad_s > 0.0

@@ -9,6 +9,8 @@ import pytest
 
 from adrc_attitude.core.ntd import TrackingDifferentiator, fhan
 
+pytestmark = pytest.mark.unit
+
 
 @pytest.mark.parametrize("S,r,dt", [(5.0, 4.0, 1e-3), (1.0, 0.5, 1e-3), (-4.0, 4.0, 1e-3),
                                     (0.8, 0.5, 2e-3), (30.0, 10.0, 1e-3)])

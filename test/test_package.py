@@ -9,7 +9,11 @@ import re
 import sys
 import xml.etree.ElementTree as ET
 
-from conftest import ROOT
+import pytest
+
+from support import ROOT
+
+pytestmark = pytest.mark.unit
 
 SOURCES = sorted(p for d in ("adrc_attitude", "sim_plant", "test")
                  for p in (ROOT / d).rglob("*.py"))
@@ -22,7 +26,8 @@ KEYS = {"numpy": "python3-numpy", "yaml": "python3-yaml", "matplotlib": "python3
         "hypothesis": "python3-hypothesis"}
 # measured beside ours by the benchmarks only (requirements-bench.txt), imported guarded
 BENCH_ONLY = {"ADRC", "pyinstrument"}
-OWN = {"adrc_attitude", "sim_plant", "conftest", "canary", "flood_setpoints", "pg_server"}
+OWN = {"adrc_attitude", "sim_plant", "conftest", "support", "canary", "flood_setpoints",
+       "pg_server"}
 
 
 def imports(path):

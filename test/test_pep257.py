@@ -8,7 +8,9 @@ end the first line with a period (D205, D209, D213, D400, D415), nor be in the i
 import pytest
 from ament_pep257.main import main
 
-from conftest import ROOT
+from support import ROOT
+
+pytestmark = pytest.mark.unit
 
 LAYOUT = ["D205", "D209", "D213", "D400", "D401", "D415"]
 

@@ -13,7 +13,9 @@ import pytest
 import yaml
 
 from adrc_attitude.sim.phase import PhaseFileError, load_phase
-from conftest import PHASE_FILES, ROOT
+from support import PHASE_FILES, ROOT
+
+pytestmark = pytest.mark.tool
 
 
 @pytest.mark.parametrize("path", PHASE_FILES, ids=lambda p: p.stem)

@@ -11,6 +11,8 @@ import pytest
 
 from adrc_attitude.tools import phase_plane as pp
 
+pytestmark = pytest.mark.unit
+
 
 @pytest.mark.parametrize("th,h", [(1.0, 0.2), (1.0, 0.5), (1.5, 0.2), (1.5, 0.5)])
 def test_no_disturbance_peaks_grow_by_h_theta_d_per_half_cycle(th, h):

@@ -9,7 +9,9 @@ import pytest
 
 from adrc_attitude.sim.phase import load_phase
 from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
-from conftest import PHASE_FILES, TUNED_ENHANCED
+from support import PHASE_FILES, TUNED_ENHANCED
+
+pytestmark = pytest.mark.unit
 
 
 def scores(phase, plant_kw=None, **core):

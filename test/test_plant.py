@@ -9,6 +9,8 @@ import pytest
 
 from sim_plant import Plant, PlantConfig
 
+pytestmark = pytest.mark.unit
+
 DEG = math.pi / 180
 
 

@@ -7,6 +7,8 @@ import math
 
 import pytest
 
+pytestmark = pytest.mark.node
+
 INERTIA = 50.0                       # [kg m^2] the PlantConfig default
 H = 1e-3                             # [s] substep: plant_rate_hz 1000
 

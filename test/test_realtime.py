@@ -15,6 +15,8 @@ import pytest
 
 from adrc_attitude.base.realtime import RUNAWAY_KILL_S, RUNAWAY_S, ParameterError, Realtime
 
+pytestmark = pytest.mark.tool
+
 
 def _may_raise_priority():
     """Root (CAP_SYS_NICE), or an rtprio limit that allows the default priority."""

@@ -22,6 +22,8 @@ from adrc_attitude.nodes.recorder import RecorderNode
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
 
+pytestmark = pytest.mark.live
+
 
 def read_all(path):
     with open(path, "rb") as f:
@@ -183,7 +185,7 @@ def test_sigkill_at_a_random_moment_loses_at_most_the_open_chunk(ros_context, tm
     import sys
     import io
     from adrc_attitude.nodes.processes import ros_env
-    from conftest import ROOT
+    from support import ROOT
     ctx = ros_context()
     out = tmp_path / "bag"
     proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.nodes.recorder", "--ros-args",

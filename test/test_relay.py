@@ -6,6 +6,8 @@ import pytest
 
 from adrc_attitude.core.relay import SchmittRelay
 
+pytestmark = pytest.mark.unit
+
 TH, H = 0.15, 0.2          # off level (1-h) theta_D = 0.12
 
 

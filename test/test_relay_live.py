@@ -10,8 +10,12 @@ import math
 import subprocess
 import sys
 
+import pytest
+
 from adrc_attitude.sim.phase import for_actuator, load_phase
-from conftest import PHASE_FILES, ROOT, next_domain_id
+from support import PHASE_FILES, ROOT, next_domain_id
+
+pytestmark = pytest.mark.live
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 

@@ -21,7 +21,9 @@ from std_msgs.msg import Float64MultiArray
 from adrc_attitude.nodes.processes import ros_env
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
-from conftest import ROOT
+from support import ROOT
+
+pytestmark = pytest.mark.live
 
 N, PERIOD_NS = 100, 20_000_000       # 100 messages at 50 Hz: 2 s
 

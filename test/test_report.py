@@ -18,7 +18,9 @@ from adrc_attitude.sim.phase import load_phase
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
 from adrc_attitude.sim.simulation import run_phase, score_run
-from conftest import PHASE_FILES
+from support import PHASE_FILES
+
+pytestmark = pytest.mark.tool
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 T0_NS = 1_800_000_000 * 10 ** 9
@@ -108,7 +110,7 @@ def test_bad_bags_are_refused_with_the_file_named(tmp_path, capsys):
 def test_rerun_refuses_a_bad_bag_with_the_file_named(tmp_path):
     import subprocess
     import sys
-    from conftest import ROOT
+    from support import ROOT
     junk = tmp_path / "junk.mcap"
     junk.write_bytes(b"nope")
     r = subprocess.run([sys.executable, "-m", "adrc_attitude.tools.rerun", str(junk), "--phase",

@@ -11,7 +11,9 @@ import pytest
 
 from adrc_attitude.tools import robustness
 from adrc_attitude.cli import run_main
-from conftest import PHASE_FILES
+from support import PHASE_FILES
+
+pytestmark = pytest.mark.unit
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 

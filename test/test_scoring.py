@@ -13,7 +13,9 @@ import pytest
 from adrc_attitude.sim.phase import load_phase
 from adrc_attitude.sim.scoring import format_table, score_axis, verdict
 from adrc_attitude.sim.wire import WireData, missing_setpoints, schedule_t0, score_wire
-from conftest import PHASE_FILES
+from support import PHASE_FILES
+
+pytestmark = pytest.mark.unit
 
 SCORING = SimpleNamespace(tolerance_deg=0.01, settle_limit_s=3.0, overshoot_limit_deg=0.01,
                           hold_window_s=(), recovery_events_s=())

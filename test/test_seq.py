@@ -13,6 +13,8 @@ from std_msgs.msg import Float64MultiArray, Int8MultiArray, MultiArrayDimension
 
 from adrc_attitude.recording.seq import SeqCounter, seq_label, seq_of
 
+pytestmark = pytest.mark.unit
+
 
 def joint_state(n, frame=None):
     m = JointState(name=["rx", "rz"], position=[0.1, 0.2])

@@ -6,7 +6,9 @@ import json
 import pytest
 
 from adrc_attitude.tools import simulate
-from conftest import PHASE_FILES
+from support import PHASE_FILES
+
+pytestmark = pytest.mark.tool
 
 PHASE3 = str([p for p in PHASE_FILES if "phase3" in p.name][0])
 

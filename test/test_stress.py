@@ -7,8 +7,12 @@ no retry. With the shared-memory profile this froze the controller's and the pla
 for 2.0-3.0 s (docs/ros_contract.md, "Transport")."""
 import pathlib
 
-from conftest import CONFIG, next_domain_id
+import pytest
+
+from support import CONFIG, next_domain_id
 from sim_plant.plant import COMMAND_TIMEOUT_S
+
+pytestmark = pytest.mark.live
 
 PHASE2 = CONFIG / "phase2_separation_hold.yaml"
 

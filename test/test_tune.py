@@ -22,8 +22,10 @@ from adrc_attitude.core.neso import linear_error_poly
 from adrc_attitude.sim.phase import load_phase
 from adrc_attitude.sim.scoring import switching_floor_per_s
 from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
-from conftest import PHASE_FILES, ROOT
+from support import PHASE_FILES, ROOT
 import pg_server
+
+pytestmark = pytest.mark.tool
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
 SMALL = ["--trials", "4", "--population", "2", "--nominal", "1", "--mild", "1",

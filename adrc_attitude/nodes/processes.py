@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Starting the nodes as processes the way ``ros2 run`` does, with DDS on this host and
 the project's Fast DDS profile, and stopping them; a process's CPU time. The tools and the
-tests start every node through these."""
+tests start every node and every recorded graph through these (:func:`start`,
+:func:`start_graph`)."""
 import os
 import signal
 import subprocess
@@ -47,6 +48,34 @@ def cpu_seconds(pid):
         return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
     except (OSError, ValueError, IndexError):
         return None
+
+
+def start(name, ros_args, env, stderr=subprocess.PIPE, **popen):
+    """``ros2 run adrc_attitude NAME ROS_ARGS...`` as a process of ``env`` (from
+    :func:`ros_env`); stdout discarded, stderr a text pipe unless told otherwise."""
+    return subprocess.Popen(command_for(name) + list(ros_args), env=env,
+                            stdout=subprocess.DEVNULL, stderr=stderr, text=True, **popen)
+
+
+def start_graph(env, ros_args, bag_dir=None, plant_args=(), controller_args=(),
+                recorder_wait_s=0.0):
+    """The recorded graph: the recorder (into ``bag_dir``, where given) first, then the
+    plant and the controller, each with ``ros_args`` and its own extra arguments.
+    ``{name: Popen}``; if one fails to start, the ones already started are stopped."""
+    import time
+    procs = {}
+    try:
+        if bag_dir is not None:
+            procs["recorder"] = start("recorder", ["--ros-args", "-p", f"output_dir:={bag_dir}"],
+                                      env)
+            time.sleep(recorder_wait_s)
+        procs["plant"] = start("plant", [*ros_args, *plant_args], env)
+        procs["controller"] = start("controller", [*ros_args, *controller_args], env)
+    except BaseException:
+        for p in procs.values():
+            stop(p)
+        raise
+    return procs
 
 
 def stop(proc, timeout=10.0):

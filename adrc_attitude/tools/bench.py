@@ -19,14 +19,13 @@ import json
 import os
 import pathlib
 import shutil
-import subprocess
 import sys
 import time
 
 from adrc_attitude.cli import run_main
 from adrc_attitude.sim.phase import for_actuator, load_phase
 from adrc_attitude.sim.scoring import format_table, verdict
-from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, stop
+from adrc_attitude.nodes.processes import cpu_seconds, ros_env, start, start_graph, stop
 from adrc_attitude.sim.wire import score_wire
 
 
@@ -123,24 +122,16 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
     args = ["--ros-args", "--params-file", str(phase_file)]
     procs = {}
     try:
-        procs["recorder"] = subprocess.Popen(
-            command_for("recorder") + ["--ros-args", "-p", f"output_dir:={run_dir / 'bag'}"],
-            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         # the plant reads the controller's command arrays in the controller's axis order
-        plant_args = args + ["-p", f"command_axes:=[{','.join(phase.controller.axes)}]"]
-        for name, a in (("plant", plant_args), ("controller", args)):
-            procs[name] = subprocess.Popen(command_for(name) + a, env=env,
-                                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                           text=True)
+        procs = start_graph(env, args, bag_dir=run_dir / "bag", plant_args=[
+            "-p", f"command_axes:=[{','.join(phase.controller.axes)}]"])
         wait_until_controlling(domain_id, procs, ready_timeout_s)
         print(f"bench: plant and controller up on domain {domain_id}; running "
               f"{phase.name} ({phase.schedule.duration_s} s)", file=log, flush=True)
         cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
         own0, wall0 = time.process_time(), time.monotonic()
         seq_args = args + ["-p", "wait_for_nodes:=[controller, recorder_reader]"]
-        procs["sequencer"] = seq = subprocess.Popen(
-            command_for("sequencer") + seq_args, env=env, stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE, text=True)
+        procs["sequencer"] = seq = start("sequencer", seq_args, env)
         cpu0["sequencer"] = 0.0                 # from its start: its imports count
         seq_cpu = 0.0
         t_end = time.monotonic() + phase.schedule.duration_s + ready_timeout_s

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, stop
+from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, start_graph, stop
 from adrc_attitude.tools.bench import close_graph
 from adrc_attitude.sim.phase import config_dir
 
@@ -97,22 +97,6 @@ def profile_controller(rate_hz, seconds, domain_id, phase_file=PHASE):
     return text or None
 
 
-def _start_graph(procs, env, rate_hz, phase_file, bag_dir):
-    """Recorder (where ``bag_dir`` is given), plant and controller, into ``procs``."""
-    import subprocess
-    if bag_dir is not None:
-        procs["recorder"] = subprocess.Popen(
-            command_for("recorder") + ["--ros-args", "-p", f"output_dir:={bag_dir}"],
-            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        time.sleep(1.0)
-    procs["plant"] = subprocess.Popen(command_for("plant") + plant_args(rate_hz, phase_file),
-                                      env=env, stdout=subprocess.DEVNULL,
-                                      stderr=subprocess.PIPE)
-    procs["controller"] = subprocess.Popen(command_for("controller") +
-                                           controller_args(rate_hz, phase_file), env=env,
-                                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-
-
 def _figures(rows, fields, rate_hz, wall, phase_file):
     """The loop's figures from the ``controller/state`` rows received over ``wall`` s."""
     nf = len(fields)
@@ -172,14 +156,15 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
     gc.freeze()
     gc.disable()
     try:
-        _start_graph(procs, env, rate_hz, phase_file, pathlib.Path(tmp.name) / "bag" if record
-                     else None)
+        procs.update(start_graph(env, [], pathlib.Path(tmp.name) / "bag" if record else None,
+                                 plant_args(rate_hz, phase_file),
+                                 controller_args(rate_hz, phase_file), recorder_wait_s=1.0))
         t_end = time.monotonic() + 30.0
         while len(rows) < 100 and time.monotonic() < t_end:
             ex.spin_once(timeout_sec=0.05)
             for n, p in procs.items():
                 if p.poll() is not None:
-                    err = p.stderr.read().decode(errors="replace")[-1500:] if p.stderr else ""
+                    err = p.stderr.read()[-1500:] if p.stderr else ""
                     raise RuntimeError(f"{n} exited with {p.returncode}: {err}")
         if len(rows) < 100:
             raise RuntimeError("the controller did not start publishing its state")
