@@ -37,6 +37,18 @@ def _terminated(signum, _frame):
     raise SystemExit(128 + signum)
 
 
+ONOFF_DEFAULT = ("the phase file's own gains; with --actuator relay, config/onoff/PHASE "
+                 "where it ships")
+
+
+def add_gains_argument(parser, default=ONOFF_DEFAULT):
+    """``--gains FILE``: a gains file laid over the phase file (as a second
+    ``--params-file`` is for the nodes)."""
+    parser.add_argument("--gains", metavar="FILE",
+                        help="a gains file (a controller section only) laid over the phase "
+                             f"file, later wins (default: {default})")
+
+
 def parse_overrides(items):
     """``["name=value", ...]`` -> ``{name: value}``, values parsed as YAML scalars."""
     import yaml

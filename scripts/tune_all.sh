@@ -2,8 +2,8 @@
 # The shipped tuned files: every controller on every phase, tuned by the same study
 # (trials, population, design, seed) under the live timing model config/timing_live_2core.json
 # (pooled by live-acceptance from 30 recorded runs of the phase files), from the paper's
-# phase files (config/paper/, never changed), written to config/tuned/<controller>/<phase
-# file>. The shipped config/<phase file> carries the enhanced controller's tuned gains. The
+# gains (config/paper/, never changed) over the phase files, written as gains files to
+# config/tuned/<controller>/<phase file>. The shipped config/<phase file> carries the enhanced controller's tuned gains. The
 # studies stay in runs/tune/ (running it again resumes them).
 #   scripts/tune_all.sh [--trials N] [--controllers a,b]   (default 200, all six)
 set -euo pipefail
@@ -34,10 +34,11 @@ extra() {
 # one study at a time: two at once, each with a thread per core, ran several times slower
 # than one after the other on this 2-core machine
 for c in ${controllers//,/ }; do
-  for f in config/paper/phase1_attitude_setting.yaml config/paper/phase2_separation_hold.yaml \
-           config/paper/phase3_docking_initial.yaml; do
+  for n in phase1_attitude_setting phase2_separation_hold phase3_docking_initial; do
+    f="config/$n.yaml"
     # shellcheck disable=SC2046
-    python -m adrc_attitude.tools.tune "$f" --controller "$c" --trials "$trials" \
+    python -m adrc_attitude.tools.tune "$f" --gains "config/paper/$n.yaml" \
+      --controller "$c" --trials "$trials" \
       --timing config/timing_live_2core.json --quiet --force $(extra "$c" "$f") \
       --out "config/tuned/$c/$(basename "$f")" > "runs/tune/$c-$(basename "$f" .yaml).json"
   done

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The on/off actuator's gains: the enhanced controller tuned for the plant's relay actuator
-# (designed pulses, no fine stage) on every phase, from the paper's phase files, under the
-# live timing model with its stalls (config/timing_live_tails.json, pooled by live-acceptance
+# (designed pulses, no fine stage) on every phase, from the paper's gains over the phase
+# files, under the live timing model with its stalls (config/timing_live_tails.json, pooled by live-acceptance
 # from 30 recorded runs), written to config/onoff/<phase file>: what `bench PHASE --actuator
 # relay`, `simulate PHASE --actuator relay` and `scripts/run.sh PHASE --actuator relay` run.
 #   scripts/tune_onoff.sh [--trials N]   (default 200; phase 2 twice that)
@@ -29,10 +29,11 @@ most() {
     phase3_docking_initial) echo "--max-switching 2.8 --trials $trials" ;;
   esac
 }
-for f in config/paper/phase1_attitude_setting.yaml config/paper/phase2_separation_hold.yaml \
-         config/paper/phase3_docking_initial.yaml; do
+for n in phase1_attitude_setting phase2_separation_hold phase3_docking_initial; do
+  f="config/$n.yaml"
   # shellcheck disable=SC2046
-  python -m adrc_attitude.tools.tune "$f" --controller enhanced --actuator relay \
+  python -m adrc_attitude.tools.tune "$f" --gains "config/paper/$n.yaml" \
+    --controller enhanced --actuator relay \
     $(most "$f") --population 10 --set observer_input=applied --wide 32 \
     --timing config/timing_live_tails.json --quiet --force \
     --out "config/onoff/$(basename "$f")" > "runs/tune/onoff-$(basename "$f" .yaml).json"

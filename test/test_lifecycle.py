@@ -37,7 +37,7 @@ class Operator:
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
-        from rclpy.qos import QoSProfile, qos_profile_sensor_data
+        from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
         from diagnostic_msgs.msg import DiagnosticArray
         from lifecycle_msgs.srv import ChangeState, GetState
         from rcl_interfaces.srv import SetParameters
@@ -51,11 +51,14 @@ class Operator:
         self.commands = []                  # (send time [s, wall], torques)
         self.feedback = []                  # receive time [s, wall] of joint_states
         self.diag = []                      # (name, message, {key: value})
+        # best effort as the topics are, with a queue deep enough that this process, which
+        # also carries every earlier test, drops nothing while it is busy elsewhere
+        probe = QoSProfile(depth=2000, history=HistoryPolicy.KEEP_LAST,
+                           reliability=ReliabilityPolicy.BEST_EFFORT)
         self.node.create_subscription(Float64MultiArray, "turntable/effort_command",
-                                      self.on_command, qos_profile_sensor_data)
+                                      self.on_command, probe)
         self.node.create_subscription(JointState, "turntable/joint_states",
-                                      lambda m: self.feedback.append(time.time()),
-                                      qos_profile_sensor_data)
+                                      lambda m: self.feedback.append(time.time()), probe)
         self.node.create_subscription(
             DiagnosticArray, "/diagnostics",
             lambda m: self.diag.extend((s.name, s.message, {v.key: v.value for v in s.values})
@@ -143,9 +146,12 @@ def test_every_transition_over_dds(graph):
     assert any(d[2].get("lifecycle_state") == "inactive" for d in op.diag
                if d[0].endswith("controller")), "no inactive report on /diagnostics"
 
-    ok, t_fresh, _ = op.transition("controller", "activate")
+    ok, t_ask, t_ans = op.transition("controller", "activate")
     assert ok and op.state("controller") == "active"
     op.spin(2.0)
+    after = since(op.commands, t_ask)
+    assert after and after[0][0] <= t_ans + 0.5, "no command within 0.5 s of activate"
+    t_fresh = after[0][0]                           # the window: from the first command
     fresh = since(op.commands, t_fresh, t_fresh + WINDOW_S)
     assert len(fresh) > 0.5 * WINDOW_S * 500, f"{len(fresh)} commands in {WINDOW_S} s"
     assert any(any(x != 0.0 for x in u) for _, u in since(op.commands, t_fresh))
@@ -163,6 +169,7 @@ def test_every_transition_over_dds(graph):
     ok, t_re, _ = op.transition("controller", "activate")
     assert ok
     op.spin(1.0)
+    t_re = since(op.commands, t_re)[0][0]
     again = since(op.commands, t_re, t_re + WINDOW_S)
     assert len(again) > 0.5 * WINDOW_S * 500
     # bumpless: no step in the torque beyond what the fresh start on the same held axes

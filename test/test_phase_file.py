@@ -31,11 +31,78 @@ def test_every_shipped_file_carries_the_gains_tune_wrote(path):
     studies were run with (scripts/tune_all.sh)."""
     from adrc_attitude.sim.tuning import space
     ship = load_phase(path)
-    tuned = load_phase(ROOT / "config" / "tuned" / "enhanced" / path.name)
+    tuned = load_phase(path, ROOT / "config" / "tuned" / "enhanced" / path.name)
     names = list(space(ship, "enhanced")) + ["observer_input", "controller_type"]
     assert len(names) > 2                                # the study searched something
     for name in names:
         assert getattr(ship.controller.core, name) == getattr(tuned.controller.core, name), name
+
+
+GAINS_FILES = sorted(p for d in ("tuned/*", "paper", "onoff")
+                     for p in (ROOT / "config").glob(f"{d}/phase*.yaml"))
+
+
+def test_each_scenario_is_written_once():
+    """The plant, sequencer and scoring sections live in config/PHASE.yaml alone; every
+    gains file (tuned, the paper's, the on/off actuator's) holds a controller section only
+    and loads over the phase file of its name."""
+    assert len(GAINS_FILES) >= 24
+    for g in GAINS_FILES:
+        assert set(yaml.safe_load(g.read_text())) == {"controller"}, g
+        ph = load_phase(ROOT / "config" / g.name, g)
+        assert ph.gains_path == str(g)
+
+
+def test_gains_are_laid_over_the_phase_parameter_by_parameter(tmp_path):
+    """ROS 2's rule for two --params-file: the later file's value wins, parameters it does
+    not name keep the first file's; a gains file's output_mode picks the plant's actuator."""
+    base = load_phase(PHASE_FILES[0])
+    g = tmp_path / "g.yaml"
+    g.write_text("controller:\n  ros__parameters:\n    h0: 0.25\n    output_mode: relay\n")
+    ph = load_phase(PHASE_FILES[0], g)
+    assert ph.controller.core.h0 == 0.25 != base.controller.core.h0
+    assert ph.controller.core.r_deg_s2 == base.controller.core.r_deg_s2
+    assert ph.plant.actuator_mode == "relay" != base.plant.actuator_mode
+    assert ph.schedule == base.schedule and ph.scoring == base.scoring
+
+
+def test_a_scenario_change_is_one_edit_that_every_gains_file_runs(tmp_path):
+    """The phase-2 impulse's size changed in config/phase2_separation_hold.yaml alone: the
+    phase loaded with each shipped gains file carries the new impulse."""
+    import shutil
+    cfg = tmp_path / "config"
+    shutil.copytree(ROOT / "config", cfg)
+    f = cfg / "phase2_separation_hold.yaml"
+    doc = yaml.safe_load(f.read_text())
+    plant = doc["plant"]["ros__parameters"]
+    key = "event_magnitudes_deg_s2"                  # the separation impulse's size
+    plant[key] = [2.0 * x for x in plant[key]]
+    f.write_text(yaml.safe_dump(doc))
+    for g in sorted(cfg.glob("*/phase2_separation_hold.yaml")) + sorted(
+            cfg.glob("tuned/*/phase2_separation_hold.yaml")):
+        was = load_phase(ROOT / "config" / f.name, ROOT / g.relative_to(tmp_path))
+        now = load_phase(f, g)
+        assert list(getattr(now.plant, key)) == [2.0 * x for x in getattr(was.plant, key)], g
+        assert now.controller == was.controller, g
+
+
+@pytest.mark.parametrize("text, needle", [
+    ("controller:\n  ros__parameters:\n    h0: 0.2\nplant:\n  ros__parameters: {}\n",
+     "a 'controller' section only, not ['plant']"),
+    ("plant:\n  ros__parameters: {}\n", "not ['plant']"),
+    ("controller:\n  ros__parameters:\n    h0: 2.0\n", "h0"),
+])
+def test_a_bad_gains_file_is_refused_naming_it(tmp_path, text, needle):
+    g = tmp_path / "gains.yaml"
+    g.write_text(text)
+    with pytest.raises(PhaseFileError) as exc:
+        load_phase(PHASE_FILES[0], g)
+    assert needle in str(exc.value) and str(g) in str(exc.value)
+
+
+def test_a_gains_file_given_as_the_phase_says_what_it_is():
+    with pytest.raises(PhaseFileError, match="gains file"):
+        load_phase(GAINS_FILES[0])
 
 
 def mutate(tmp_path, fn):

@@ -9,7 +9,7 @@ import pytest
 
 from adrc_attitude.sim.phase import load_phase
 from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
-from support import PHASE_FILES, TUNED_ENHANCED
+from support import CONFIG, PHASE_FILES, TUNED_ENHANCED
 
 pytestmark = pytest.mark.unit
 
@@ -23,7 +23,7 @@ def scores(phase, plant_kw=None, **core):
 @pytest.mark.parametrize("path", PHASE_FILES + TUNED_ENHANCED,
                          ids=lambda p: f"{p.parent.name}/{p.stem}")
 def test_enhanced_meets_the_acceptance_on_every_step(path):
-    phase = load_phase(path)
+    phase = load_phase(CONFIG / path.name, path if path.parent != CONFIG else None)
     assert phase.plant.sensor_noise_deg > 0 and phase.plant.sensor_quantisation_deg > 0
     sc = scores(phase)
     assert sc, "no segment scored"
@@ -122,7 +122,7 @@ def test_on_off_actuator_meets_the_acceptance_with_few_designed_pulses(path, see
     from adrc_attitude.sim.scoring import switching
     from adrc_attitude.sim.simulation import with_actuator
     assert for_actuator(path, "relay").parent.name == "onoff"
-    phase = with_actuator(load_phase(for_actuator(path, "relay")), "relay")
+    phase = with_actuator(load_phase(path, for_actuator(path, "relay")), "relay")
     plant = phase.plant.from_mapping({"seed": seed}, base=phase.plant) if seed else None
     logs = run_phase(phase, plant)
     for s in score_run(phase, logs):

@@ -35,7 +35,7 @@ def test_docking_on_the_on_off_actuator_over_dds(tmp_path):
     assert str(onoff) in r.stderr                                 # it said whose gains
     assert live["actuator"] == "relay" and live["passed"], (summary, live["loop"])
     assert live["phase"] == PHASE3.stem          # the phase's name, not the rewritten file's
-    phase = load_phase(onoff)
+    phase = load_phase(PHASE3, onoff)
     n = phase.schedule.duration_s * phase.controller.core.rate_hz
     # the on/off commands crossed the wire and were recorded, numbered, nothing lost
     assert live["topics"]["/turntable/relay_command"] > 0.8 * n, live["topics"]

@@ -72,12 +72,15 @@ def test_unknown_run_or_missing_list_is_refused_with_exit_2(campaign, tmp_path, 
 def test_run_list_is_portable_and_names_the_gains_each_row_used(campaign, tmp_path,
                                                                 monkeypatch):
     d, md, runs = campaign
-    files = runs["phase_files"]
+    files, gains = runs["phase_files"], runs["gains_files"]
     # the shipped files are kept relative to the package's config folder, so a replay
-    # works from any folder; each comparator ran from its tuned file where one ships
-    assert files["phase3_docking_initial/enhanced"] == \
+    # works from any folder; each comparator ran with its tuned gains where they ship,
+    # laid over the one phase file
+    assert files["phase3_docking_initial/enhanced"] == files["phase3_docking_initial/relay"] \
+        == "config:phase3_docking_initial.yaml"
+    assert gains["phase3_docking_initial/enhanced"] == \
         "config:tuned/enhanced/phase3_docking_initial.yaml"
-    assert files["phase3_docking_initial/relay"] == \
+    assert gains["phase3_docking_initial/relay"] == \
         "config:tuned/relay/phase3_docking_initial.yaml"
     assert "| enhanced | tuned |" in md and "relay (tuned)" in md
     monkeypatch.chdir(tmp_path)
@@ -94,4 +97,5 @@ def test_hand_set_gains_remain_runnable(tmp_path):
     runs = json.loads(gzip.decompress((tmp_path / "fig" / "runs.json.gz").read_bytes()))
     assert runs["phase_files"]["phase3_docking_initial/ladrc"] == \
         "config:phase3_docking_initial.yaml"
+    assert runs["gains_files"]["phase3_docking_initial/ladrc"] is None
     assert "| ladrc | hand-set |" in out.read_text()

@@ -14,6 +14,7 @@ import sys
 import time
 
 import pytest
+import yaml
 
 from adrc_attitude.sim import tuning
 from adrc_attitude.core.config import CONTROLLER_TYPES, ControllerConfig, search_space
@@ -166,12 +167,22 @@ def test_tuned_file_sets_the_gains_and_leaves_the_input_alone(tmp_path):
     tuning.write_tuned(PHASE3, out, "ladrc", {"ladrc_omega_c_rad_s": 7.25,
                                               "r_deg_s2": 4.5}, ["made by a test"], "tuned")
     assert _sha(PHASE3) == before
-    ph = load_phase(out)
+    assert set(yaml.safe_load(out.read_text())) == {"controller"}      # a gains file
+    ph = load_phase(PHASE3, out)
     assert ph.controller.core.controller_type == "ladrc"
     assert ph.controller.core.ladrc_omega_c_rad_s == 7.25 and ph.controller.core.r_deg_s2 == 4.5
     assert out.read_text().startswith("# made by a test")
     with pytest.raises(ParameterError, match="never changed"):
-        tuning.write_tuned(out, out, "ladrc", {}, [], "tuned")
+        tuning.write_tuned(PHASE3, out, "ladrc", {}, [], "tuned", gains=out)
+    # from a gains file: its lines and comments, the tuned values set in them
+    paper = ROOT / "config" / "paper" / PHASE3.name
+    out2 = tmp_path / "t2.yaml"
+    tuning.write_tuned(PHASE3, out2, "enhanced", {"h0": 0.2}, ["from the paper"], "tuned",
+                       gains=paper)
+    ph2, was = load_phase(PHASE3, out2), load_phase(PHASE3, paper)
+    assert ph2.controller.core.h0 == 0.2
+    assert ph2.controller.core.beta02 == was.controller.core.beta02
+    assert "# Table 4" in out2.read_text()
 
 
 def _run(args, cwd, timeout=300):
@@ -188,7 +199,7 @@ def test_tune_writes_a_loadable_file_and_refuses_to_overwrite(tmp_path):
     summary = json.loads(r.stdout)
     text = out.read_text()
     assert "held-out design (2 runs" in text and "4 complete trials" in text
-    ph = load_phase(out)
+    ph = load_phase(PHASE3, out)
     for k, v in summary["params"].items():
         assert getattr(ph.controller.core, k) == pytest.approx(v, rel=1e-5)
     fixed = _run([str(PHASE3), "--controller", "ladrc", "--out", str(tmp_path / "f.yaml"),
@@ -197,7 +208,7 @@ def test_tune_writes_a_loadable_file_and_refuses_to_overwrite(tmp_path):
                   "--min-wide", "0.5"], tmp_path)
     assert fixed.returncode == 0, fixed.stderr
     assert "r_deg_s2" not in json.loads(fixed.stdout)["params"]      # fixed, not searched
-    ph = load_phase(tmp_path / "f.yaml")
+    ph = load_phase(PHASE3, tmp_path / "f.yaml")
     assert ph.controller.core.r_deg_s2 == 2.5 and ph.controller.core.observer_input == "sent"
     head = (tmp_path / "f.yaml").read_text()
     assert "--set r_deg_s2=2.5 --set observer_input=sent --wide 1" in head
@@ -359,7 +370,7 @@ def test_compare_runs_each_comparator_from_its_tuned_file_and_says_so(capsys):
     rows = compare.table([str(PHASE3)], ["ladrc"])
     assert rows[0][2] == "tuned"
     src, label = comparator_file(PHASE3, "ladrc", "hand-set")
-    assert (src, label) == (PHASE3, "hand-set")
+    assert (src, label) == (None, "hand-set")                   # the phase file's own
     rows = compare.table([str(PHASE3)], ["ladrc"], gains="hand-set")
     assert rows[0][2] == "hand-set"
     assert "| ladrc | tuned |" in capsys.readouterr().out
@@ -370,13 +381,14 @@ def test_every_shipped_tuned_file_loads_and_names_its_study():
     tuned = sorted((ROOT / "config" / "tuned").glob("*/*.yaml"))
     assert len(tuned) == len(CONTROLLER_TYPES) * len(PHASE_FILES)
     for p in tuned:
-        ph = load_phase(p)
+        ph = load_phase(ROOT / "config" / p.name, p)
         kind = p.parent.name
         assert ph.controller.core.controller_type == kind
         head = p.read_text().splitlines()[:6]
-        # tuned from the paper's files (config/paper/); the shipped phase files carry the
-        # enhanced controller's result
-        assert head[0].startswith(f"# Tuned by: tune config/paper/{p.name} --controller {kind}")
+        # tuned from the paper's gains (config/paper/) over the phase file; the shipped
+        # phase files carry the enhanced controller's result
+        assert head[0].startswith(f"# Tuned by: tune config/{p.name} --gains config/paper/"
+                                  f"{p.name} --controller {kind}")
         assert "held-out design" in "\n".join(head)
         head = p.read_text().splitlines()[:6]
         assert head[0].startswith("# Tuned by: tune ") and "held-out design" in "\n".join(head)

@@ -9,7 +9,9 @@ Sections: ``controller`` (node parameters plus every :class:`ControllerConfig` f
 ``plant`` (:class:`PlantConfig`); both may also hold the process's real-time parameters
 (:data:`adrc_attitude.base.realtime.PARAMS`, validated here, used only by the live nodes);
 ``sequencer`` (the setpoint schedule) and ``scoring`` (acceptance figures; no node reads
-it).
+it). A *gains file* holds a ``controller`` section only and is layered over a phase file
+the way ROS 2 layers ``--params-file A --params-file B`` (later wins, per parameter):
+:func:`load_phase` ``(phase, gains=...)``; its ``output_mode`` picks the plant's actuator.
 """
 from dataclasses import dataclass, field
 import math
@@ -42,14 +44,14 @@ MAX_PLAN_S = 1.0                         # [s] the longest plan a tick may send
 ONOFF_DIR = "onoff"      # beside a phase file: its gains tuned for the on/off actuator
 
 
-def for_actuator(path, actuator) -> pathlib.Path:
-    """The phase file to run ``path`` on ``actuator`` from: for the on/off actuator
-    (``relay``) the file of the same name in ``onoff/`` beside it, where there is one (the
-    same scenario with gains tuned for that actuator, ``tune --actuator relay``); else
-    ``path`` itself."""
+def for_actuator(path, actuator):
+    """The gains file to run the phase file ``path`` with on ``actuator``: for the on/off
+    actuator (``relay``) the file of the same name in ``onoff/`` beside it, where there is
+    one (gains tuned for that actuator, ``tune --actuator relay``); else None (the phase
+    file's own gains)."""
     path = pathlib.Path(path)
     onoff = path.parent / ONOFF_DIR / path.name
-    return onoff if actuator == "relay" and onoff.is_file() else path
+    return onoff if actuator == "relay" and onoff.is_file() else None
 
 
 def config_dir() -> pathlib.Path:
@@ -65,7 +67,7 @@ def config_dir() -> pathlib.Path:
         return here
 
 
-GAINS = ("tuned", "hand-set")
+GAINS = ("tuned", "hand-set", "paper")
 
 
 def tuned_file(phase_file, controller_type: str):
@@ -76,13 +78,23 @@ def tuned_file(phase_file, controller_type: str):
 
 
 def comparator_file(phase_file, controller_type: str, gains: str = "tuned"):
-    """``(path, label)``: the file a comparator runs a phase from. ``gains="tuned"`` takes
-    the tuned variant when one ships (label ``tuned``), else the phase file itself (label
-    ``hand-set``); ``gains="hand-set"`` always the phase file."""
+    """``(gains file or None, label)``: what a comparator runs a phase with.
+    ``gains="tuned"`` takes the tuned gains file when one ships (label ``tuned``), else the
+    phase file's own gains (None, label ``hand-set``); ``"hand-set"`` always those;
+    ``"paper"`` the paper's (``config/paper/``); anything else names a gains file."""
+    name = pathlib.Path(phase_file).name
+    if gains == "paper":
+        p = config_dir() / "paper" / name
+        if not p.is_file():
+            raise PhaseFileError(f"--gains paper: no {p} for {phase_file}")
+        return p, "paper"
     if gains not in GAINS:
-        raise ValueError(f"gains must be one of {', '.join(GAINS)}, got {gains!r}")
+        if not pathlib.Path(gains).is_file():
+            raise PhaseFileError(f"--gains {gains}: neither {', '.join(GAINS)} nor a gains "
+                                 "file")
+        return pathlib.Path(gains), pathlib.Path(gains).name
     t = tuned_file(phase_file, controller_type) if gains == "tuned" else None
-    return (t, "tuned") if t is not None else (pathlib.Path(phase_file), "hand-set")
+    return (t, "tuned") if t is not None else (None, "hand-set")
 
 
 class PhaseFileError(ValueError):
@@ -131,6 +143,7 @@ class Phase:
     plant: PlantConfig
     schedule: Schedule
     scoring: Scoring = field(default_factory=Scoring)
+    gains_path: str = ""               # the gains file layered over the phase file, if any
 
 
 def _params(doc, section, path):
@@ -210,9 +223,7 @@ def scoring_section(values: dict) -> Scoring:
     return sc
 
 
-def load_phase(path) -> Phase:
-    """Read and validate a phase file. Raises :class:`PhaseFileError` naming the file, the
-    section and the parameter at fault."""
+def _read(path):
     path = pathlib.Path(path)
     try:
         text = path.read_text()
@@ -224,25 +235,73 @@ def load_phase(path) -> Phase:
         raise PhaseFileError(f"{path}: not valid YAML: {exc}") from None
     if not isinstance(doc, dict):
         raise PhaseFileError(f"{path}: must be a mapping of node names to 'ros__parameters'")
+    return doc
+
+
+def layered(path, gains=None) -> dict:
+    """The phase file ``path`` as a mapping, with the gains file ``gains`` (a ``controller``
+    section only) laid over its controller section, parameter by parameter; a gains file's
+    ``output_mode`` sets the plant's ``actuator_mode`` too. Raises :class:`PhaseFileError`
+    naming the file at fault."""
+    doc = _read(path)
+    if gains is None:
+        if set(doc) == {"controller"}:
+            raise PhaseFileError(f"{path}: holds a controller section only: a gains file, to "
+                                 "be layered over a phase file (--gains)")
+        return doc
+    g = _read(gains)
+    if set(g) != {"controller"}:
+        raise PhaseFileError(f"{gains}: a gains file holds a 'controller' section only, "
+                             f"not {sorted(set(g) - {'controller'}) or 'nothing'}")
+    over = _params(g, "controller", gains)
+    doc["controller"] = {"ros__parameters": {**_params(doc, "controller", path), **over}}
+    if "output_mode" in over and isinstance(doc.get("plant"), dict):
+        plant = _params(doc, "plant", path)
+        doc["plant"] = {"ros__parameters": {**plant, "actuator_mode": over["output_mode"]}}
+    return doc
+
+
+def write_layered(path, gains, dst, actuator=None):
+    """``dst``: the phase file ``path`` with ``gains`` laid over it and, with ``actuator``,
+    the plant's ``actuator_mode`` and the controller's ``output_mode`` set to it: one file
+    that holds what a run runs (bench gives it to every node and keeps it beside the bag)."""
+    doc = layered(path, gains)
+    if actuator:
+        doc["plant"]["ros__parameters"]["actuator_mode"] = actuator
+        doc["controller"]["ros__parameters"]["output_mode"] = actuator
+    what = f"{path}" + (f" with the gains of {gains}" if gains else "") + (
+        f" on the {actuator} actuator" if actuator else "")
+    pathlib.Path(dst).write_text(f"# {what}\n" + yaml.safe_dump(doc, sort_keys=False))
+    return pathlib.Path(dst)
+
+
+def load_phase(path, gains=None) -> Phase:
+    """Read and validate a phase file, with a gains file laid over it where given (see
+    :func:`layered`). Raises :class:`PhaseFileError` naming the file, the section and the
+    parameter at fault."""
+    path = pathlib.Path(path)
+    doc = layered(path, gains)
+    where = f"{path} + {gains}" if gains is not None else str(path)
     sections = {}
     for name, build in (("controller", controller_section), ("plant", plant_section),
                         ("sequencer", schedule_section)):
         try:
             sections[name] = build(_params(doc, name, path))
         except ParameterError as exc:
-            raise PhaseFileError(f"{path}: {name}: {exc}") from None
+            raise PhaseFileError(f"{where}: {name}: {exc}") from None
         except (TypeError, ValueError) as exc:
-            raise PhaseFileError(f"{path}: {name}: {exc}") from None
+            raise PhaseFileError(f"{where}: {name}: {exc}") from None
     try:
         scoring = scoring_section(_params(doc, "scoring", path)) if "scoring" in doc else Scoring()
     except ParameterError as exc:
-        raise PhaseFileError(f"{path}: scoring: {exc}") from None
+        raise PhaseFileError(f"{where}: scoring: {exc}") from None
     ctrl, plant, sched = sections["controller"], sections["plant"], sections["sequencer"]
     for a in ctrl.axes:
         if a not in plant.axes:
-            raise PhaseFileError(f"{path}: controller: parameter 'axes': axis '{a}' is not "
+            raise PhaseFileError(f"{where}: controller: parameter 'axes': axis '{a}' is not "
                                  f"simulated by the plant (plant axes {list(plant.axes)})")
         if a not in sched.axes:
-            raise PhaseFileError(f"{path}: sequencer: parameter 'axes': controlled axis '{a}' "
+            raise PhaseFileError(f"{where}: sequencer: parameter 'axes': controlled axis '{a}' "
                                  "has no schedule")
-    return Phase(path.stem, str(path), ctrl, plant, sched, scoring)
+    return Phase(path.stem, str(path), ctrl, plant, sched, scoring,
+                 str(gains) if gains is not None else "")

@@ -249,34 +249,50 @@ def _set_in_section(lines, section, todo, note, src):
 
 
 def write_tuned(src, out, controller_type: str, values: dict, header, note: str,
-                actuator: str = None, fixed: dict = None):
-    """Write ``out``: the phase file ``src`` with the controller section's
-    ``controller_type`` and ``values`` set (a line each, marked ``note``; with
-    ``actuator``, the controller's ``output_mode`` and the plant's ``actuator_mode`` too;
-    ``fixed``, the parameters the study held fixed, each marked ``set by tune --set``),
-    ``header`` comment lines first; every other line as it was. The result is loaded back
-    before it is kept; ``src`` is never written."""
+                actuator: str = None, fixed: dict = None, gains=None):
+    """Write ``out``, a gains file: the controller section of ``gains`` (a gains file) or
+    else of the phase file ``src``, with ``controller_type`` and ``values`` set (a line
+    each, marked ``note``; with ``actuator``, the ``output_mode`` too, which picks the
+    plant's actuator when the file is laid over the phase; ``fixed``, the parameters the
+    study held fixed, marked ``set by tune --set``), ``header`` comment lines first; every
+    other line as it was. It is loaded back over ``src`` before it is kept; neither input
+    is ever written."""
     src, out = pathlib.Path(src), pathlib.Path(out)
-    if out.exists() and out.resolve() == src.resolve():
-        raise ParameterError("--out", "is the input phase file; it is never changed", str(out))
-    lines = src.read_text().splitlines()
+    base = pathlib.Path(gains) if gains else src
+    for p in {src, base}:
+        if out.exists() and out.resolve() == p.resolve():
+            raise ParameterError("--out", "is an input file; it is never changed", str(out))
+    lines = _controller_lines(base.read_text().splitlines(), base)
     ctrl = {"controller_type": controller_type,
             **{k: yaml_number(v) for k, v in values.items()}}
     if actuator:
         ctrl["output_mode"] = actuator
-        _set_in_section(lines, "plant", {"actuator_mode": actuator}, note, src)
-    _set_in_section(lines, "controller", ctrl, note, src)
+    _set_in_section(lines, "controller", ctrl, note, base)
     if fixed:
         _set_in_section(lines, "controller", {k: _scalar(v) for k, v in fixed.items()},
-                        "set by tune --set", src)
-    text = "\n".join([f"# {h}" if h else "#" for h in header] + lines) + "\n"
+                        "set by tune --set", base)
+    use = [f"A gains file, laid over {src} (later wins):",
+           f"  ros2 run adrc_attitude <node> --ros-args --params-file {src} --params-file "
+           "<this file>", f"and in every tool: {src} --gains <this file>", ""]
+    text = "\n".join([f"# {h}" if h else "#" for h in list(header) + use] + lines) + "\n"
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp")
     tmp.write_text(text)
     try:
-        load_phase(tmp)
+        load_phase(src, tmp)
     except Exception:
         tmp.unlink()
         raise
     tmp.replace(out)
     return out
+
+
+def _controller_lines(lines, path):
+    """The ``controller:`` section of a parameter file's lines, its comments kept."""
+    try:
+        start = next(i for i, ln in enumerate(lines) if ln.startswith("controller:"))
+    except StopIteration:
+        raise ParameterError("controller", "no controller section", str(path)) from None
+    end = next((i for i in range(start + 1, len(lines))
+                if lines[i] and not lines[i].startswith((" ", "#"))), len(lines))
+    return lines[start:end]

@@ -31,9 +31,9 @@ VARIANTS = ("shipped", "fixed deadband and hysteresis", "paper's form (no fine s
 def variants(phase_file, actuator):
     """``(the phase on the actuator with its shipped gains, {variant: ControllerConfig})``;
     a variant the actuator does not run (the fine stage on the on/off actuator) is absent."""
-    phase = with_actuator(load_phase(for_actuator(phase_file, actuator)), actuator)
+    phase = with_actuator(load_phase(phase_file, for_actuator(phase_file, actuator)), actuator)
     core = phase.controller.core
-    paper = with_actuator(load_phase(pathlib.Path(phase_file).parent / "paper"
+    paper = with_actuator(load_phase(phase_file, pathlib.Path(phase_file).parent / "paper"
                                      / pathlib.Path(phase_file).name), actuator)
     out = {"shipped": core,
            "fixed deadband and hysteresis": core.from_mapping(FIXED, base=core),

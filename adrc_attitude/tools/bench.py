@@ -22,8 +22,8 @@ import shutil
 import sys
 import time
 
-from adrc_attitude.cli import run_main
-from adrc_attitude.sim.phase import for_actuator, load_phase
+from adrc_attitude.cli import add_gains_argument, run_main
+from adrc_attitude.sim.phase import for_actuator, load_phase, write_layered
 from adrc_attitude.sim.scoring import format_table, verdict
 from adrc_attitude.nodes.processes import cpu_seconds, ros_env, start, start_graph, stop
 from adrc_attitude.sim.wire import score_wire
@@ -82,43 +82,32 @@ def wait_until_controlling(domain_id, procs, timeout_s):
         rclpy.try_shutdown(context=ctx)
 
 
-def _on_actuator(src, dst, actuator):
-    """``dst``: the phase file ``src`` with the plant's ``actuator_mode`` and the
-    controller's ``output_mode`` set to ``actuator`` (what ``simulate --actuator`` runs)."""
-    import yaml
-    doc = yaml.safe_load(pathlib.Path(src).read_text())
-    doc["plant"]["ros__parameters"]["actuator_mode"] = actuator
-    doc["controller"]["ros__parameters"]["output_mode"] = actuator
-    pathlib.Path(dst).write_text(f"# {src} with --actuator {actuator}\n"
-                                 + yaml.safe_dump(doc, sort_keys=False))
-
-
 def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_dir=None,
-              actuator=None):
+              actuator=None, gains=None):
     """Run the phase over DDS, recorded, and score it from the recording. Returns
     ``(phase, scores, loop, bag)``: ``loop`` holds the controller's last /diagnostics values
     and every process's CPU share over the schedule; ``bag`` is ``(WireData, counts,
     gaps)`` as the report reads it. ``run_dir`` keeps the bag and the phase file; without
     it they go to a temporary folder that is removed. ``actuator`` ("torque" or "relay")
-    runs the phase on that actuator (plant and controller together)."""
+    runs the phase on that actuator (plant and controller together) and, unless ``gains``
+    names a gains file, with the actuator's own gains
+    (:func:`adrc_attitude.sim.phase.for_actuator`). Every node gets one file, the phase with
+    its gains laid over it, kept beside the bag as ``phase.yaml``."""
     import tempfile
     from adrc_attitude.recording.read import read_bag
-    phase = load_phase(phase_file)         # refuse a bad file before starting anything
+    if gains is None and actuator:
+        gains = for_actuator(phase_file, actuator)
+        if gains is not None:
+            print(f"bench: the {actuator} actuator's gains from {gains}", file=log, flush=True)
+    phase = load_phase(phase_file, gains)  # refuse a bad file before starting anything
     env = ros_env(domain_id)
     keep = run_dir is not None
     run_dir = pathlib.Path(run_dir if keep else tempfile.mkdtemp(prefix="bench-"))
     run_dir.mkdir(parents=True, exist_ok=True)
-    if actuator:
-        src = for_actuator(phase_file, actuator)
-        if src != pathlib.Path(phase_file):
-            print(f"bench: the {actuator} actuator's gains from {src}", file=log, flush=True)
-        _on_actuator(src, run_dir / "phase.yaml", actuator)
-        # the rewritten file's stem is "phase": the run keeps the phase's own name
-        name = phase.name
-        phase_file = run_dir / "phase.yaml"
-        phase = dataclasses.replace(load_phase(phase_file), name=name)
-    else:
-        shutil.copyfile(phase_file, run_dir / "phase.yaml")
+    # the run's file is named "phase.yaml": the run keeps the phase's own name
+    name = phase.name
+    phase_file = write_layered(phase_file, gains, run_dir / "phase.yaml", actuator)
+    phase = dataclasses.replace(load_phase(phase_file), name=name)
     args = ["--ros-args", "--params-file", str(phase_file)]
     procs = {}
     try:
@@ -180,6 +169,7 @@ def main(argv=None):
     p.add_argument("--actuator", choices=("torque", "relay"),
                    help="relay: the plant's on/off actuator and the controller's relay output "
                         "together (default: the file's)")
+    add_gains_argument(p)
     p.add_argument("--domain-id", type=int, default=None,
                    help="ROS_DOMAIN_ID for this run (default: 40 + pid %% 50)")
     args = p.parse_args(argv)
@@ -193,7 +183,8 @@ def main(argv=None):
         run_dir = pathlib.Path(args.runs) / name
     phase, scores, loop, (data, counts, gaps) = run_bench(args.phase_file, domain,
                                                           run_dir=run_dir,
-                                                          actuator=args.actuator)
+                                                          actuator=args.actuator,
+                                                          gains=args.gains)
     from adrc_attitude.sim.wire import series
     from adrc_attitude.tools.report import switching_rows, write_report
     ser = series(phase, data)

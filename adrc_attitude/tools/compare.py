@@ -39,7 +39,7 @@ def table(files, controllers, out=sys.stdout, gains="tuned"):
     for f in files:
         for c in controllers:
             src, label = comparator_file(f, c, gains)
-            ph = with_controller(load_phase(src), c)
+            ph = with_controller(load_phase(f, src), c)
             sc = score_run(ph, run_phase(ph))
             row = (ph.name, c, label, _worst([s.settling_time_s for s in sc]),
                    max(s.overshoot_deg for s in sc),
@@ -58,9 +58,9 @@ def main(argv=None):
     p.add_argument("phase_files", nargs="*", help="phase files (default: config/phase*.yaml)")
     p.add_argument("--controllers", default=",".join(CONTROLLER_TYPES),
                    help="comma-separated controller types")
-    p.add_argument("--gains", choices=GAINS, default="tuned",
+    p.add_argument("--gains", default="tuned", metavar="|".join(GAINS) + "|FILE",
                    help="tuned: config/tuned/ where it ships (default); hand-set: the phase "
-                        "files' own gains")
+                        "files' own gains; paper: config/paper/; FILE: a gains file")
     args = p.parse_args(argv)
     files = args.phase_files or DEFAULT_FILES
     if not files:

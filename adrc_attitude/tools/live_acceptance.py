@@ -121,7 +121,7 @@ def run_phase_live(f, runs, runs_dir, stress_kind=None, actuator=None):
     row ``(bench JSON, settling against offline)``, under ``stress_kind`` if given, on
     ``actuator`` if given (its gains: :func:`adrc_attitude.sim.phase.for_actuator`)."""
     from adrc_attitude.tools.stress import Stress
-    phase = load_phase(for_actuator(f, actuator))
+    phase = load_phase(f, for_actuator(f, actuator))
     if actuator:
         phase = with_actuator(phase, actuator)
     offline = {(s.axis, round(s.t_start_s, 1)): s

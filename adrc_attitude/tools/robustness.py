@@ -230,9 +230,12 @@ def replay(run_id: str, runs_json: pathlib.Path):
         raise PhaseFileError(f"{runs_json}: not a campaign's runs.json.gz ({exc})") from None
     if rec is None:
         raise PhaseFileError(f"{runs_json}: no run {run_id!r} (ids read PHASE/CONTROLLER/N)")
-    files = data["phase_files"]
-    stored = files.get(f"{rec['phase']}/{rec['controller']}", files.get(rec["phase"]))
-    phase = with_controller(load_phase(_located(stored)), rec["controller"])
+    key = f"{rec['phase']}/{rec['controller']}"
+    stored, gains = data["phase_files"].get(key), data.get("gains_files", {}).get(key)
+    if stored is None:
+        raise PhaseFileError(f"{runs_json}: no phase file for {key}")
+    phase = with_controller(load_phase(_located(stored), gains and _located(gains)),
+                            rec["controller"])
     plant = plant_for(phase, rec["factors"], rec["seed"])
     scores = score_run(phase, run_phase(scalar_phase(phase, plant, phase.controller.core),
                                         tick_steps=ticks_for(phase, rec["factors"], rec["seed"])))
@@ -253,9 +256,10 @@ def main(argv=None):
     p.add_argument("--joint", type=int, default=200, help="joint Monte Carlo runs")
     p.add_argument("--batch", type=int, default=500, help="runs per batch")
     p.add_argument("--base-seed", type=int, default=100)
-    p.add_argument("--gains", choices=GAINS, default="tuned",
+    p.add_argument("--gains", default="tuned", metavar="|".join(GAINS) + "|FILE",
                    help="tuned: each comparator from config/tuned/ where it ships (default); "
-                        "hand-set: the phase files' own gains")
+                        "hand-set: the phase files' own gains; paper: config/paper/; FILE: a "
+                        "gains file laid over every phase")
     p.add_argument("--out", default="ROBUSTNESS.md")
     p.add_argument("--dir", default="robustness", help="figures and runs.json.gz")
     p.add_argument("--replay", metavar="ID", help="re-run one run of runs.json.gz in the scalar "
@@ -274,7 +278,7 @@ def main(argv=None):
     sources = {(f, k): comparator_file(f, k, args.gains) for f in files for k in kinds}
     plan = []
     for (f, k), (src, label) in sources.items():
-        ph = load_phase(src)
+        ph = load_phase(f, src)
         plan.append((ph, design_runs(ph, k, args.seeds, args.joint, args.base_seed)))
     args.gains_used = {(ph.name, k): label for ((f, k), (src, label)), (ph, _)
                        in zip(sources.items(), plan)}
@@ -300,8 +304,10 @@ def main(argv=None):
                       f"Python {m['python']}, {m['date']}")
     (out_dir / "runs.json.gz").write_bytes(gzip.compress(json.dumps({
         "command": "python -m adrc_attitude.tools.robustness " + " ".join(argv),
-        "phase_files": {f"{ph.name}/{k}": _portable(src) for ((f, k), (src, _)), (ph, _r)
+        "phase_files": {f"{ph.name}/{k}": _portable(f) for ((f, k), _s), (ph, _r)
                         in zip(sources.items(), plan)},
+        "gains_files": {f"{ph.name}/{k}": src and _portable(src) for ((f, k), (src, _)),
+                        (ph, _r) in zip(sources.items(), plan)},
         "runs": [dict(id=r.id, phase=r.phase, controller=r.controller, design=r.design,
                       factors=r.factors, seed=r.seed,
                       result=json_safe(s)) for r, s in results]}, indent=0).encode(),

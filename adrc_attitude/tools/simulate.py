@@ -13,7 +13,7 @@ import argparse
 import json
 import sys
 
-from adrc_attitude.cli import parse_overrides, run_main
+from adrc_attitude.cli import add_gains_argument, parse_overrides, run_main
 from adrc_attitude.core.config import CONTROLLER_TYPES
 from adrc_attitude.sim.phase import for_actuator, load_phase
 from adrc_attitude.sim.scoring import (format_table, json_safe, switching, switching_table,
@@ -32,6 +32,7 @@ def build_parser():
     p.add_argument("--actuator", choices=("torque", "relay"),
                    help="relay: the plant's on/off actuator and the controller's relay output "
                         "together (default: the file's, proportional torque when shipped)")
+    add_gains_argument(p)
     p.add_argument("--json", action="store_true", help="print the scores as JSON")
     p.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR")
     p.add_argument("--timing", metavar="BAG|JSON",
@@ -110,7 +111,8 @@ def repeat(phase, plant_cfg, args):
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
-    phase = load_phase(for_actuator(args.phase_file, args.actuator))
+    gains = args.gains if args.gains else for_actuator(args.phase_file, args.actuator)
+    phase = load_phase(args.phase_file, gains)
     phase = with_controller(phase, args.controller, **parse_overrides(args.set))
     if args.actuator:
         phase = with_actuator(phase, args.actuator)

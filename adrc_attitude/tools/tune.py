@@ -25,10 +25,10 @@ import sys
 import time
 import warnings
 
-from adrc_attitude.cli import parse_overrides
+from adrc_attitude.cli import add_gains_argument, parse_overrides
 from adrc_attitude.core.config import CONTROLLER_TYPES
 from adrc_attitude.core.errors import ParameterError
-from adrc_attitude.sim.phase import PhaseFileError, load_phase
+from adrc_attitude.sim.phase import PhaseFileError, layered, load_phase
 from adrc_attitude.sim.simulation import with_actuator, with_controller
 from adrc_attitude.sim import tuning
 from adrc_attitude.sim.scoring import json_safe
@@ -95,6 +95,7 @@ def build_parser():
     p.add_argument("--actuator", choices=("torque", "relay"), default=None,
                    help="tune for this actuator (relay: the plant's on/off actuator and the "
                         "controller's relay output; default: the file's)")
+    add_gains_argument(p, "the phase file's own gains: the search starts from them")
     p.add_argument("--timing", metavar="FILE.json",
                    help="controller ticks drawn from this timing model (the `timing` tool "
                         "writes one from live recordings) instead of the design's late factor")
@@ -212,14 +213,14 @@ def _alive(study):
                                                     TrialState.WAITING))
 
 
-def _phase(phase_file, controller, actuator, fixed=None):
-    phase = with_controller(load_phase(phase_file), controller, **(fixed or {}))
+def _phase(phase_file, controller, actuator, fixed=None, gains=None):
+    phase = with_controller(load_phase(phase_file, gains), controller, **(fixed or {}))
     return with_actuator(phase, actuator) if actuator else phase
 
 
 def work(url, name, settings, phase_file, controller, target, population, seed, nominal,
          mild, timing=None, actuator=None, quiet=True, worker=0, threads=None, wide=0,
-         max_switching=None, min_wide=None, fixed=None):
+         max_switching=None, min_wide=None, fixed=None, gains=None):
     """One worker: ask up to a population of trials, evaluate them in one batch, tell,
     until the study holds ``target`` complete trials. Returns the trials it evaluated.
     ``threads``: the batch kernels' threads in this worker (default: every core)."""
@@ -229,7 +230,7 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
     from optuna.trial import TrialState
     study = _open_study(url, name, settings, population, seed + worker)
     storage = study._storage
-    phase = _phase(phase_file, controller, actuator, fixed)
+    phase = _phase(phase_file, controller, actuator, fixed, gains)
     ranges = _space(phase, controller, fixed)
     # the design's plants and ticks do not depend on the candidates: built once
     runs = tuning.prepare(phase, tuning.design(nominal, mild, seed, wide),
@@ -379,6 +380,8 @@ def _out_path(args, phase_path, run_dir):
     out = pathlib.Path(args.out) if args.out else run_dir / f"{stem}.{args.controller}.yaml"
     if out.exists() and out.resolve() == phase_path.resolve():
         raise TuneError(f"--out {out} is the input phase file; it is never changed")
+    if out.exists() and args.gains and out.resolve() == pathlib.Path(args.gains).resolve():
+        raise TuneError(f"--out {out} is the input gains file; it is never changed")
     if out.exists() and not args.force:
         raise TuneError(f"--out {out} exists; pass --force to overwrite it")
     if not out.parent.is_dir() and out.parent.exists():
@@ -406,7 +409,8 @@ def _run_workers(kw, workers, quiet):
 def _header(args, phase_path, name, best, e, held):
     """The tuned file's header: the command, the study, the chosen trial's figures."""
     return [
-        f"Tuned by: tune {phase_path} --controller {args.controller} --trials {args.trials} "
+        f"Tuned by: tune {phase_path}" + (f" --gains {args.gains}" if args.gains else "")
+        + f" --controller {args.controller} --trials {args.trials} "
         f"--seed {args.seed}" + (f" --actuator {args.actuator}" if args.actuator else "")
         + (f" --timing {args.timing}" if args.timing else "")
         + "".join(f" --set {s}" for s in args.set or ())
@@ -440,7 +444,7 @@ def main(argv=None):
     if not phase_path.is_file():
         raise PhaseFileError(f"{phase_path}: no such phase file")
     fixed = parse_overrides(args.set)
-    phase = _phase(phase_path, args.controller, args.actuator, fixed)
+    phase = _phase(phase_path, args.controller, args.actuator, fixed, args.gains)
     stem = phase_path.stem
     name = args.study or (f"{stem}-{args.controller}"
                           + (f"-{args.actuator}" if args.actuator else "") + f"-s{args.seed}")
@@ -451,7 +455,8 @@ def main(argv=None):
         run_dir.mkdir(parents=True, exist_ok=True)
         url = f"sqlite:///{(run_dir / 'study.db').resolve()}"
     model = _timing_model(args.timing)                          # fails early
-    settings = _settings(args, phase_path.read_text(),
+    import yaml
+    settings = _settings(args, yaml.safe_dump(layered(phase_path, args.gains)),
                          pathlib.Path(args.timing).read_text() if args.timing else "", fixed)
     base = phase.controller.core
     start = {k: min(hi, max(lo, getattr(base, k)))
@@ -461,7 +466,7 @@ def main(argv=None):
               controller=args.controller, target=args.trials, population=args.population,
               seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
               actuator=args.actuator, wide=args.wide, max_switching=args.max_switching,
-              min_wide=args.min_wide, fixed=fixed,
+              min_wide=args.min_wide, fixed=fixed, gains=args.gains,
               threads=max(1, (os.cpu_count() or 1) // args.workers))   # the cores, shared
     t0 = time.monotonic()
     _run_workers(kw, args.workers, args.quiet)
@@ -484,7 +489,8 @@ def main(argv=None):
                            timing=model)[0]
     header = _header(args, phase_path, name, best, e, held)
     tuning.write_tuned(phase_path, out, args.controller, values, header,
-                       f"tuned ({name} #{best.number})", actuator=args.actuator, fixed=fixed)
+                       f"tuned ({name} #{best.number})", actuator=args.actuator, fixed=fixed,
+                       gains=args.gains)
     summary = {"study": name, "storage": url, "out": str(out), "trial": best.number,
                "params": values, "design": e.__dict__, "held_out": held.__dict__,
                "wall_s": round(wall, 1), "workers": args.workers,

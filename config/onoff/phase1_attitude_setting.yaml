@@ -1,10 +1,13 @@
-# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --actuator relay --timing config/timing_live_tails.json --set observer_input=applied --wide 32 --max-switching 5.4
+# Tuned by: tune config/phase1_attitude_setting.yaml --gains config/paper/phase1_attitude_setting.yaml --controller enhanced --trials 200 --seed 0 --actuator relay --timing config/timing_live_tails.json --set observer_input=applied --wide 32 --max-switching 5.4
 # study 'phase1_attitude_setting-enhanced-relay-s0' (NSGA-II, population 10), 200 complete trials, chosen trial #27
 # design: 8 nominal + 16 mild-joint runs + 32 wide-joint runs, controller ticks from the timing model config/timing_live_tails.json; objectives of the chosen trial: pass 0.958, wide pass 0.375, switching 6.15 /s (2.03x floor; nominal 5.00 /s), effort 7.130, settle 2.946 s
 # held-out design (80 runs, other seeds and draws): pass 0.958, wide pass 0.219, switching 5.57 /s (nominal 5.18 /s), settle 2.947 s
 #
 # Phase 1: conventional attitude setting (paper Table 2; docs/SCENARIOS.md "Phase 1").
-# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+# A gains file: layered over the phase file config/phase1_attitude_setting.yaml (later wins):
+#   ros2 run adrc_attitude <node> --ros-args --params-file config/phase1_attitude_setting.yaml \
+#     --params-file config/onoff/phase1_attitude_setting.yaml
+# and in every tool: PHASE --gains config/onoff/phase1_attitude_setting.yaml
 # Angles in degrees, accelerations in deg/s^2 (the paper's units); SI on the topics.
 controller:
   ros__parameters:
@@ -31,35 +34,4 @@ controller:
     neso_omega_o_rad_s: 17.9926  # tuned (phase1_attitude_setting-enhanced-relay-s0 #27)
     pulse_band_deg: 0.00432695  # tuned (phase1_attitude_setting-enhanced-relay-s0 #27)
     output_mode: relay  # tuned (phase1_attitude_setting-enhanced-relay-s0 #27)
-plant:
-  ros__parameters:
-    axes: [rx, rz]
-    inertia_kgm2: [50.0, 50.0]
-    torque_limit_nm: [4.3633, 4.3633]   # I * a_c = 50 * 5 deg/s^2
-    relay_torque_nm: [4.3633, 4.3633]
-    plant_rate_hz: 2500.0
-    seed: 1
-    disturbance_axes: [rx, rz]
-    bias_deg_s2: 0.2
-    sine_amp_deg_s2: 0.2
-    sine_freq_hz: 0.2
-    noise_rms_deg_s2: 0.05
-    noise_bandwidth_hz: 5.0
-    coulomb_deg_s2: 0.05
-    sensor_rate_hz: 500.0
-    sensor_noise_deg: 0.0005
-    sensor_quantisation_deg: 0.0001
-    actuator_mode: relay  # tuned (phase1_attitude_setting-enhanced-relay-s0 #27)
-sequencer:
-  ros__parameters:
-    axes: [rx, rz]
-    duration_s: 15.0
-    times_s: [1.0, 8.0]
-    targets_deg:
-      rx: [5.0, 0.0]
-      rz: [-4.0, 0.0]
-scoring:
-  ros__parameters:
-    tolerance_deg: 0.01
-    settle_limit_s: 3.0
-    overshoot_limit_deg: 0.01
+    fine_omega_c_rad_s: 0.0  # the default, stated: the phase file's value must not show through

@@ -1,10 +1,13 @@
-# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller enhanced --trials 200 --seed 0 --actuator relay --timing config/timing_live_tails.json --set observer_input=applied --wide 32 --max-switching 2.8
+# Tuned by: tune config/phase3_docking_initial.yaml --gains config/paper/phase3_docking_initial.yaml --controller enhanced --trials 200 --seed 0 --actuator relay --timing config/timing_live_tails.json --set observer_input=applied --wide 32 --max-switching 2.8
 # study 'phase3_docking_initial-enhanced-relay-s0' (NSGA-II, population 10), 200 complete trials, chosen trial #82
 # design: 8 nominal + 16 mild-joint runs + 32 wide-joint runs, controller ticks from the timing model config/timing_live_tails.json; objectives of the chosen trial: pass 0.958, wide pass 0.344, switching 4.72 /s (3.00x floor; nominal 2.69 /s), effort 1.455, settle 1.358 s
 # held-out design (80 runs, other seeds and draws): pass 1.000, wide pass 0.406, switching 3.88 /s (nominal 2.88 /s), settle 1.285 s
 #
 # Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
-# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+# A gains file: layered over the phase file config/phase3_docking_initial.yaml (later wins):
+#   ros2 run adrc_attitude <node> --ros-args --params-file config/phase3_docking_initial.yaml \
+#     --params-file config/onoff/phase3_docking_initial.yaml
+# and in every tool: PHASE --gains config/onoff/phase3_docking_initial.yaml
 controller:
   ros__parameters:
     axes: [rx, rz]
@@ -30,31 +33,4 @@ controller:
     neso_omega_o_rad_s: 8.67536  # tuned (phase3_docking_initial-enhanced-relay-s0 #82)
     pulse_band_deg: 0.00735006  # tuned (phase3_docking_initial-enhanced-relay-s0 #82)
     output_mode: relay  # tuned (phase3_docking_initial-enhanced-relay-s0 #82)
-plant:
-  ros__parameters:
-    axes: [rx, rz]
-    inertia_kgm2: [50.0, 50.0]
-    torque_limit_nm: [8.7267, 8.7267]   # I * a_c = 50 * 10 deg/s^2
-    relay_torque_nm: [8.7267, 8.7267]
-    plant_rate_hz: 2500.0
-    seed: 3
-    disturbance_axes: [rx, rz]
-    bias_deg_s2: 0.1
-    coulomb_deg_s2: 0.02
-    sensor_rate_hz: 500.0
-    sensor_noise_deg: 0.0005
-    sensor_quantisation_deg: 0.0001
-    actuator_mode: relay  # tuned (phase3_docking_initial-enhanced-relay-s0 #82)
-sequencer:
-  ros__parameters:
-    axes: [rx, rz]
-    duration_s: 10.0
-    times_s: [1.0]
-    targets_deg:
-      rx: [1.0]
-      rz: [-0.8]
-scoring:
-  ros__parameters:
-    tolerance_deg: 0.01
-    settle_limit_s: 3.0
-    overshoot_limit_deg: 0.01
+    fine_omega_c_rad_s: 0.0  # the default, stated: the phase file's value must not show through

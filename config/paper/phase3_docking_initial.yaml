@@ -1,5 +1,8 @@
 # Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
-# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+# A gains file: layered over the phase file config/phase3_docking_initial.yaml (later wins):
+#   ros2 run adrc_attitude <node> --ros-args --params-file config/phase3_docking_initial.yaml \
+#     --params-file config/paper/phase3_docking_initial.yaml
+# and in every tool: PHASE --gains config/paper/phase3_docking_initial.yaml
 controller:
   ros__parameters:
     axes: [rx, rz]
@@ -22,30 +25,5 @@ controller:
     delta_deg: 0.005                    # not in the paper: 10x the sensor noise RMS
     switching_tau_s: 0.12
     observer_input: sent                # the paper's: the observer integrates the command computed
-plant:
-  ros__parameters:
-    axes: [rx, rz]
-    inertia_kgm2: [50.0, 50.0]
-    torque_limit_nm: [8.7267, 8.7267]   # I * a_c = 50 * 10 deg/s^2
-    relay_torque_nm: [8.7267, 8.7267]
-    plant_rate_hz: 2500.0
-    seed: 3
-    disturbance_axes: [rx, rz]
-    bias_deg_s2: 0.1
-    coulomb_deg_s2: 0.02
-    sensor_rate_hz: 500.0
-    sensor_noise_deg: 0.0005
-    sensor_quantisation_deg: 0.0001
-sequencer:
-  ros__parameters:
-    axes: [rx, rz]
-    duration_s: 10.0
-    times_s: [1.0]
-    targets_deg:
-      rx: [1.0]
-      rz: [-0.8]
-scoring:
-  ros__parameters:
-    tolerance_deg: 0.01
-    settle_limit_s: 3.0
-    overshoot_limit_deg: 0.01
+    fine_omega_c_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    neso_omega_o_rad_s: 0.0  # the default, stated: the phase file's value must not show through

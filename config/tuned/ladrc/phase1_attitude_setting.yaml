@@ -1,11 +1,14 @@
-# Tuned by: tune config/paper/phase1_attitude_setting.yaml --controller ladrc --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/phase1_attitude_setting.yaml --gains config/paper/phase1_attitude_setting.yaml --controller ladrc --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase1_attitude_setting-ladrc-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #106
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 0.00 /s (0.00x floor), effort 6.493, settle 2.645 s
 # held-out design (48 runs, other seeds and draws): pass 1.000, switching 0.00 /s, settle 2.645 s
 # search wall time 0 s with 1 worker(s)
 #
 # Phase 1: conventional attitude setting (paper Table 2; docs/SCENARIOS.md "Phase 1").
-# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+# A gains file: layered over the phase file config/phase1_attitude_setting.yaml (later wins):
+#   ros2 run adrc_attitude <node> --ros-args --params-file config/phase1_attitude_setting.yaml \
+#     --params-file config/tuned/ladrc/phase1_attitude_setting.yaml
+# and in every tool: PHASE --gains config/tuned/ladrc/phase1_attitude_setting.yaml
 # Angles in degrees, accelerations in deg/s^2 (the paper's units); SI on the topics.
 controller:
   ros__parameters:
@@ -30,34 +33,6 @@ controller:
     switching_tau_s: 0.12               # s = e + tau*e_dot (docs/MATH.md s5)
     ladrc_omega_o_rad_s: 10.7164  # tuned (phase1_attitude_setting-ladrc-s0 #106)
     ladrc_omega_c_rad_s: 18.4376  # tuned (phase1_attitude_setting-ladrc-s0 #106)
-plant:
-  ros__parameters:
-    axes: [rx, rz]
-    inertia_kgm2: [50.0, 50.0]
-    torque_limit_nm: [4.3633, 4.3633]   # I * a_c = 50 * 5 deg/s^2
-    relay_torque_nm: [4.3633, 4.3633]
-    plant_rate_hz: 2500.0
-    seed: 1
-    disturbance_axes: [rx, rz]
-    bias_deg_s2: 0.2
-    sine_amp_deg_s2: 0.2
-    sine_freq_hz: 0.2
-    noise_rms_deg_s2: 0.05
-    noise_bandwidth_hz: 5.0
-    coulomb_deg_s2: 0.05
-    sensor_rate_hz: 500.0
-    sensor_noise_deg: 0.0005
-    sensor_quantisation_deg: 0.0001
-sequencer:
-  ros__parameters:
-    axes: [rx, rz]
-    duration_s: 15.0
-    times_s: [1.0, 8.0]
-    targets_deg:
-      rx: [5.0, 0.0]
-      rz: [-4.0, 0.0]
-scoring:
-  ros__parameters:
-    tolerance_deg: 0.01
-    settle_limit_s: 3.0
-    overshoot_limit_deg: 0.01
+    fine_omega_c_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    neso_omega_o_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    observer_input: applied  # the default, stated: the phase file's value must not show through

@@ -1,11 +1,14 @@
-# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller ladrc --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/phase3_docking_initial.yaml --gains config/paper/phase3_docking_initial.yaml --controller ladrc --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase3_docking_initial-ladrc-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #62
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 0.00 /s (0.00x floor), effort 1.630, settle 0.826 s
 # held-out design (48 runs, other seeds and draws): pass 1.000, switching 0.00 /s, settle 0.825 s
 # search wall time 0 s with 1 worker(s)
 #
 # Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
-# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+# A gains file: layered over the phase file config/phase3_docking_initial.yaml (later wins):
+#   ros2 run adrc_attitude <node> --ros-args --params-file config/phase3_docking_initial.yaml \
+#     --params-file config/tuned/ladrc/phase3_docking_initial.yaml
+# and in every tool: PHASE --gains config/tuned/ladrc/phase3_docking_initial.yaml
 controller:
   ros__parameters:
     axes: [rx, rz]
@@ -29,30 +32,6 @@ controller:
     switching_tau_s: 0.12
     ladrc_omega_o_rad_s: 16.3523  # tuned (phase3_docking_initial-ladrc-s0 #62)
     ladrc_omega_c_rad_s: 23.8285  # tuned (phase3_docking_initial-ladrc-s0 #62)
-plant:
-  ros__parameters:
-    axes: [rx, rz]
-    inertia_kgm2: [50.0, 50.0]
-    torque_limit_nm: [8.7267, 8.7267]   # I * a_c = 50 * 10 deg/s^2
-    relay_torque_nm: [8.7267, 8.7267]
-    plant_rate_hz: 2500.0
-    seed: 3
-    disturbance_axes: [rx, rz]
-    bias_deg_s2: 0.1
-    coulomb_deg_s2: 0.02
-    sensor_rate_hz: 500.0
-    sensor_noise_deg: 0.0005
-    sensor_quantisation_deg: 0.0001
-sequencer:
-  ros__parameters:
-    axes: [rx, rz]
-    duration_s: 10.0
-    times_s: [1.0]
-    targets_deg:
-      rx: [1.0]
-      rz: [-0.8]
-scoring:
-  ros__parameters:
-    tolerance_deg: 0.01
-    settle_limit_s: 3.0
-    overshoot_limit_deg: 0.01
+    fine_omega_c_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    neso_omega_o_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    observer_input: applied  # the default, stated: the phase file's value must not show through

@@ -1,11 +1,14 @@
-# Tuned by: tune config/paper/phase2_separation_hold.yaml --controller relay_rate --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/phase2_separation_hold.yaml --gains config/paper/phase2_separation_hold.yaml --controller relay_rate --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase2_separation_hold-relay_rate-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #148
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 56.57 /s (13.03x floor), effort 1.509, settle 0.000 s
 # held-out design (48 runs, other seeds and draws): pass 1.000, switching 44.00 /s, settle 0.000 s
 # search wall time 0 s with 1 worker(s)
 #
 # Phase 2: separation test, hold the connector's yaw (paper Table 3; docs/SCENARIOS.md "Phase 2").
-# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+# A gains file: layered over the phase file config/phase2_separation_hold.yaml (later wins):
+#   ros2 run adrc_attitude <node> --ros-args --params-file config/phase2_separation_hold.yaml \
+#     --params-file config/tuned/relay_rate/phase2_separation_hold.yaml
+# and in every tool: PHASE --gains config/tuned/relay_rate/phase2_separation_hold.yaml
 controller:
   ros__parameters:
     axes: [ry]
@@ -31,38 +34,8 @@ controller:
     relay_h: 0.0622503  # tuned (phase2_separation_hold-relay_rate-s0 #148)
     relay_tau_s: 0.0957546  # tuned (phase2_separation_hold-relay_rate-s0 #148)
     rate_filter_hz: 5.40094  # tuned (phase2_separation_hold-relay_rate-s0 #148)
-plant:
-  ros__parameters:
-    axes: [ry]
-    inertia_kgm2: [200.0]
-    torque_limit_nm: [48.869]           # I * a_c = 200 * 14 deg/s^2
-    relay_torque_nm: [48.869]
-    plant_rate_hz: 2500.0
-    seed: 2
-    disturbance_axes: [ry]
-    bias_deg_s2: 0.5
-    sine_amp_deg_s2: 0.3
-    sine_freq_hz: 0.5
-    noise_rms_deg_s2: 0.05
-    noise_bandwidth_hz: 5.0
-    coulomb_deg_s2: 0.05
-    event_times_s: [10.0]               # separation impulse
-    event_durations_s: [0.2]
-    event_magnitudes_deg_s2: [5.0]
-    sensor_rate_hz: 500.0
-    sensor_noise_deg: 0.0005
-    sensor_quantisation_deg: 0.0001
-sequencer:
-  ros__parameters:
-    axes: [ry]
-    duration_s: 20.0
-    times_s: [0.0]
-    targets_deg:
-      ry: [0.0]
-scoring:
-  ros__parameters:
-    tolerance_deg: 0.01
-    settle_limit_s: 3.0
-    overshoot_limit_deg: 0.01
-    hold_window_s: [2.0, 10.0]
-    recovery_events_s: [10.0]
+    fine_omega_c_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    neso_omega_o_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    observer_input: applied  # the default, stated: the phase file's value must not show through
+    pulse_filter_s: 0.0  # the default, stated: the phase file's value must not show through
+    pulse_omega_o_rad_s: 0.0  # the default, stated: the phase file's value must not show through

@@ -1,11 +1,14 @@
-# Tuned by: tune config/paper/phase3_docking_initial.yaml --controller relay_rate --trials 200 --seed 0 --timing config/timing_live_2core.json
+# Tuned by: tune config/phase3_docking_initial.yaml --gains config/paper/phase3_docking_initial.yaml --controller relay_rate --trials 200 --seed 0 --timing config/timing_live_2core.json
 # study 'phase3_docking_initial-relay_rate-s0' (NSGA-II, population 20), 200 complete trials (200 asked), chosen trial #188
 # design: 8 nominal + 16 mild-joint runs, controller ticks from the timing model config/timing_live_2core.json; objectives of the chosen trial: pass 1.000, switching 74.84 /s (47.57x floor), effort 13.946, settle 1.958 s
 # held-out design (48 runs, other seeds and draws): pass 0.958, switching 71.81 /s, settle 2.071 s
 # search wall time 0 s with 1 worker(s)
 #
 # Phase 3: docking, establish the initial Rx, Rz (paper Table 4; docs/SCENARIOS.md "Phase 3").
-# Load with: ros2 run adrc_attitude <node> --ros-args --params-file <this file>
+# A gains file: layered over the phase file config/phase3_docking_initial.yaml (later wins):
+#   ros2 run adrc_attitude <node> --ros-args --params-file config/phase3_docking_initial.yaml \
+#     --params-file config/tuned/relay_rate/phase3_docking_initial.yaml
+# and in every tool: PHASE --gains config/tuned/relay_rate/phase3_docking_initial.yaml
 controller:
   ros__parameters:
     axes: [rx, rz]
@@ -31,30 +34,6 @@ controller:
     relay_h: 0.696643  # tuned (phase3_docking_initial-relay_rate-s0 #188)
     relay_tau_s: 0.329075  # tuned (phase3_docking_initial-relay_rate-s0 #188)
     rate_filter_hz: 2.88823  # tuned (phase3_docking_initial-relay_rate-s0 #188)
-plant:
-  ros__parameters:
-    axes: [rx, rz]
-    inertia_kgm2: [50.0, 50.0]
-    torque_limit_nm: [8.7267, 8.7267]   # I * a_c = 50 * 10 deg/s^2
-    relay_torque_nm: [8.7267, 8.7267]
-    plant_rate_hz: 2500.0
-    seed: 3
-    disturbance_axes: [rx, rz]
-    bias_deg_s2: 0.1
-    coulomb_deg_s2: 0.02
-    sensor_rate_hz: 500.0
-    sensor_noise_deg: 0.0005
-    sensor_quantisation_deg: 0.0001
-sequencer:
-  ros__parameters:
-    axes: [rx, rz]
-    duration_s: 10.0
-    times_s: [1.0]
-    targets_deg:
-      rx: [1.0]
-      rz: [-0.8]
-scoring:
-  ros__parameters:
-    tolerance_deg: 0.01
-    settle_limit_s: 3.0
-    overshoot_limit_deg: 0.01
+    fine_omega_c_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    neso_omega_o_rad_s: 0.0  # the default, stated: the phase file's value must not show through
+    observer_input: applied  # the default, stated: the phase file's value must not show through
