@@ -29,9 +29,14 @@ def _jit(parallel=False, inline=False):
     return jit(parallel, inline, depends=(noise.__file__,))
 
 
-(Q_INERTIA, Q_LIMIT, Q_RELAY_T, Q_GAIN, Q_BIAS, Q_AMP, Q_W, Q_NRMS, Q_NA, Q_NB, Q_COUL,
- Q_S_NOISE, Q_S_QUANT, Q_R_NOISE, Q_ALPHA, Q_MIN_ON, Q_DELAY, Q_SW, Q_CW) = range(19)
-NQ = 19                 # Q_SW, Q_CW: sin and cos of the sine's phase step, w h
+# one axis's plant parameters, written by sim_plant.plant
+(Q_INERTIA, Q_LIMIT, Q_RELAY_TORQUE, Q_TORQUE_GAIN,      # the actuator
+ Q_BIAS, Q_SINE_AMP, Q_SINE_W,                           # the disturbance's bias and sine
+ Q_NOISE_RMS, Q_NOISE_A, Q_NOISE_B, Q_COULOMB,           # its Gauss-Markov noise, friction
+ Q_SENSOR_NOISE, Q_SENSOR_QUANT, Q_RATE_NOISE,           # the sensor
+ Q_LAG_ALPHA, Q_MIN_ON_S, Q_DELAY_SUBSTEPS,              # actuator lag, relay, sensor delay
+ Q_SINE_STEP_SIN, Q_SINE_STEP_COS) = range(19)           # sin, cos of the phase step w h
+NQ = 19
 (X_ANGLE, X_RATE, X_DACC, X_TORQUE, X_INJ, X_CMD, X_ASTATE, X_AHELD, X_NOISE, X_MANGLE,
  X_MRATE, X_SETSUM, X_APPLIED, X_SLOT, X_PHASE, X_SAMPLE, X_SIN, X_COS, X_BRAKE) = range(19)
 NX = 19
@@ -98,12 +103,12 @@ def read_sensor(q, x, bases, hist, i, j, m):
     (the one ``delay`` substeps ago): the angle and rate plus noise, the angle quantised."""
     a = hist[j, i, 0]
     r = hist[j, i, 1]
-    if q[Q_S_NOISE] != 0.0:
-        a += q[Q_S_NOISE] * normal(bases[1], m)
-    if q[Q_S_QUANT] != 0.0:
-        a = q[Q_S_QUANT] * math.floor(a / q[Q_S_QUANT] + 0.5)
-    if q[Q_R_NOISE] != 0.0:
-        r += q[Q_R_NOISE] * normal(bases[2], m)
+    if q[Q_SENSOR_NOISE] != 0.0:
+        a += q[Q_SENSOR_NOISE] * normal(bases[1], m)
+    if q[Q_SENSOR_QUANT] != 0.0:
+        a = q[Q_SENSOR_QUANT] * math.floor(a / q[Q_SENSOR_QUANT] + 0.5)
+    if q[Q_RATE_NOISE] != 0.0:
+        r += q[Q_RATE_NOISE] * normal(bases[2], m)
     x[X_MANGLE] = a
     x[X_MRATE] = r
 
@@ -112,7 +117,7 @@ def read_sensor(q, x, bases, hist, i, j, m):
 def sample(PP, SS, BASES, HIST, k, slots, m):
     """The sensor's reading of one row after substep ``k`` (sample number ``m``)."""
     for i in range(PP.shape[0]):
-        back = k - int(PP[i, Q_DELAY])
+        back = k - int(PP[i, Q_DELAY_SUBSTEPS])
         read_sensor(PP[i], SS[i], BASES[i], HIST, i, (back if back > 0 else 0) % slots, m)
 
 
@@ -123,15 +128,16 @@ def disturbance(q, gm, sn, cs, ev, base, t, k):
     ``gm`` and the events. Returns the acceleration, and the noise and the phase advanced
     to the next substep."""
     a = q[Q_BIAS]
-    if q[Q_AMP] != 0.0:
+    if q[Q_SINE_AMP] != 0.0:
         if (k & SINE_RESYNC_MASK) == 0:
-            sn = math.sin(q[Q_W] * t)
-            cs = math.cos(q[Q_W] * t)
-        a += q[Q_AMP] * sn
-        sn, cs = sn * q[Q_CW] + cs * q[Q_SW], cs * q[Q_CW] - sn * q[Q_SW]
-    if q[Q_NRMS] != 0.0:
+            sn = math.sin(q[Q_SINE_W] * t)
+            cs = math.cos(q[Q_SINE_W] * t)
+        a += q[Q_SINE_AMP] * sn
+        ds, dc = q[Q_SINE_STEP_SIN], q[Q_SINE_STEP_COS]
+        sn, cs = sn * dc + cs * ds, cs * dc - sn * ds
+    if q[Q_NOISE_RMS] != 0.0:
         a += gm
-        gm = q[Q_NA] * gm + q[Q_NB] * q[Q_NRMS] * normal(base, k + 1)
+        gm = q[Q_NOISE_A] * gm + q[Q_NOISE_B] * q[Q_NOISE_RMS] * normal(base, k + 1)
     for e in range(ev.shape[0]):
         t0, d = ev[e, 0], ev[e, 1]
         if t >= t0 and (d <= 0.0 or t < t0 + d):
@@ -147,18 +153,18 @@ def actuator(q, cmd, state, held, torque, setsum, h, relay_mode):
     if relay_mode:
         want = 1.0 if cmd > 0.5 else (-1.0 if cmd < -0.5 else 0.0)
         held += h
-        if want != state and (state == 0.0 or held >= q[Q_MIN_ON]):
+        if want != state and (state == 0.0 or held >= q[Q_MIN_ON_S]):
             state = want
             held = 0.0
-        target = state * q[Q_RELAY_T]
+        target = state * q[Q_RELAY_TORQUE]
     else:
         target = cmd
     lim = q[Q_LIMIT]
     # what the drive reports: its setpoint after its limit (it cannot see its gain error)
     setsum += (lim if target > lim else (-lim if target < -lim else target)) * h
-    target = q[Q_GAIN] * target
+    target = q[Q_TORQUE_GAIN] * target
     target = lim if target > lim else (-lim if target < -lim else target)
-    torque += q[Q_ALPHA] * (target - torque)
+    torque += q[Q_LAG_ALPHA] * (target - torque)
     return torque, state, held, setsum
 
 
@@ -228,7 +234,7 @@ def substep(PP, SS, EV, BASES, HIST, k, h, coupled, relay_mode, body, slots, wor
     for i in range(n):
         q = PP[i]
         x = SS[i]
-        x[X_ANGLE], x[X_RATE], fr = move(q[Q_COUL], x[X_ANGLE], x[X_RATE],
+        x[X_ANGLE], x[X_RATE], fr = move(q[Q_COULOMB], x[X_ANGLE], x[X_RATE],
                                          tq[i] / q[Q_INERTIA] + extra[i] + ext[i], h)
         x[X_DACC] = ext[i] + extra[i] + fr
         j = (k + 1) % slots
@@ -242,12 +248,12 @@ def axis_run(q, x, ev, bases, hist, i, k0, steps, h, relay_mode, every):
     :func:`substep` and :func:`sample` in the same order, on one axis's state kept in
     local variables meanwhile (the axes do not interact). Twice as fast per substep."""
     slots = hist.shape[0]
-    inertia, coul, base = q[Q_INERTIA], q[Q_COUL], bases[0]
+    inertia, coul, base = q[Q_INERTIA], q[Q_COULOMB], bases[0]
     angle, rate, noise, torque = x[X_ANGLE], x[X_RATE], x[X_NOISE], x[X_TORQUE]
     state, held, setsum, dacc = x[X_ASTATE], x[X_AHELD], x[X_SETSUM], x[X_DACC]
     cmd, inj, sn, cs = x[X_CMD], x[X_INJ], x[X_SIN], x[X_COS]
     jj, phase, m = int(x[X_SLOT]), int(x[X_PHASE]), int(x[X_SAMPLE])
-    delay = int(q[Q_DELAY])
+    delay = int(q[Q_DELAY_SUBSTEPS])
     inj_acc = inj / inertia
     braking = x[X_BRAKE] != 0.0
     for j in range(steps):
@@ -327,8 +333,8 @@ def start_rows(PP, SS, BASES, HIST):
             for j in range(slots):
                 HIST[b, j, i, 0] = x[X_ANGLE]
                 HIST[b, j, i, 1] = 0.0
-            x[X_NOISE] = (PP[b, i, Q_NRMS] * normal(BASES[b, i, 0], 0)
-                          if PP[b, i, Q_NRMS] != 0.0 else 0.0)
+            x[X_NOISE] = (PP[b, i, Q_NOISE_RMS] * normal(BASES[b, i, 0], 0)
+                          if PP[b, i, Q_NOISE_RMS] != 0.0 else 0.0)
             x[X_SLOT] = x[X_PHASE] = x[X_SAMPLE] = 0.0
             x[X_SIN], x[X_COS] = 0.0, 1.0
         sample(PP[b], SS[b], BASES[b], HIST[b], 0, slots, 0)
@@ -339,7 +345,7 @@ def warm():
     import time
     t0 = time.perf_counter()
     PP = np.zeros((1, 1, NQ))
-    PP[0, 0, Q_INERTIA] = PP[0, 0, Q_GAIN] = PP[0, 0, Q_ALPHA] = PP[0, 0, Q_LIMIT] = 1.0
+    PP[0, 0, Q_INERTIA] = PP[0, 0, Q_TORQUE_GAIN] = PP[0, 0, Q_LAG_ALPHA] = PP[0, 0, Q_LIMIT] = 1.0
     SS = np.zeros((1, 1, NX))
     EV = np.zeros((1, 1, 0, 3))
     BASES = np.zeros((1, 1, 3), dtype=np.uint64)

@@ -87,30 +87,30 @@ class Rows:
                 q = PP[b, i]
                 q[K.Q_INERTIA] = c.inertia_kgm2[i]
                 q[K.Q_LIMIT] = c.torque_limit_nm[i]
-                q[K.Q_RELAY_T] = c.relay_torque_nm[i]
-                q[K.Q_GAIN] = c.torque_gain
+                q[K.Q_RELAY_TORQUE] = c.relay_torque_nm[i]
+                q[K.Q_TORQUE_GAIN] = c.torque_gain
                 q[K.Q_BIAS] = c.bias_deg_s2 * k
-                q[K.Q_AMP] = c.sine_amp_deg_s2 * k
-                q[K.Q_W] = 2.0 * math.pi * c.sine_freq_hz
-                q[K.Q_SW] = math.sin(q[K.Q_W] * h)
-                q[K.Q_CW] = math.cos(q[K.Q_W] * h)
-                q[K.Q_NRMS] = c.noise_rms_deg_s2 * k
-                q[K.Q_NA] = math.exp(-2.0 * math.pi * c.noise_bandwidth_hz * h)
-                q[K.Q_NB] = math.sqrt(1.0 - q[K.Q_NA] * q[K.Q_NA])
-                q[K.Q_COUL] = c.coulomb_deg_s2 * k
-                q[K.Q_S_NOISE] = c.sensor_noise_deg * DEG
-                q[K.Q_S_QUANT] = c.sensor_quantisation_deg * DEG
-                q[K.Q_R_NOISE] = c.rate_noise_deg_s * DEG
-                q[K.Q_ALPHA] = 1.0 - math.exp(-h / lag) if lag > 0.0 else 1.0
-                q[K.Q_MIN_ON] = c.min_on_time_s
-                q[K.Q_DELAY] = int(round(c.sensor_delay_s / h))
+                q[K.Q_SINE_AMP] = c.sine_amp_deg_s2 * k
+                q[K.Q_SINE_W] = 2.0 * math.pi * c.sine_freq_hz
+                q[K.Q_SINE_STEP_SIN] = math.sin(q[K.Q_SINE_W] * h)
+                q[K.Q_SINE_STEP_COS] = math.cos(q[K.Q_SINE_W] * h)
+                q[K.Q_NOISE_RMS] = c.noise_rms_deg_s2 * k
+                q[K.Q_NOISE_A] = math.exp(-2.0 * math.pi * c.noise_bandwidth_hz * h)
+                q[K.Q_NOISE_B] = math.sqrt(1.0 - q[K.Q_NOISE_A] * q[K.Q_NOISE_A])
+                q[K.Q_COULOMB] = c.coulomb_deg_s2 * k
+                q[K.Q_SENSOR_NOISE] = c.sensor_noise_deg * DEG
+                q[K.Q_SENSOR_QUANT] = c.sensor_quantisation_deg * DEG
+                q[K.Q_RATE_NOISE] = c.rate_noise_deg_s * DEG
+                q[K.Q_LAG_ALPHA] = 1.0 - math.exp(-h / lag) if lag > 0.0 else 1.0
+                q[K.Q_MIN_ON_S] = c.min_on_time_s
+                q[K.Q_DELAY_SUBSTEPS] = int(round(c.sensor_delay_s / h))
                 for e in range(ne):
                     EV[b, i, e] = (c.event_times_s[e], c.event_durations_s[e],
                                    c.event_magnitudes_deg_s2[e] * k)
                 bases[b, i] = [key_hash(s) for s in stream_keys(c.seed, i)]
         self.PP, self.EV, self.BASES = PP, EV, bases
         self.event_t0 = EV[..., 0].copy()       # the events' times as configured
-        self.slots = int(PP[:, :, K.Q_DELAY].max()) + 1
+        self.slots = int(PP[:, :, K.Q_DELAY_SUBSTEPS].max()) + 1
         self.initial = np.array([[d * DEG for d in c.initial_deg] for c in cfgs])
         self.reset()
 

@@ -6,6 +6,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -335,6 +336,7 @@ def test_a_bench_stopped_with_sigterm_stops_its_nodes(tmp_path):
                                    str(PHASE3), "--runs", str(tmp_path / "runs")],
                                   env=env, cwd=str(ROOT), stdout=subprocess.DEVNULL,
                                   stderr=subprocess.PIPE, text=True)
+    kids = []
     try:
         seen, t_end = "", time.monotonic() + 90
         while "running" not in seen and time.monotonic() < t_end:
@@ -354,3 +356,8 @@ def test_a_bench_stopped_with_sigterm_stops_its_nodes(tmp_path):
     finally:
         if bench_proc.poll() is None:
             bench_proc.kill()
+        for k in kids:                      # a failure here must not leave nodes running on
+            try:                            # the domain for the tests that follow
+                os.kill(k, signal.SIGKILL)
+            except ProcessLookupError:
+                pass

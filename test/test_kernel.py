@@ -49,7 +49,7 @@ def test_one_enhanced_step_is_the_equations():
     c.reset(0.1)
     # a state inside the run: the observer off the measurement, the relay on
     x1, x2, z1, z2, z3, rel, u = 0.12, 0.3, 0.105, 0.2, 0.15, 1.0, 0.4
-    c.s[[K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3, K.S_REL, K.S_U]] = [x1, x2, z1, z2, z3, rel, u]
+    c.s[[K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3, K.S_RELAY, K.S_U]] = [x1, x2, z1, z2, z3, rel, u]
     v, y, h = 0.5, 0.1, cfg.dt_s
     out = c.step(v, y)
     # section 3: x1 += h x2; x2 += h fhan(x1 - v, x2, r, h)
@@ -84,7 +84,7 @@ def test_one_ladrc_step_is_the_current_estimator():
     c.s[[K.S_Z1, K.S_Z2, K.S_Z3]] = [z1, z2, z3]
     y, T, b0 = 0.02, cfg.dt_s, cfg.a_c_deg_s2
     c.step(0.0, y)
-    l1, l2, l3 = c.p[[K.P_L1, K.P_L2, K.P_L3]]
+    l1, l2, l3 = c.p[[K.P_LESO_L1, K.P_LESO_L2, K.P_LESO_L3]]
     c1, c2, c3 = z1 + l1 * (y - z1), z2 + l2 * (y - z1), z3 + l3 * (y - z1)
     x1, x2 = c.s[K.S_X1], c.s[K.S_X2]
     wc = cfg.ladrc_omega_c_rad_s
@@ -104,15 +104,15 @@ def test_pid_integrates_only_while_unsaturated_or_unwinding():
     for _ in range(500):                 # a far target: the profile runs away from y = 0
         c.step(50.0, 0.0)
     assert c.u == cfg.u_max
-    frozen = c.s[K.S_INT]
+    frozen = c.s[K.S_INTEGRAL]
     for _ in range(100):
         c.step(50.0, 0.0)
-    assert c.u == cfg.u_max and c.s[K.S_INT] == frozen
+    assert c.u == cfg.u_max and c.s[K.S_INTEGRAL] == frozen
     c.reset(0.0)
     c.step(0.0, -0.001)                  # small error: unsaturated
     e = c.s[K.S_X1] - (-0.001)
     assert abs(c.u) < cfg.u_max
-    assert c.s[K.S_INT] == pytest.approx(e * cfg.dt_s, rel=1e-12)
+    assert c.s[K.S_INTEGRAL] == pytest.approx(e * cfg.dt_s, rel=1e-12)
 
 
 def test_a_relay_step_is_the_schmitt_trigger_on_the_rate_corrected_error():
@@ -206,10 +206,11 @@ def test_pulse_stage_holds_a_constant_disturbance_with_a_one_sided_cycle_near_th
 
 def test_pulse_stage_runs_only_for_the_enhanced_law_on_the_on_off_actuator():
     base = dict(controller_type="enhanced", output_mode="relay", pulse_band_deg=0.006)
-    assert params(ControllerConfig(**base))[K.P_PBAND] == 0.006
-    assert params(ControllerConfig(**{**base, "output_mode": "torque"}))[K.P_PBAND] == 0.0
-    assert params(ControllerConfig(**{**base, "controller_type": "literal"}))[K.P_PBAND] == 0.0
-    assert params(ControllerConfig(**{**base, "pulse_band_deg": 0.0}))[K.P_PBAND] == 0.0
+    assert params(ControllerConfig(**base))[K.P_PULSE_BAND] == 0.006
+    assert params(ControllerConfig(**{**base, "output_mode": "torque"}))[K.P_PULSE_BAND] == 0.0
+    literal = params(ControllerConfig(**{**base, "controller_type": "literal"}))
+    assert literal[K.P_PULSE_BAND] == 0.0
+    assert params(ControllerConfig(**{**base, "pulse_band_deg": 0.0}))[K.P_PULSE_BAND] == 0.0
     # the on/off actuator's own observer bandwidth, where one is given
     both = ControllerConfig(neso_omega_o_rad_s=20.0, pulse_omega_o_rad_s=40.0)
     relay = replace(both, output_mode="relay")
@@ -222,7 +223,7 @@ def _inside_the_deadband(cfg):
     disturbance: one step from there towards 0.1005 deg with the measurement ``y`` = 0.1001."""
     c = make_axis_controller(cfg)
     c.reset(0.1)
-    c.s[[K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3, K.S_REL, K.S_U]] = [
+    c.s[[K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3, K.S_RELAY, K.S_U]] = [
         0.1, 0.0, 0.1002, 0.001, 0.3, 0.0, -0.06]
     return c, c.step(0.1005, 0.1001)         # the setpoint a little ahead: the profile moves
 
@@ -250,7 +251,7 @@ def test_the_fine_stage_adds_the_observer_error_fed_back_linearly():
     assert _inside_the_deadband(relay)[1] == \
         _inside_the_deadband(replace(relay, fine_omega_c_rad_s=w))[1]
     lit = replace(base, controller_type="literal")
-    assert params(replace(lit, fine_omega_c_rad_s=w))[K.P_FKP] == 0.0
+    assert params(replace(lit, fine_omega_c_rad_s=w))[K.P_FINE_KP] == 0.0
 
 
 def test_pulses_on_the_proportional_actuator_see_what_the_compensation_leaves():
@@ -266,13 +267,13 @@ def test_pulses_on_the_proportional_actuator_see_what_the_compensation_leaves():
     y = v = 0.0
     fired = differs = False
     for _ in range(1500):
-        prev_rel, prev_x2 = c.s[K.S_REL], c.s[K.S_X2]
+        prev_rel, prev_x2 = c.s[K.S_RELAY], c.s[K.S_X2]
         u = c.step(0.0, y)
         y, v = y + h * v, v + h * (cfg.a_c_deg_s2 * u + 1.5)
         x1, x2, z1, z2, z3 = (c.s[i] for i in (K.S_X1, K.S_X2, K.S_Z1, K.S_Z2, K.S_Z3))
         a_ref = (x2 - prev_x2) / h
         want = K.pulse(prev_rel, z1 - x1, z2 - x2, -a_ref, cfg.a_c_deg_s2, 0.004, h)
-        assert c.s[K.S_REL] == want
+        assert c.s[K.S_RELAY] == want
         assert u == pytest.approx(max(-1.0, min(1.0, want - z3 / cfg.a_c_deg_s2)), rel=1e-12)
         fired = fired or want != 0.0
         # what the on/off actuator's rule (d = z3) would have done: not always the same

@@ -35,45 +35,45 @@ def params(cfg: ControllerConfig) -> np.ndarray:
     p[K.P_DT] = dt
     p[K.P_UMAX] = cfg.u_max
     p[K.P_AC] = cfg.a_c_deg_s2
-    p[K.P_INVAC] = 1.0 / cfg.a_c_deg_s2
+    p[K.P_INV_AC] = 1.0 / cfg.a_c_deg_s2
     p[K.P_R] = cfg.r_deg_s2
-    p[K.P_SIGN] = cfg.ntd_mode == "sign"
+    p[K.P_NTD_SIGN] = cfg.ntd_mode == "sign"
     if kind in ("enhanced", "literal"):
-        p[K.P_B1], p[K.P_B2], p[K.P_B3] = cfg.neso_gains
+        p[K.P_BETA1], p[K.P_BETA2], p[K.P_BETA3] = cfg.neso_gains
         d = cfg.delta_deg
         p[K.P_DELTA] = d
         alphas = (cfg.fal_alpha1, cfg.fal_alpha2, cfg.fal_alpha3)
-        p[K.P_A1], p[K.P_A2], p[K.P_A3] = alphas
-        p[K.P_K1], p[K.P_K2], p[K.P_K3] = (d ** (a - 1.0) for a in alphas)
-        p[K.P_TH0] = cfg.theta_d0_deg
-        p[K.P_KTH] = cfg.k_d_deg_per_deg_s2
-        p[K.P_THMAX] = cfg.theta_d_max_deg
+        p[K.P_FAL_ALPHA1], p[K.P_FAL_ALPHA2], p[K.P_FAL_ALPHA3] = alphas
+        p[K.P_FAL_SLOPE1], p[K.P_FAL_SLOPE2], p[K.P_FAL_SLOPE3] = (d ** (a - 1.0) for a in alphas)
+        p[K.P_THETA_D0] = cfg.theta_d0_deg
+        p[K.P_K_D] = cfg.k_d_deg_per_deg_s2
+        p[K.P_THETA_D_MAX] = cfg.theta_d_max_deg
         p[K.P_H0] = cfg.h0
         p[K.P_EMAX] = cfg.e_max_deg
         p[K.P_TAU] = 0.0 if kind == "literal" else cfg.switching_tau_s
         relay_out = cfg.output_mode == "relay"
-        p[K.P_RELOUT] = relay_out
+        p[K.P_RELAY_OUTPUT] = relay_out
         # compensation and the fine stage act on the proportional command only: resolved
         # here, so the kernel's pulse stage reads them without asking for the actuator
-        p[K.P_COMP] = bool(cfg.compensate) and not relay_out
+        p[K.P_COMPENSATE] = bool(cfg.compensate) and not relay_out
         # the designed-pulse stage or the trigger (the literal paper: its trigger)
-        p[K.P_PBAND] = cfg.pulse_band_deg if cfg.uses_pulses else 0.0
+        p[K.P_PULSE_BAND] = cfg.pulse_band_deg if cfg.uses_pulses else 0.0
         if kind == "enhanced" and not relay_out:  # the fine stage (0: the paper's law)
             w = cfg.fine_omega_c_rad_s
-            p[K.P_FKP], p[K.P_FKD] = w * w, 2.0 * w
-            p[K.P_FF] = 1.0 if w > 0.0 else 0.0
+            p[K.P_FINE_KP], p[K.P_FINE_KD] = w * w, 2.0 * w
+            p[K.P_FINE_FF] = 1.0 if w > 0.0 else 0.0
         tf = cfg.pulse_filter_s
-        p[K.P_PFILT] = 1.0 - math.exp(-dt / tf) if tf > 0.0 else 1.0
+        p[K.P_PULSE_FILTER_A] = 1.0 - math.exp(-dt / tf) if tf > 0.0 else 1.0
     if kind in ("relay", "relay_rate", "pid"):
-        p[K.P_RFA] = math.exp(-2.0 * math.pi * cfg.rate_filter_hz * dt)
+        p[K.P_RATE_FILTER_A] = math.exp(-2.0 * math.pi * cfg.rate_filter_hz * dt)
     if kind in ("relay", "relay_rate"):
         p[K.P_TAU] = cfg.relay_tau_s if kind == "relay_rate" else 0.0
-        p[K.P_RTH] = cfg.relay_theta_d_deg
-        p[K.P_RH] = cfg.relay_h
+        p[K.P_RELAY_THETA_D] = cfg.relay_theta_d_deg
+        p[K.P_RELAY_H] = cfg.relay_h
     if kind == "ladrc":
         p[K.P_KP] = cfg.ladrc_omega_c_rad_s ** 2
         p[K.P_KD] = 2.0 * cfg.ladrc_omega_c_rad_s
-        p[K.P_L1], p[K.P_L2], p[K.P_L3] = _current_estimator_gain(
+        p[K.P_LESO_L1], p[K.P_LESO_L2], p[K.P_LESO_L3] = _current_estimator_gain(
             dt, math.exp(-cfg.ladrc_omega_o_rad_s * dt))
     if kind == "pid":
         w = cfg.pid_omega_rad_s
@@ -113,7 +113,7 @@ class AxisController:
 
     @property
     def relay_state(self) -> int:
-        return int(self.s[K.S_REL])
+        return int(self.s[K.S_RELAY])
 
     @property
     def restorable(self) -> bool:

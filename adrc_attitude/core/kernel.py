@@ -25,20 +25,28 @@ KINDS = ("enhanced", "literal", "relay", "relay_rate", "ladrc", "pid")
 ENHANCED, LITERAL, RELAY, RELAY_RATE, LADRC, PID = range(6)
 
 # --- parameters ---------------------------------------------------------------------------
-(P_KIND, P_DT, P_UMAX, P_AC, P_INVAC, P_R, P_SIGN,
- P_B1, P_B2, P_B3, P_DELTA, P_A1, P_A2, P_A3, P_K1, P_K2, P_K3,
- P_TH0, P_KTH, P_THMAX, P_H0, P_EMAX, P_TAU, P_RELOUT, P_COMP,
- P_RFA, P_RTH, P_RH, P_KP, P_KD, P_KI, P_L1, P_L2, P_L3, P_PBAND, P_PFILT,
- P_FKP, P_FKD, P_FF) = range(39)
+# one axis's parameter vector, written by adrc_attitude.core.controllers.params
+(P_KIND, P_DT, P_UMAX, P_AC, P_INV_AC, P_R, P_NTD_SIGN,  # law, step, authority, NTD
+ P_BETA1, P_BETA2, P_BETA3, P_DELTA,                     # NESO gains and fal's linear zone
+ P_FAL_ALPHA1, P_FAL_ALPHA2, P_FAL_ALPHA3,               # fal exponents
+ P_FAL_SLOPE1, P_FAL_SLOPE2, P_FAL_SLOPE3,               # fal's slope in the zone, d^(a-1)
+ P_THETA_D0, P_K_D, P_THETA_D_MAX, P_H0, P_EMAX, P_TAU,  # adaptive deadband, hysteresis, s
+ P_RELAY_OUTPUT, P_COMPENSATE,                           # on/off output; -z3/a_c on
+ P_RATE_FILTER_A, P_RELAY_THETA_D, P_RELAY_H,            # the baseline relays
+ P_KP, P_KD, P_KI, P_LESO_L1, P_LESO_L2, P_LESO_L3,      # PID and LADRC gains
+ P_PULSE_BAND, P_PULSE_FILTER_A,                         # designed pulses
+ P_FINE_KP, P_FINE_KD, P_FINE_FF) = range(39)            # the fine stage (docs/MATH.md 5c)
 NP = 39
 
 # --- state --------------------------------------------------------------------------------
-(S_STARTED, S_U, S_REL, S_X1, S_X2, S_Z1, S_Z2, S_Z3, S_TH, S_H, S_S,
- S_PREV, S_RATE, S_INT, S_C1, S_C2, S_C3, S_Z3F) = range(18)
+(S_STARTED, S_U, S_RELAY, S_X1, S_X2, S_Z1, S_Z2, S_Z3, S_THETA_D, S_H, S_SWITCH,
+ S_RATE_PREV_Y, S_RATE, S_INTEGRAL, S_LESO_Z1, S_LESO_Z2, S_LESO_Z3, S_Z3F) = range(18)
 NS = 18
 
 STATE_FIELDS = ("x1_deg", "x2_deg_s", "z1_deg", "z2_deg_s", "z3_deg_s2", "theta_d_deg", "h",
                 "s_deg", "relay", "u", "z3f_deg_s2")
+(F_X1, F_X2, F_Z1, F_Z2, F_Z3, F_THETA_D, F_H, F_S, F_RELAY, F_U,
+ F_Z3F) = range(len(STATE_FIELDS))                       # their places in state_fields' out
 
 
 # --- blocks -------------------------------------------------------------------------------
@@ -197,74 +205,75 @@ def step(p, s, sp, y, fresh):
         reset(p, s, y, False, False)
     h = p[P_DT]
     if kind == ENHANCED or kind == LITERAL:
-        x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_SIGN] != 0.0)
+        x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_NTD_SIGN] != 0.0)
         if not fresh:
             y = s[S_Z1]                            # innovation zero
-        z1, z2, z3 = neso(s[S_Z1], s[S_Z2], s[S_Z3], y, s[S_U], p[P_B1], p[P_B2], p[P_B3],
-                          p[P_DELTA], p[P_A1], p[P_A2], p[P_A3], p[P_K1], p[P_K2], p[P_K3],
-                          p[P_AC], h)
+        z1, z2, z3 = neso(s[S_Z1], s[S_Z2], s[S_Z3], y, s[S_U],
+                          p[P_BETA1], p[P_BETA2], p[P_BETA3], p[P_DELTA],
+                          p[P_FAL_ALPHA1], p[P_FAL_ALPHA2], p[P_FAL_ALPHA3],
+                          p[P_FAL_SLOPE1], p[P_FAL_SLOPE2], p[P_FAL_SLOPE3], p[P_AC], h)
         e = x1 - z1
-        th, hy = shape(z3, e, p[P_TH0], p[P_KTH], p[P_THMAX], p[P_H0], p[P_EMAX])
-        z3f = s[S_Z3F] + p[P_PFILT] * (z3 - s[S_Z3F])
+        th, hy = shape(z3, e, p[P_THETA_D0], p[P_K_D], p[P_THETA_D_MAX], p[P_H0], p[P_EMAX])
+        z3f = s[S_Z3F] + p[P_PULSE_FILTER_A] * (z3 - s[S_Z3F])
         a_ref = (x2 - s[S_X2]) / h                # the profile's acceleration this step
-        if p[P_PBAND] > 0.0:                     # the designed pulses
-            th, sw = p[P_PBAND], e
+        if p[P_PULSE_BAND] > 0.0:                     # the designed pulses
+            th, sw = p[P_PULSE_BAND], e
             # what acts on the deviation with the relay off: the estimate, unless the
             # proportional command already takes it off (then nothing the observer knows
             # of), less the profile's acceleration, unless the fine stage feeds it forward
-            d_off = 0.0 if p[P_COMP] != 0.0 else z3f
-            a_left = 0.0 if p[P_FF] != 0.0 else a_ref
-            rel = pulse(s[S_REL], -e, z2 - x2, d_off - a_left, p[P_AC] * p[P_UMAX], th, h)
+            d_off = 0.0 if p[P_COMPENSATE] != 0.0 else z3f
+            a_left = 0.0 if p[P_FINE_FF] != 0.0 else a_ref
+            rel = pulse(s[S_RELAY], -e, z2 - x2, d_off - a_left, p[P_AC] * p[P_UMAX], th, h)
         else:
             sw = e + p[P_TAU] * (x2 - z2)
-            rel = relay(s[S_REL], sw, th, hy)
-        if p[P_RELOUT] != 0.0:
+            rel = relay(s[S_RELAY], sw, th, hy)
+        if p[P_RELAY_OUTPUT] != 0.0:
             u = rel * p[P_UMAX]
         else:
-            u = rel - z3 * p[P_INVAC] if p[P_COMP] != 0.0 else rel
+            u = rel - z3 * p[P_INV_AC] if p[P_COMPENSATE] != 0.0 else rel
             # the fine stage: the profile's acceleration fed forward and the observer's
             # error fed back linearly (all 0 without it)
-            u += (p[P_FF] * a_ref + p[P_FKP] * e + p[P_FKD] * (x2 - z2)) * p[P_INVAC]
+            u += (p[P_FINE_FF] * a_ref + p[P_FINE_KP] * e + p[P_FINE_KD] * (x2 - z2)) * p[P_INV_AC]
             u = clip(u, p[P_UMAX])
         s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3] = x1, x2, z1, z2, z3
-        s[S_TH], s[S_H], s[S_S], s[S_REL], s[S_U] = th, hy, sw, rel, u
+        s[S_THETA_D], s[S_H], s[S_SWITCH], s[S_RELAY], s[S_U] = th, hy, sw, rel, u
         s[S_Z3F] = z3f
         return u
     if kind == RELAY or kind == RELAY_RATE:
         if not fresh:
-            y = s[S_PREV] + s[S_RATE] * h          # extrapolate
-        prev, yd = rate_filter(s[S_PREV], s[S_RATE], y, p[P_RFA], h)
+            y = s[S_RATE_PREV_Y] + s[S_RATE] * h          # extrapolate
+        prev, yd = rate_filter(s[S_RATE_PREV_Y], s[S_RATE], y, p[P_RATE_FILTER_A], h)
         sw = (sp - y) - p[P_TAU] * yd
-        rel = relay(s[S_REL], sw, p[P_RTH], p[P_RH])
+        rel = relay(s[S_RELAY], sw, p[P_RELAY_THETA_D], p[P_RELAY_H])
         u = rel * p[P_UMAX]
-        s[S_PREV], s[S_RATE], s[S_S], s[S_REL], s[S_U] = prev, yd, sw, rel, u
+        s[S_RATE_PREV_Y], s[S_RATE], s[S_SWITCH], s[S_RELAY], s[S_U] = prev, yd, sw, rel, u
         return u
     if kind == LADRC:
-        x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_SIGN] != 0.0)
+        x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_NTD_SIGN] != 0.0)
         r = y - s[S_Z1] if fresh else 0.0         # no sample: the prediction stands
-        c1 = s[S_Z1] + p[P_L1] * r
-        c2 = s[S_Z2] + p[P_L2] * r
-        c3 = s[S_Z3] + p[P_L3] * r
+        c1 = s[S_Z1] + p[P_LESO_L1] * r
+        c2 = s[S_Z2] + p[P_LESO_L2] * r
+        c3 = s[S_Z3] + p[P_LESO_L3] * r
         u = clip((p[P_KP] * (x1 - c1) + p[P_KD] * (x2 - c2) - c3) / p[P_AC], p[P_UMAX])
         bu = p[P_AC] * u
         s[S_Z1] = c1 + h * c2 + 0.5 * h * h * (c3 + bu)
         s[S_Z2] = c2 + h * (c3 + bu)
         s[S_Z3] = c3
-        s[S_C1], s[S_C2], s[S_C3] = c1, c2, c3
+        s[S_LESO_Z1], s[S_LESO_Z2], s[S_LESO_Z3] = c1, c2, c3
         s[S_X1], s[S_X2], s[S_U] = x1, x2, u
         return u
     # PID on the NTD profile, conditional integration
-    x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_SIGN] != 0.0)
+    x1, x2 = ntd(s[S_X1], s[S_X2], sp, p[P_R], h, p[P_NTD_SIGN] != 0.0)
     if not fresh:
-        y = s[S_PREV] + s[S_RATE] * h
-    prev, yd = rate_filter(s[S_PREV], s[S_RATE], y, p[P_RFA], h)
+        y = s[S_RATE_PREV_Y] + s[S_RATE] * h
+    prev, yd = rate_filter(s[S_RATE_PREV_Y], s[S_RATE], y, p[P_RATE_FILTER_A], h)
     e = x1 - y
     kp, ki, kd = p[P_KP], p[P_KI], p[P_KD]
-    u = (kp * e + ki * (s[S_INT] + e * h) + kd * (x2 - yd)) * p[P_INVAC]
+    u = (kp * e + ki * (s[S_INTEGRAL] + e * h) + kd * (x2 - yd)) * p[P_INV_AC]
     if abs(u) < p[P_UMAX] or (u > 0.0) != (e > 0.0):
-        s[S_INT] += e * h
-    u = clip((kp * e + ki * s[S_INT] + kd * (x2 - yd)) * p[P_INVAC], p[P_UMAX])
-    s[S_X1], s[S_X2], s[S_PREV], s[S_RATE], s[S_U] = x1, x2, prev, yd, u
+        s[S_INTEGRAL] += e * h
+    u = clip((kp * e + ki * s[S_INTEGRAL] + kd * (x2 - yd)) * p[P_INV_AC], p[P_UMAX])
+    s[S_X1], s[S_X2], s[S_RATE_PREV_Y], s[S_RATE], s[S_U] = x1, x2, prev, yd, u
     return u
 
 
@@ -294,19 +303,19 @@ def reset(p, s, y, keep_disturbance, keep_rate):
     s[S_STARTED] = 1.0
     s[S_X1] = y
     s[S_Z1] = y
-    s[S_PREV] = y
-    s[S_C1] = y
+    s[S_RATE_PREV_Y] = y
+    s[S_LESO_Z1] = y
     if adrc:
-        s[S_TH], s[S_H] = p[P_TH0], p[P_H0]
+        s[S_THETA_D], s[S_H] = p[P_THETA_D0], p[P_H0]
     s[S_Z3] = z3
     s[S_Z3F] = z3
-    s[S_C3] = z3
+    s[S_LESO_Z3] = z3
     if keep_r:
         if filt:
             s[S_RATE] = rate
         else:
             s[S_Z2] = rate
-            s[S_C2] = rate
+            s[S_LESO_Z2] = rate
         if kind != RELAY and kind != RELAY_RATE:
             s[S_X1] = x1
             s[S_X2] = x2
@@ -320,8 +329,8 @@ def hold(p, s, u):
     if int(p[P_KIND]) == LADRC:
         h = p[P_DT]
         bu = p[P_AC] * u
-        s[S_Z1] = s[S_C1] + h * s[S_C2] + 0.5 * h * h * (s[S_C3] + bu)
-        s[S_Z2] = s[S_C2] + h * (s[S_C3] + bu)
+        s[S_Z1] = s[S_LESO_Z1] + h * s[S_LESO_Z2] + 0.5 * h * h * (s[S_LESO_Z3] + bu)
+        s[S_Z2] = s[S_LESO_Z2] + h * (s[S_LESO_Z3] + bu)
     s[S_U] = u
 
 
@@ -342,19 +351,23 @@ def state_fields(p, s, out):
     """The internal signals in the order of :data:`STATE_FIELDS` (0.0 where a controller
     does not have one) into ``out``."""
     kind = int(p[P_KIND])
-    for i in range(11):
+    for i in range(len(STATE_FIELDS)):
         out[i] = 0.0
-    out[9] = s[S_U]
+    out[F_U] = s[S_U]
     if kind == ENHANCED or kind == LITERAL:
-        out[0], out[1], out[2], out[3], out[4] = s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3]
-        out[5], out[6], out[7], out[8] = s[S_TH], s[S_H], s[S_S], s[S_REL]
-        out[10] = s[S_Z3F]
-    elif kind == RELAY or kind == RELAY_RATE:
-        out[3], out[5], out[6], out[7], out[8] = s[S_RATE], p[P_RTH], p[P_RH], s[S_S], s[S_REL]
-    elif kind == LADRC:
-        out[0], out[1], out[2], out[3], out[4] = s[S_X1], s[S_X2], s[S_C1], s[S_C2], s[S_C3]
-    else:
-        out[0], out[1], out[3] = s[S_X1], s[S_X2], s[S_RATE]
+        out[F_X1], out[F_X2] = s[S_X1], s[S_X2]
+        out[F_Z1], out[F_Z2], out[F_Z3] = s[S_Z1], s[S_Z2], s[S_Z3]
+        out[F_THETA_D], out[F_H] = s[S_THETA_D], s[S_H]
+        out[F_S], out[F_RELAY] = s[S_SWITCH], s[S_RELAY]
+        out[F_Z3F] = s[S_Z3F]
+    elif kind == RELAY or kind == RELAY_RATE:        # the rate estimate in the z2 column
+        out[F_Z2], out[F_THETA_D], out[F_H] = s[S_RATE], p[P_RELAY_THETA_D], p[P_RELAY_H]
+        out[F_S], out[F_RELAY] = s[S_SWITCH], s[S_RELAY]
+    elif kind == LADRC:                              # the linear ESO in the z columns
+        out[F_X1], out[F_X2] = s[S_X1], s[S_X2]
+        out[F_Z1], out[F_Z2], out[F_Z3] = s[S_LESO_Z1], s[S_LESO_Z2], s[S_LESO_Z3]
+    else:                                            # PID: profile and the measured rate
+        out[F_X1], out[F_X2], out[F_Z2] = s[S_X1], s[S_X2], s[S_RATE]
 
 
 @_jit()
@@ -363,9 +376,10 @@ def restore(p, s, f):
     recorded signals are their whole state: the next step is the one that would have
     followed."""
     s[S_STARTED] = 1.0
-    s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3] = f[0], f[1], f[2], f[3], f[4]
-    s[S_TH], s[S_H], s[S_S], s[S_REL], s[S_U] = f[5], f[6], f[7], float(int(f[8])), f[9]
-    s[S_Z3F] = f[10]
+    s[S_X1], s[S_X2], s[S_Z1], s[S_Z2], s[S_Z3] = f[F_X1], f[F_X2], f[F_Z1], f[F_Z2], f[F_Z3]
+    s[S_THETA_D], s[S_H], s[S_SWITCH] = f[F_THETA_D], f[F_H], f[F_S]
+    s[S_RELAY], s[S_U] = float(int(f[F_RELAY])), f[F_U]
+    s[S_Z3F] = f[F_Z3F]
 
 
 @_jit()
@@ -390,7 +404,7 @@ def warm():
     import numpy as np
     t0 = time.perf_counter()
     P = np.zeros((1, NP))
-    P[0, P_DT], P[0, P_R], P[0, P_AC], P[0, P_INVAC], P[0, P_EMAX] = 0.002, 1.0, 1.0, 1.0, 1.0
+    P[0, P_DT], P[0, P_R], P[0, P_AC], P[0, P_INV_AC], P[0, P_EMAX] = 0.002, 1.0, 1.0, 1.0, 1.0
     S = np.zeros((1, NS))
     out = np.zeros(len(STATE_FIELDS))
     step(P[0], S[0], 0.0, 0.0, True)

@@ -62,12 +62,12 @@ def run_periods(P, S, PP, SS, EV, BASES, HIST, idx, per_u, by_applied, sp0, SPK,
                     if not last:
                         _hold(p, s, held)
                 if n > 0:
-                    x[K.X_CMD] = s[C.S_REL] if relay_mode else s[C.S_U] * per_u[b, j]
+                    x[K.X_CMD] = s[C.S_RELAY] if relay_mode else s[C.S_U] * per_u[b, j]
                 ANG[k, b, j] = x[K.X_ANGLE] * RAD2DEG
                 if rec_u:
                     U[k, b, j] = s[C.S_U]
                 if rec_rel:
-                    REL[k, b, j] = s[C.S_REL]
+                    REL[k, b, j] = s[C.S_RELAY]
             _advance_row(pp, ss, ev, bases, hist, k * substeps, substeps, h, coupled,
                          relay_mode, body, every)
 
@@ -80,11 +80,12 @@ def warm():
     import numpy as np
     t0 = time.perf_counter()
     P = np.zeros((1, C.NP))
-    P[0, C.P_DT], P[0, C.P_R], P[0, C.P_AC], P[0, C.P_INVAC], P[0, C.P_EMAX] = \
+    P[0, C.P_DT], P[0, C.P_R], P[0, C.P_AC], P[0, C.P_INV_AC], P[0, C.P_EMAX] = \
         0.002, 1.0, 1.0, 1.0, 1.0
     S = np.zeros((1, C.NS))
     PP = np.zeros((1, 1, K.NQ))
-    PP[0, 0, K.Q_INERTIA] = PP[0, 0, K.Q_GAIN] = PP[0, 0, K.Q_ALPHA] = PP[0, 0, K.Q_LIMIT] = 1.0
+    for q in (K.Q_INERTIA, K.Q_TORQUE_GAIN, K.Q_LAG_ALPHA, K.Q_LIMIT):
+        PP[0, 0, q] = 1.0
     SS = np.zeros((1, 1, K.NX))
     EV = np.zeros((1, 1, 0, 3))
     BASES = np.zeros((1, 1, 3), dtype=np.uint64)
