@@ -191,6 +191,29 @@ def _run(args, cwd, timeout=300):
                           env=env, capture_output=True, text=True, timeout=timeout)
 
 
+def test_tune_from_a_gains_file_writes_a_gains_file_over_the_same_phase(tmp_path):
+    """``tune PHASE --gains FILE``: the study starts from FILE's gains laid over PHASE, and
+    the tuned file is a gains file that loads over PHASE with what the study chose."""
+    paper = ROOT / "config" / "paper" / PHASE3.name
+    out = tmp_path / "g.yaml"
+    r = _run([str(PHASE3), "--gains", str(paper), "--controller", "enhanced", "--out", str(out),
+              *SMALL, "--run-dir", str(tmp_path / "runs")], tmp_path)
+    assert r.returncode == 0, r.stderr
+    params = json.loads(r.stdout)["params"]
+    assert set(yaml.safe_load(out.read_text())) == {"controller"}
+    assert f"--gains {paper}" in out.read_text().splitlines()[0]
+    ph, start = load_phase(PHASE3, out), load_phase(PHASE3, paper)
+    for k, v in params.items():
+        assert getattr(ph.controller.core, k) == pytest.approx(v, rel=1e-5)
+    # what the study did not search stays the paper's, not the phase file's own gains
+    assert "observer_input" not in params
+    assert ph.controller.core.observer_input == start.controller.core.observer_input == "sent"
+    assert load_phase(PHASE3).controller.core.observer_input == "applied"
+    again = _run([str(PHASE3), "--gains", str(out), "--controller", "enhanced", "--out",
+                  str(out), "--force", *SMALL, "--run-dir", str(tmp_path / "r2")], tmp_path)
+    assert again.returncode == 2 and "input gains file" in again.stderr
+
+
 def test_tune_writes_a_loadable_file_and_refuses_to_overwrite(tmp_path):
     out = tmp_path / "tuned.yaml"
     r = _run([str(PHASE3), "--controller", "ladrc", "--out", str(out), *SMALL,
