@@ -49,8 +49,7 @@ def test_each_scenario_is_written_once():
     assert len(GAINS_FILES) >= 24
     for g in GAINS_FILES:
         assert set(yaml.safe_load(g.read_text())) == {"controller"}, g
-        ph = load_phase(ROOT / "config" / g.name, g)
-        assert ph.gains_path == str(g)
+        assert load_phase(ROOT / "config" / g.name, g).controller.axes, g
 
 
 def test_gains_are_laid_over_the_phase_parameter_by_parameter(tmp_path):

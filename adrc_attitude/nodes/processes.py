@@ -8,6 +8,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 
 EXECUTABLES = {"plant": "sim_plant.plant_node", "controller": "adrc_attitude.nodes.controller",
                "sequencer": "adrc_attitude.nodes.sequencer",
@@ -62,7 +63,6 @@ def start_graph(env, ros_args, bag_dir=None, plant_args=(), controller_args=(),
     """The recorded graph: the recorder (into ``bag_dir``, where given) first, then the
     plant and the controller, each with ``ros_args`` and its own extra arguments.
     ``{name: Popen}``; if one fails to start, the ones already started are stopped."""
-    import time
     procs = {}
     try:
         if bag_dir is not None:

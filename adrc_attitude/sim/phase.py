@@ -143,7 +143,6 @@ class Phase:
     plant: PlantConfig
     schedule: Schedule
     scoring: Scoring = field(default_factory=Scoring)
-    gains_path: str = ""               # the gains file layered over the phase file, if any
 
 
 def _params(doc, section, path):
@@ -303,5 +302,4 @@ def load_phase(path, gains=None) -> Phase:
         if a not in sched.axes:
             raise PhaseFileError(f"{where}: sequencer: parameter 'axes': controlled axis '{a}' "
                                  "has no schedule")
-    return Phase(path.stem, str(path), ctrl, plant, sched, scoring,
-                 str(gains) if gains is not None else "")
+    return Phase(path.stem, str(path), ctrl, plant, sched, scoring)

@@ -231,13 +231,7 @@ _TOP = re.compile(r"^\S")
 
 def _set_in_section(lines, section, todo, note, src):
     """Set ``todo`` (``{name: text}``) in the ``section:`` block of ``lines``, in place."""
-    try:
-        start = lines.index(f"{section}:")
-    except ValueError:
-        raise ParameterError(section, "section not found in the phase file",
-                             str(src)) from None
-    end = next((i for i in range(start + 1, len(lines)) if _TOP.match(lines[i])
-                and not lines[i].startswith("#")), len(lines))
+    start, end = _section_bounds(lines, section, src)
     todo = dict(todo)
     for i in range(start, end):
         m = re.match(r"^(\s+)(\w+):\s*([^#]*?)\s*(#.*)?$", lines[i])
@@ -287,12 +281,20 @@ def write_tuned(src, out, controller_type: str, values: dict, header, note: str,
     return out
 
 
+def _section_bounds(lines, section, src):
+    """``(start, end)``: the ``section:`` block of a parameter file's ``lines``, from its
+    line to the next top-level key (comments between belong to the block)."""
+    try:
+        start = lines.index(f"{section}:")
+    except ValueError:
+        raise ParameterError(section, "section not found in the parameter file",
+                             str(src)) from None
+    end = next((i for i in range(start + 1, len(lines)) if _TOP.match(lines[i])
+                and not lines[i].startswith("#")), len(lines))
+    return start, end
+
+
 def _controller_lines(lines, path):
     """The ``controller:`` section of a parameter file's lines, its comments kept."""
-    try:
-        start = next(i for i, ln in enumerate(lines) if ln.startswith("controller:"))
-    except StopIteration:
-        raise ParameterError("controller", "no controller section", str(path)) from None
-    end = next((i for i in range(start + 1, len(lines))
-                if lines[i] and not lines[i].startswith((" ", "#"))), len(lines))
+    start, end = _section_bounds(lines, "controller", path)
     return lines[start:end]

@@ -12,8 +12,8 @@ pull against each other, the Pareto front keeps the evidence for the ordered cho
 lockstep batch. Candidates that break a parameter rule fail every run. Studies live in an
 Optuna RDB storage: SQLite in ``runs/tune/<study>/study.db`` by default, or any SQLAlchemy
 URL shared by several machines. The study stops at ``--trials`` complete trials however many
-workers share it; the same command resumes it. The output is a phase file; the input file
-is never changed."""
+workers share it; the same command resumes it. The output is a gains file (a controller
+section, laid over the phase file); no input file is ever changed."""
 import argparse
 import hashlib
 import json
