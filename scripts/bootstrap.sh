@@ -30,7 +30,7 @@ warm='from adrc_attitude.core import kernel as c; from sim_plant import kernel a
 print(f"kernels compiled or loaded: control laws {c.warm():.2f} s, plant {p.warm():.2f} s")'
 python -c "$warm" >&2
 (set +u; . install/setup.bash; cd /; python -c "$warm") >&2
-# The batch simulator's loop (tests, tune, robustness, campaigns from the source tree):
-# about 20 s to compile on an empty cache.
-python -c 'from adrc_attitude.sim import batch_kernel as b
-print(f"batch simulator loop compiled or loaded: {b.warm():.2f} s")' >&2
+# The batch simulators' loops (tests, tune, robustness, campaigns from the source tree):
+# each some 20-40 s to compile on an empty cache.
+python -c 'from adrc_attitude.sim import batch_kernel as b, timed_kernel as t
+print(f"batch simulator loops compiled or loaded: ideal {b.warm():.2f} s, timed {t.warm():.2f} s")' >&2

@@ -341,9 +341,14 @@ def start_rows(PP, SS, BASES, HIST):
 
 
 def warm():
-    """Compile (or load) every kernel now; the seconds it took."""
+    """Compile (or load) every kernel now, the drive's rule (:mod:`sim_plant.drive`) with
+    them; the seconds it took."""
     import time
+    from . import drive
     t0 = time.perf_counter()
+    d = drive.Drive(0.02)
+    d.take([0.0], 0.0, [[0.0], [0.0]], 0.002)
+    d.segments(0, 10, 0.0, 0.001)
     PP = np.zeros((1, 1, NQ))
     PP[0, 0, Q_INERTIA] = PP[0, 0, Q_TORQUE_GAIN] = PP[0, 0, Q_LAG_ALPHA] = PP[0, 0, Q_LIMIT] = 1.0
     SS = np.zeros((1, 1, NX))

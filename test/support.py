@@ -37,3 +37,14 @@ def next_domain_id():
 
 def params_args(path):
     return ["--ros-args", "--params-file", str(path)]
+
+
+# variants of each law the simulators must agree on (test_batch.py, test_timed_batch.py)
+LAW_VARIANTS = {"sign_ntd": {"ntd_mode": "sign"}, "relay_out": {"output_mode": "relay"},
+                "no_compensation": {"compensate": False},
+                "sent_input": {"observer_input": "sent"},
+                "no_fine_stage": {"fine_omega_c_rad_s": 0.0},
+                "pulses": {"relay_stage": "pulses", "pulse_band_deg": 0.004}}
+# the pulses are the enhanced controller's stage (the others refuse relay_stage: pulses)
+LAW_CASES = [(k, v) for k in ("enhanced", "literal", "ladrc", "pid") for v in sorted(LAW_VARIANTS)
+             if v != "pulses" or k == "enhanced"]

@@ -22,7 +22,7 @@ from sim_plant.batch import BatchPlant
 from sim_plant import kernel as PK
 from sim_plant.noise import key_hash, normal
 
-from support import CONFIG
+from support import CONFIG, LAW_CASES as CASES, LAW_VARIANTS as VARIANTS
 
 pytestmark = pytest.mark.unit
 
@@ -66,34 +66,21 @@ def test_every_controller_matches_the_scalar_simulator(kind):
     compare(phase, variants(phase.plant))
 
 
-VARIANTS = {"sign_ntd": {"ntd_mode": "sign"}, "relay_out": {"output_mode": "relay"},
-            "no_compensation": {"compensate": False}, "sent_input": {"observer_input": "sent"},
-            "no_fine_stage": {"fine_omega_c_rad_s": 0.0},
-            "pulses": {"relay_stage": "pulses", "pulse_band_deg": 0.004}}
-# the pulses are the enhanced controller's stage (the others refuse relay_stage: pulses)
-CASES = [(k, v) for k in ("enhanced", "literal", "ladrc", "pid") for v in sorted(VARIANTS)
-         if v != "pulses" or k == "enhanced"]
-
-
 @pytest.mark.parametrize("kind,variant", CASES)
 def test_every_variant_of_a_law_matches_the_scalar_simulator(kind, variant):
     """The NTD's sign mode, the relay output, no compensation, the observer on the command
     sent, the enhanced law without its fine stage and with the pulses on the proportional
-    actuator: each run's own gains too (a tuner's batch), late ticks included."""
-    from adrc_attitude.sim.timing import TimingModel, tick_steps
+    actuator: each run's own gains too (a tuner's batch). Under a timeline:
+    test_timed_batch.py."""
     phase = short(with_controller(load_phase(CONFIG / "phase1_attitude_setting.yaml"), kind), 1.5)
     core = phase.controller.core.from_mapping(VARIANTS[variant], base=phase.controller.core)
     cfgs = [core, core.from_mapping({"r_deg_s2": 0.8 * core.r_deg_s2,
                                      "theta_d0_deg": 0.8 * core.theta_d0_deg,
                                      "fine_omega_c_rad_s": 0.5 * core.fine_omega_c_rad_s},
                                     base=core)]
-    dt = core.dt_s
-    n = int(round(phase.schedule.duration_s / dt))
-    ts = np.stack([tick_steps(TimingModel(late_share=0.1, late_max_periods=3.5), n, dt, seed=s)
-                   for s in range(2)], axis=1)
-    lg = run_batch(phase, [phase.plant], cfgs, record_u=True, tick_steps=ts)
+    lg = run_batch(phase, [phase.plant], cfgs, record_u=True)
     for b, c in enumerate(cfgs):
-        ref = run_phase(scalar_phase(phase, phase.plant, c), tick_steps=ts[:, b])
+        ref = run_phase(scalar_phase(phase, phase.plant, c))
         for j, a in enumerate(lg.axes):
             assert np.max(np.abs(ref[a].angle_deg - lg.angle_deg[:, b, j])) <= TOL, (b, a)
             assert np.max(np.abs(ref[a].col("u") - lg.u[:, b, j])) <= TOL, (b, a)
@@ -203,23 +190,3 @@ def test_runs_that_cannot_share_a_batch_are_refused_by_name():
     with pytest.raises(ValueError, match="number of events"):
         BatchPlant([p, replace(p, event_times_s=(1.0,), event_durations_s=(0.1,),
                                event_magnitudes_deg_s2=(1.0,))])
-
-
-@pytest.mark.parametrize("kind", CONTROLLER_TYPES)
-def test_late_ticks_match_the_scalar_simulator(kind):
-    """Late ticks (10 % of them, up to 3 periods; the plant holds the command, the next tick
-    catches up and predicts on the steps without a sample) in both simulators."""
-    from adrc_attitude.sim.timing import TimingModel, tick_steps
-    phase = short(with_controller(load_phase(CONFIG / "phase1_attitude_setting.yaml"), kind), 2.5)
-    dt = phase.controller.core.dt_s
-    n = int(round(phase.schedule.duration_s / dt))
-    model = TimingModel(late_share=0.1, late_max_periods=3.5)
-    ts = np.stack([tick_steps(model, n, dt, seed=s) for s in range(3)], axis=1)
-    assert (ts == 0).sum() > 50 and (ts > 1).sum() > 20          # late ticks do occur
-    lg = run_batch(phase, [phase.plant] * 3, [phase.controller.core], record_u=True,
-                   tick_steps=ts)
-    for b in range(3):
-        ref = run_phase(phase, tick_steps=ts[:, b])
-        for j, a in enumerate(lg.axes):
-            assert np.max(np.abs(ref[a].angle_deg - lg.angle_deg[:, b, j])) <= TOL, (b, a)
-            assert np.max(np.abs(ref[a].col("u") - lg.u[:, b, j])) <= TOL, (b, a)

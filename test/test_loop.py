@@ -1,6 +1,7 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""The live loop's timing rules (core/loop.py) and the timing model (sim/timing.py).
+"""The live loop's timing rules (core/loop_kernel.py, through core/loop.py) and the timing
+model (sim/timing.py).
 
 References: the rules as the module states them, checked on hand-made cases; the lateness
 estimator against timelines whose lateness is known because the test drew it."""
@@ -13,10 +14,9 @@ import pytest
 from adrc_attitude.core import ControllerConfig, make_axis_controller
 from adrc_attitude.core import kernel as K
 from adrc_attitude.core.errors import ParameterError
-from adrc_attitude.core.loop import (MATCH_LIMIT, ControlLoop, InputMatch, StepClock,
-                                     sample_step, step_axis)
-from adrc_attitude.sim.timing import (TimingModel, _grid_ticks, _lateness, draw_timeline,
-                                      tick_steps)
+from adrc_attitude.core import loop_kernel as L
+from adrc_attitude.core.loop import MATCH_LIMIT, ControlLoop, step_axis
+from adrc_attitude.sim.timing import TimingModel, _grid_ticks, _lateness, draw_timeline
 
 pytestmark = pytest.mark.unit
 
@@ -24,17 +24,18 @@ DT = 0.002
 
 
 def test_step_clock_counts_elapsed_periods_and_restarts_after_a_long_stall():
-    c = StepClock(DT, 20)
-    assert c.advance(1.0) == (1, pytest.approx(1.0 - DT))
-    assert c.advance(1.0 + DT)[0] == 1
-    n, t_prev = c.advance(1.0 + 4.5 * DT)           # late: 3.5 periods since
+    g, c, _ = L.new_state(1, DT, 0.05, None, 0, False, True)
+    c[L.C_MAX_CATCH_UP] = 20
+    assert L.clock_advance(g, c, 1.0) == (1, pytest.approx(1.0 - DT))
+    assert L.clock_advance(g, c, 1.0 + DT)[0] == 1
+    n, t_prev = L.clock_advance(g, c, 1.0 + 4.5 * DT)    # late: 3.5 periods since
     assert n == 3 and t_prev == pytest.approx(1.0 + DT)
-    n, _ = c.advance(1.0 + 100 * DT)                # beyond 20 periods: a fresh start
+    n, _ = L.clock_advance(g, c, 1.0 + 100 * DT)         # beyond 20 periods: a fresh start
     assert n == 1
 
 
 @pytest.mark.parametrize("sample_t, expected", [
-    (None, -1),                   # no new sample: every step predicts
+    (math.nan, -1),               # no new sample: every step predicts
     (0.0 - 0.010, 0),             # older than the catch-up: the first step
     (0.0 + 0.5 * DT, 0),          # within the first step's period
     (0.0 + 1.0 * DT, 0),          # exactly at the first step's time
@@ -42,7 +43,7 @@ def test_step_clock_counts_elapsed_periods_and_restarts_after_a_long_stall():
     (0.0 + 9.0 * DT, 3),          # newer than the last step: the last
 ])
 def test_a_sample_goes_to_the_first_step_at_or_after_it(sample_t, expected):
-    assert sample_step(4, 0.0, DT, sample_t) == expected
+    assert L.sample_step(4, 0.0, DT, sample_t) == expected
 
 
 def test_a_prediction_step_leaves_the_observer_uncorrected():
@@ -60,16 +61,19 @@ def test_a_prediction_step_leaves_the_observer_uncorrected():
 
 
 def test_step_axis_predicts_on_all_but_the_sample_step():
-    seen = []
-
-    class Spy:
-        started = True
-
-        def step(self, sp, y):
-            seen.append(y)
-            return 0.0
-    step_axis(Spy(), 1.0, 0.5, 4, 2)
-    assert seen == [None, None, 0.5, None]
+    """Four steps, the sample on the third: the same state as stepping a twin by hand with
+    no sample, no sample, the sample, no sample."""
+    cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
+    c, twin = make_axis_controller(cfg), make_axis_controller(cfg)
+    for x in (c, twin):
+        x.reset(0.0)
+        x.s[K.S_Z2] = 1.0
+    step_axis(c, 1.0, 0.5, 4, 2)
+    for y in (None, None, 0.5, None):
+        twin.step(1.0, y)
+    assert np.array_equal(c.s, twin.s)
+    twin.step(1.0, None)
+    assert not np.array_equal(c.s, twin.s)
 
 
 def test_control_loop_goes_stale_and_resumes_keeping_the_rate_after_a_short_loss():
@@ -204,14 +208,6 @@ def test_lateness_is_recovered_from_tick_times():
     assert est.max() == pytest.approx(late.max(), abs=1e-4)
 
 
-def test_tick_steps_add_up_to_the_periods_and_late_ticks_occur():
-    m = TimingModel(late_share=0.2, late_max_periods=4.0)
-    s = tick_steps(m, 5000, DT, seed=3)
-    assert s.sum() == pytest.approx(5000, abs=5)           # every period stepped once
-    assert (s == 0).sum() > 100 and s.max() >= 3
-    assert (tick_steps(TimingModel(), 5000, DT) == 1).all()   # ideal timing: one a period
-
-
 def test_a_drawn_timeline_has_the_model_s_share_of_late_ticks():
     m = TimingModel(late_share=0.1, late_max_periods=3.0)
     tl = draw_timeline(m, 20.0, DT, DT, seed=2)
@@ -277,24 +273,21 @@ def test_the_step_that_takes_a_sample_integrates_the_drives_report_not_the_comma
         assert loop.applied_used == (applied or [None])
 
 
-class _Drive:
-    """A controller stand-in that integrates what it holds: ``seen`` is the input of each
-    step (the command it holds when stepped), ``taken`` the measurements."""
-
-    started = True
-    uses_applied = True
-
-    def __init__(self, sends):
-        self.u, self.sends, self.seen, self.taken = 0.0, sends, [], []
-
-    def hold(self, u):
-        self.u = u
-
-    def step(self, sp, y):
-        self.seen.append(self.u)
-        self.taken.append(y)
-        self.u = self.sends
-        return self.u
+def _match_inputs(arrivals, reported, sent):
+    """The inputs the sample steps of a run of ticks integrate through the input match
+    (``arrivals``: the samples each tick finds, each reporting ``reported`` over its 2 ms
+    interval), the other steps the ``sent`` command, integrated as step_axis does: the
+    input of each step added to the observer's count."""
+    a = np.zeros(L.NA)
+    a[L.A_M_STAMP] = math.nan
+    seen = []
+    for found in arrivals:
+        for k in found:
+            L.match_report(a, reported, 0.0005 + k * DT)
+        u = L.match_input(a, reported, DT) if found else sent
+        a[L.A_M_INTEGRATED] += u * DT
+        seen.append(u)
+    return seen, a
 
 
 def test_slipped_samples_leave_the_observer_with_the_impulse_the_drive_reported():
@@ -306,50 +299,62 @@ def test_slipped_samples_leave_the_observer_with_the_impulse_the_drive_reported(
     so the slip costs nothing after the next sample: inputs 1, 0.25, 1.75, 1, 1
     (1.75 = (3 periods x 1 - 1 - 0.25) / 1 period). Without the match the step with two
     samples takes their mean, 1, and 0.75 of a period of full authority is lost for good."""
-    m = InputMatch(DT)
-    c = _Drive(0.25)
-    arrivals = [[0], [], [1, 2], [3], [4]]       # the samples each tick finds
-    for found in arrivals:
-        for k in found:
-            m.report(1.0, 0.0005 + k * DT)
-        step_axis(c, 0.0, 1.0 if found else None, 1, 0 if found else -1, applied=1.0
-                  if found else None, match=m)
-    assert c.seen == pytest.approx([1.0, 0.25, 1.75, 1.0, 1.0], rel=1e-12)
-    assert m.integrated == pytest.approx(m.reported, rel=1e-12)
-    assert m.taken == pytest.approx(1.0)
+    seen, a = _match_inputs([[0], [], [1, 2], [3], [4]], 1.0, 0.25)
+    assert seen == pytest.approx([1.0, 0.25, 1.75, 1.0, 1.0], rel=1e-12)
+    assert a[L.A_M_INTEGRATED] == pytest.approx(a[L.A_M_REPORTED], rel=1e-12)
     # a larger slip than MATCH_LIMIT periods can take is carried to the next sample
-    m2, c2 = InputMatch(DT), _Drive(0.0)
-    for k, found in enumerate([[0], [], [], [], [1, 2, 3, 4]]):
-        for i in found:
-            m2.report(1.0, i * DT)
-        step_axis(c2, 0.0, 0.0 if found else None, 1, 0 if found else -1,
-                  applied=1.0 if found else None, match=m2)
-    assert c2.seen[-1] == MATCH_LIMIT
-    assert m2.reported - m2.integrated == pytest.approx((4 - MATCH_LIMIT) * DT)  # 4 periods at 1
+    seen, a = _match_inputs([[0], [], [], [], [1, 2, 3, 4]], 1.0, 0.0)
+    assert seen[-1] == MATCH_LIMIT
+    assert a[L.A_M_REPORTED] - a[L.A_M_INTEGRATED] == pytest.approx((4 - MATCH_LIMIT) * DT)
+
+
+def test_the_loop_s_observer_input_matches_the_reported_impulse_through_slips():
+    """The same bookkeeping in the node's loop, with an enhanced controller that integrates
+    the drive's report: samples every 2 ms reporting 0.3, ticks that find none, one or two.
+    After every tick that took a sample the count of what the observer integrated equals
+    the impulse reported (the match's invariant), unless the input it took was at
+    MATCH_LIMIT (the rest is carried), and what the sample step integrated is what the
+    loop says it used (``applied_used``)."""
+    cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
+    loop = ControlLoop([make_axis_controller(cfg)], DT, 0.05)
+    found = [1, 0, 2, 1, 1, 0, 0, 3, 1, 1]
+    k, checked = 0, 0
+    for i, m in enumerate(found * 3):
+        for _ in range(m):
+            loop.feedback([0.0], (k + 0.5) * DT, (k + 0.25) * DT, [0.3])
+            k += 1
+        loop.tick((i + 1) * DT, [0.0])
+        a = loop.A[0]
+        if m and i > 0:
+            assert loop.applied_used == [a[L.A_M_TAKEN]]
+            if abs(a[L.A_M_TAKEN]) < MATCH_LIMIT:
+                assert a[L.A_M_INTEGRATED] == pytest.approx(a[L.A_M_REPORTED], abs=1e-12)
+                checked += 1
+    assert checked >= 10
 
 
 def test_a_gap_in_the_samples_or_a_reset_restarts_the_count():
     """Samples more than 0.1 s apart, and a reset of the loop (a resume after stale
     feedback), start the count again: the step takes the sample's own mean, as it would
     without the match."""
-    m = InputMatch(DT)
-    c = _Drive(0.0)
-    m.report(1.0, 0.0)
-    step_axis(c, 0.0, 0.0, 1, 0, applied=1.0, match=m)
-    step_axis(c, 0.0, None, 1, -1, match=m)      # integrates 0
-    m.report(0.5, 0.5)                           # 0.5 s later: a gap
-    step_axis(c, 0.0, 0.0, 1, 0, applied=0.5, match=m)
-    assert c.seen == [1.0, 0.0, 0.5]
+    a = np.zeros(L.NA)
+    a[L.A_M_STAMP] = math.nan
+    L.match_report(a, 1.0, 0.0)
+    assert L.match_input(a, 1.0, DT) == 1.0
+    a[L.A_M_INTEGRATED] += 1.0 * DT
+    a[L.A_M_INTEGRATED] += 0.0 * DT             # a step without a sample: 0 sent
+    L.match_report(a, 0.5, 0.5)                 # 0.5 s later: a gap
+    assert L.match_input(a, 0.5, DT) == 0.5
     cfg = ControllerConfig(controller_type="enhanced", rate_hz=500.0)
     loop = ControlLoop([make_axis_controller(cfg)], DT, 0.05)
     loop.feedback([0.0], 0.0, 0.0, [1.0])
     loop.tick(0.0, [0.0])
-    assert loop.match[0].synced
+    assert loop.A[0, L.A_M_SYNCED] == 1.0
     loop.reset(keep_disturbance=True)
-    assert not loop.match[0].synced
+    assert loop.A[0, L.A_M_SYNCED] == 0.0
     sent = make_axis_controller(ControllerConfig(controller_type="enhanced", rate_hz=500.0,
                                                  observer_input="sent"))
-    assert ControlLoop([sent], DT, 0.05).match == [None]
+    assert ControlLoop([sent], DT, 0.05).A[0, L.A_USES_APPLIED] == 0.0
 
 
 def _recorded_timeline(name):
@@ -372,17 +377,13 @@ RELAY_LAW_GAINS = {"r_deg_s2": 2.95515, "h0": 0.179997, "theta_d0_deg": 0.003780
 def _docking_scores(timeline, mean=False, plan_s=None, gains=None):
     from support import CONFIG
     from dataclasses import replace
-    from adrc_attitude.core import loop as L
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.sim.simulation import run_phase, score_run, with_controller
     phase = with_controller(load_phase(CONFIG / "phase3_docking_initial.yaml"), None,
                             **(gains or {}))
     if plan_s is not None:
         phase = replace(phase, controller=replace(phase.controller, command_plan_s=plan_s))
-    with pytest.MonkeyPatch.context() as mp:
-        if mean:
-            mp.setattr(L.InputMatch, "input_for", lambda self, a: a)
-        return score_run(phase, run_phase(phase, timeline=timeline))
+    return score_run(phase, run_phase(phase, timeline=timeline, match_input=not mean))
 
 
 def test_integral_matching_on_the_recorded_docking_run_that_slipped():
@@ -391,7 +392,7 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     offline replay once failed (rx 0.0121 deg), with about one tick in five finding no new
     sample and one in five two. Replayed under it, the run passes with the shipped seed, and
     the matched input keeps the observer's disturbance estimate closer to the true
-    disturbance than each sample's own mean does (the match patched out): the mean over
+    disturbance than each sample's own mean does (``match_input=False``): the mean over
     plant seeds 1-8 of the worst axis's z3 RMS error after the first second, measured 0.084
     against 0.108 deg/s^2 (0.78). The overshoot itself is no measure of it: over 24 seeds
     the matched replay overshot less in 18 with one noise generator and in 7 with another
@@ -399,7 +400,6 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     asserted on RELAY_LAW_GAINS; with the shipped gains it is 0.031 against 0.032 (0.97)."""
     from dataclasses import replace
     from support import CONFIG
-    from adrc_attitude.core import loop as L
     from adrc_attitude.sim.phase import load_phase
     from adrc_attitude.sim.simulation import run_phase
     from adrc_attitude.sim.simulation import with_controller
@@ -412,10 +412,7 @@ def test_integral_matching_on_the_recorded_docking_run_that_slipped():
     for seed in range(1, 9):
         ph = replace(phase, plant=replace(phase.plant, seed=seed))
         for mean in (False, True):
-            with pytest.MonkeyPatch.context() as mp:
-                if mean:
-                    mp.setattr(L.InputMatch, "input_for", lambda self, a: a)
-                r = run_phase(ph, timeline=tl)
+            r = run_phase(ph, timeline=tl, match_input=not mean)
             err[mean].append(max(
                 np.sqrt(np.mean((r[a].col("z3_deg_s2") - r[a].dist_deg_s2)[500:] ** 2))
                 for a in r))

@@ -137,12 +137,12 @@ def test_design_draws_wide_runs_apart_and_evaluation_scores_them_apart():
     # the wide runs, one at a time in the scalar simulator, give the wide pass share
     from dataclasses import replace
     from adrc_attitude.sim.batch_sim import scalar_phase
-    from adrc_attitude.sim.campaign import plant_for, ticks_for
+    from adrc_attitude.sim.campaign import plant_for, timeline_for
     ok = []
     for r in d[3:]:
         p = scalar_phase(phase, plant_for(phase, r.factors, r.seed), phase.controller.core)
         ok.append(all(s.passed for s in score_run(p, run_phase(
-            p, tick_steps=ticks_for(phase, r.factors, r.seed)))))
+            p, timeline=timeline_for(phase, r.factors, r.seed)))))
     assert e.wide_pass_share == pytest.approx(sum(ok) / 3)
     assert e.objectives()[1] == pytest.approx(1.0 - e.wide_pass_share)
     assert math.isfinite(e.nominal_switches_per_s)

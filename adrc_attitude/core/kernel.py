@@ -397,12 +397,15 @@ def finite(s, plan):
 
 def warm():
     """Compile (or load from the cache) every kernel now, with the types the drivers pass,
-    so a process pays for it at start and not on its first control period. Returns the
-    seconds it took."""
+    so a process pays for it at start and not on its first control period: the laws and
+    the period loop over them (:mod:`adrc_attitude.core.loop_kernel`). Returns the seconds
+    it took."""
     import time
 
     import numpy as np
+    from adrc_attitude.core import loop_kernel
     t0 = time.perf_counter()
+    loop_kernel.warm()
     P = np.zeros((1, NP))
     P[0, P_DT], P[0, P_R], P[0, P_AC], P[0, P_INV_AC], P[0, P_EMAX] = 0.002, 1.0, 1.0, 1.0, 1.0
     S = np.zeros((1, NS))

@@ -64,7 +64,7 @@ STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stal
 # sample used for the command; feedback_transport_s the part of it until the sample arrived
 # here (the rest is the wait for the timer). NaN for unstamped feedback. applied_u is the
 # input (normalised) the step that took the sample integrated, matched to the drive's
-# reported impulse (core/loop.py InputMatch), NaN when none was (no new sample, or one
+# reported impulse (core/loop_kernel.py match_input), NaN when none was (no new sample, or one
 # without a full effort vector).
 STATE_COLUMNS = ("stamp_s",) + STATE_FIELDS + ("torque_nm", "setpoint_deg", "measured_deg",
                                                "steps", "sample_step", "epoch",
@@ -400,7 +400,7 @@ class ControllerNode(ManagedNode):
             self.stale = not self.loop.fresh(now)
             self._publish([0.0] * n, [0] * n)
             return
-        # staleness, resume, catch-up of late ticks, one correction per sample: core/loop.py
+        # staleness, resume, catch-up of late ticks, one correction per sample: core/loop_kernel.py
         us = self.loop.tick(now, [self.setpoint.get(a, 0.0) for a in self.axes])
         if us is None:
             if not self.stale:

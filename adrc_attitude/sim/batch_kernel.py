@@ -1,19 +1,21 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""The batch simulator's control periods as one compiled loop: every run in parallel, each
-run through a span of periods while its state stays in the cache.
+"""The batch simulator's ideal control periods as one compiled loop: every run in parallel,
+each run through a span of periods while its state stays in the cache.
 
 Per run and period the loop is :func:`adrc_attitude.sim.simulation.run_phase`'s: read the
-latest sensor sample (and the drive's report), step each axis's controller
-(:func:`adrc_attitude.core.kernel.step`, late ticks as :mod:`adrc_attitude.core.loop` takes
-them), log the true angle, command torque (or the relay state), advance the run's plant
-row by one control period (:func:`sim_plant.kernel.advance_row`). It holds no law of its
-own: the controller and the plant are the kernels the node and the scalar simulator run,
-so a run of a batch is the scalar run, bit for bit (``test/test_batch.py``).
+latest sensor sample (and the drive's report), step each axis
+(:func:`adrc_attitude.core.loop_kernel.step_axis`, the node's step of one axis), log the
+true angle, command torque (or the relay state), advance the run's plant row by one
+control period (:func:`sim_plant.kernel.advance_row`). It holds no law of its own, so a run
+of a batch is the scalar run, bit for bit (``test/test_batch.py``). Under a live timeline
+the batch is :mod:`adrc_attitude.sim.timed_kernel`'s event loop instead.
 """
 import math
 
-from adrc_attitude.core import kernel as C
+import numpy as np
+
+from adrc_attitude.core import kernel as C, loop_kernel as L
 from sim_plant import kernel as K, noise
 from adrc_attitude.base.compiled import inlined, jit, prange
 
@@ -21,31 +23,30 @@ RAD2DEG = 180.0 / math.pi
 # the kernels this loop is built of (its cache follows their files), and the ones it calls
 # every period inlined here: a call per period of the plant's row and the controller's
 # step cost the loop a third of its time
-DEPENDS = (C.__file__, K.__file__, noise.__file__)
-_step = inlined(C.step)
-_hold = inlined(C.hold)
+DEPENDS = (C.__file__, L.__file__, K.__file__, noise.__file__)
+_step_axis = inlined(L.step_axis)
 _advance_row = inlined(K.advance_row)
 
 
 @jit(parallel=True, depends=DEPENDS)
 def run_periods(P, S, PP, SS, EV, BASES, HIST, idx, per_u, by_applied, sp0, SPK, seg,
-                k0, k1, substeps, h, coupled, relay_mode, body, every, ticks, has_ticks,
-                ANG, U, REL, rec_u, rec_rel):
+                k0, k1, substeps, h, coupled, relay_mode, body, every, ANG, U, REL, rec_u,
+                rec_rel):
     """Periods ``k0 .. k1 - 1`` of every run ``b`` (in parallel over the runs).
 
     ``P``/``S``: the controller rows, run ``b``'s axis ``j`` at row ``b * na + j``;
     ``PP``/``SS``/``EV``/``BASES``/``HIST``: the plant rows (:mod:`sim_plant.kernel`),
     controller axis ``j`` on plant axis ``idx[j]``. ``per_u[b, j]``: torque per unit of
     ``u``; ``by_applied[b]``: the run's observers integrate the drive's report. Setpoint of
-    period ``k``: ``sp0[b]`` while ``seg[k] < 0``, else ``SPK[seg[k]]``. ``ticks[k, b]``
-    (where ``has_ticks``): the controller steps that period's tick catches up (0: no tick,
-    the actuator holds). ``ANG``/``U``/``REL[k, b, j]``: the log (``U``, ``REL`` where
-    ``rec_u``, ``rec_rel``)."""
+    period ``k``: ``sp0[b]`` while ``seg[k] < 0``, else ``SPK[seg[k]]``.
+    ``ANG``/``U``/``REL[k, b, j]``: the log (``U``, ``REL`` where ``rec_u``, ``rec_rel``)."""
     na = idx.shape[0]
+    no_plan = np.zeros(0)
     for b in prange(PP.shape[0]):
         pp, ss, ev, bases, hist = PP[b], SS[b], EV[b], BASES[b], HIST[b]
+        a = np.zeros(L.NA)                       # the axis row step_axis reads and keeps
+        a[L.A_USES_APPLIED] = 1.0 if by_applied[b] else 0.0
         for k in range(k0, k1):
-            n = ticks[k, b] if has_ticks else 1
             g = seg[k]
             for j in range(na):
                 p, s, x = P[b * na + j], S[b * na + j], ss[idx[j]]
@@ -53,16 +54,9 @@ def run_periods(P, S, PP, SS, EV, BASES, HIST, idx, per_u, by_applied, sp0, SPK,
                 if k == 0:                       # a bumpless start on the first sample
                     C.reset(p, s, y, False, False)
                 sp = sp0[b, j] if g < 0 else SPK[g, j]
-                held = s[C.S_U]
-                for i in range(n):
-                    last = i == n - 1
-                    if last and by_applied[b]:
-                        _hold(p, s, x[K.X_APPLIED] / per_u[b, j])
-                    _step(p, s, sp, y, last)
-                    if not last:
-                        _hold(p, s, held)
-                if n > 0:
-                    x[K.X_CMD] = s[C.S_RELAY] if relay_mode else s[C.S_U] * per_u[b, j]
+                _step_axis(p, s, sp, y, 1, 0, L.PLAN_NONE, 0.0, no_plan, -1, True,
+                           x[K.X_APPLIED] / per_u[b, j], a, False, False)
+                x[K.X_CMD] = s[C.S_RELAY] if relay_mode else s[C.S_U] * per_u[b, j]
                 ANG[k, b, j] = x[K.X_ANGLE] * RAD2DEG
                 if rec_u:
                     U[k, b, j] = s[C.S_U]
@@ -76,8 +70,6 @@ def warm():
     """Compile (or load) :func:`run_periods` for the logs the simulators keep (the angle
     as float64 and as float32); the seconds it took."""
     import time
-
-    import numpy as np
     t0 = time.perf_counter()
     P = np.zeros((1, C.NP))
     P[0, C.P_DT], P[0, C.P_R], P[0, C.P_AC], P[0, C.P_INV_AC], P[0, C.P_EMAX] = \
@@ -92,10 +84,9 @@ def warm():
     HIST = np.zeros((1, 1, 1, 2))
     idx, body = np.zeros(1, dtype=np.int64), np.zeros(3, dtype=np.int64)
     one, seg = np.ones((1, 1)), np.full(1, -1, dtype=np.int64)
-    ticks = np.ones((1, 1), dtype=np.int64)
     for dtype in (np.float64, np.float32):
         run_periods(P, S, PP, SS, EV, BASES, HIST, idx, one, np.zeros(1, dtype=np.bool_), one,
-                    one, seg, 0, 1, 1, 0.002, False, False, body, 1, ticks, False,
+                    one, seg, 0, 1, 1, 0.002, False, False, body, 1,
                     np.zeros((1, 1, 1), dtype=dtype), np.zeros((1, 1, 1)),
                     np.zeros((1, 1, 1), dtype=np.int8), False, False)
     return time.perf_counter() - t0

@@ -34,6 +34,15 @@ class BatchLog:
     u: np.ndarray            # (steps, runs, axes) normalised command (None unless recorded)
     relay: np.ndarray        # (steps, runs, axes) relay state (None unless recorded)
     initial_setpoint_deg: np.ndarray  # (runs, axes) setpoint until the first schedule time
+    rows: np.ndarray = None  # (runs,) under timelines: each run's logged rows (``t`` is
+    #                          then (rows, runs), logged at the run's own plant ticks)
+
+    def run(self, b):
+        """Run ``b``'s ``(t, angle_deg, u, relay)``, its own rows where runs differ."""
+        n = len(self.t) if self.rows is None else int(self.rows[b])
+        t = self.t if self.rows is None else self.t[:n, b]
+        pick = (lambda a: None if a is None else a[:n, b])
+        return t, pick(self.angle_deg), pick(self.u), pick(self.relay)
 
 
 def scalar_phase(phase: Phase, plant_cfg, controller_cfg) -> Phase:
@@ -43,13 +52,11 @@ def scalar_phase(phase: Phase, plant_cfg, controller_cfg) -> Phase:
 
 
 def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=False,
-              progress=None, dtype=np.float64, tick_steps=None, record_relay=False) -> BatchLog:
-    """Simulate every run; the lists default to the phase's own configs (one run) and a
-    list of length 1 is used for every run. ``dtype`` is the storage type of the logged
-    angle (float32 halves a campaign's memory; the simulation itself is float64).
-    ``tick_steps`` (shape ``(steps, runs)``, :func:`adrc_attitude.sim.timing.tick_steps` per
-    run) gives the runs late ticks: a period without a tick holds the last command, a
-    late tick catches up, the sample on its last step (``run_phase`` takes the same)."""
+              progress=None, dtype=np.float64, record_relay=False) -> BatchLog:
+    """Simulate every run at ideal periods; the lists default to the phase's own configs
+    (one run) and a list of length 1 is used for every run. ``dtype`` is the storage type
+    of the logged angle (float32 halves a campaign's memory; the simulation itself is
+    float64). Under live timelines: :func:`adrc_attitude.sim.timed_batch.run_batch_timed`."""
     plant_cfgs = list(plant_cfgs or [phase.plant])
     controller_cfgs = list(controller_cfgs or [phase.controller.core])
     B = max(len(plant_cfgs), len(controller_cfgs))
@@ -91,20 +98,14 @@ def run_batch(phase: Phase, plant_cfgs=None, controller_cfgs=None, record_u=Fals
         np.empty((1, 1, 1), dtype=np.int8)
     P = np.ascontiguousarray(np.repeat(rows, na, axis=0))   # run b's axis j: row b na + j
     S = np.zeros((P.shape[0], kernel.NS))
-    has_ticks = tick_steps is not None
-    ticks = (np.ascontiguousarray(tick_steps, dtype=np.int64) if has_ticks
-             else np.zeros((1, 1), dtype=np.int64))
-    if has_ticks and ticks.shape != (n_steps, B):
-        raise ValueError(f"run_batch: tick_steps has shape {ticks.shape}, expected "
-                         f"{(n_steps, B)} (steps, runs)")
     # one call for the whole run, or twenty to report progress between them
     step = max(1, n_steps if progress is None else n_steps // 20)
     spans = list(range(0, n_steps, step)) + [n_steps]
     for k0, k1 in zip(spans[:-1], spans[1:]):
         run_periods(P, S, plant.PP, plant.SS, plant.EV, plant.BASES, plant.HIST, idx, per_u,
                     by_applied, sp0, spk, seg, k0, k1, substeps, plant.h, plant.coupled,
-                    plant.relay_mode, plant.body, plant.sensor_every, ticks, has_ticks,
-                    ANG, U, REL, bool(record_u), bool(record_relay))
+                    plant.relay_mode, plant.body, plant.sensor_every, ANG, U, REL,
+                    bool(record_u), bool(record_relay))
         if progress is not None:
             progress(k1, n_steps)
     plant.k = n_steps * substeps
@@ -119,12 +120,13 @@ def score_batch(phase: Phase, log: BatchLog):
     sched = phase.schedule
     out = []
     for b in range(log.angle_deg.shape[1]):
+        t, ang, u, rel = log.run(b)
         runs = []
         for j, a in enumerate(log.axes):
-            runs += score_axis(a, log.t, log.angle_deg[:, b, j], sched.times_s,
+            runs += score_axis(a, t, ang[:, j], sched.times_s,
                                sched.targets_deg[a], log.initial_setpoint_deg[b, j], phase.scoring,
                                t_end_s=sched.duration_s,
-                               relay=None if log.relay is None else log.relay[:, b, j],
-                               u=None if log.u is None else log.u[:, b, j])
+                               relay=None if rel is None else rel[:, j],
+                               u=None if u is None else u[:, j])
         out.append(runs)
     return out

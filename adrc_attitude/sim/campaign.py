@@ -1,7 +1,7 @@
 # Copyright 2026 adrc_attitude maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""The robustness campaign's design, run on the batch simulator: the factors and their
-levels, the joint ranges, a run's plant and late ticks, and one run's summary. The tool
+"""The robustness campaign's design, run on the batch simulators: the factors and their
+levels, the joint ranges, a run's plant and timeline, and one run's summary. The tool
 that runs it and writes ROBUSTNESS.md: :mod:`adrc_attitude.tools.robustness`; ``tune``
 scores candidates on the same runs (:mod:`adrc_attitude.sim.tuning`)."""
 from dataclasses import dataclass, replace
@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from adrc_attitude.sim.batch_sim import run_batch, score_batch
+from adrc_attitude.sim.timed_batch import run_batch_timed
 from adrc_attitude.sim.scoring import verdict
 from adrc_attitude.sim.simulation import with_controller
 from sim_plant import AXES
@@ -26,8 +27,8 @@ SWEEPS = {
     "saturation": ("torque limit / (I a_c)", (1.0, 0.9, 0.8, 0.7, 0.6), "x"),
     "disturbance": ("constant disturbance / a_c", (0.05, 0.25, 0.5, 0.75, 1.0, 1.25), "x"),
     "coupled": ("rigid-body coupling (0: decoupled, 1: Euler)", (0.0, 1.0), ""),
-    "late": ("share of late controller ticks, each 1-3 periods late", (0.0, 0.02, 0.05, 0.10,
-                                                                       0.15), ""),
+    "late": ("share of late timer ticks, each up to 3.5 periods late",
+             (0.0, 0.02, 0.05, 0.10, 0.15), ""),
 }
 # joint Monte Carlo, every factor drawn uniformly at once (the coupled plant is a sweep
 # level of its own): "wide" spans the widest ranges studied, "mild" what a calibrated bench sees
@@ -74,16 +75,41 @@ def plant_for(phase, factors: dict, seed: int):
     return cfg
 
 
-def ticks_for(phase, factors: dict, seed: int):
-    """The run's late ticks (:func:`adrc_attitude.sim.timing.tick_steps`, drawn with its
-    seed), or None for ideal timing."""
-    from adrc_attitude.sim.timing import TimingModel, tick_steps
-    late = {**NOMINAL, **factors}["late"]
-    if not late:
-        return None
+def timeline_for(phase, factors: dict, seed: int, timing=None):
+    """The run's live timeline, drawn with its seed: from ``timing`` (a
+    :class:`adrc_attitude.sim.timing.TimingModel`) where given, else from the design's
+    ``late`` factor (that share of both timers' ticks late by up to 3.5 periods, messages
+    0.1-0.5 ms in flight); None (ideal periods) where neither asks for one."""
+    from adrc_attitude.sim.timing import TimingModel, draw_timeline
+    if timing is None:
+        late = {**NOMINAL, **factors}["late"]
+        if not late:
+            return None
+        timing = TimingModel(late_share=float(late), late_max_periods=3.5)
     dt = phase.controller.core.dt_s
-    return tick_steps(TimingModel(late_share=float(late), late_max_periods=3.5),
-                      int(round(phase.schedule.duration_s / dt)), dt, seed)
+    return draw_timeline(timing, phase.schedule.duration_s, dt, 1.0 / phase.plant.sensor_rate_hz,
+                         seed)
+
+
+def score_runs(phase, plants, controllers, timelines, record=False, progress=None):
+    """The segment scores of every run ``i`` (``plants[i]``, ``controllers[i]``): at ideal
+    periods in :func:`run_batch` where ``timelines[i]`` is None, else under it in
+    :func:`run_batch_timed` (the node's loop), each run as it would run alone. ``record``:
+    log the relay and ``u`` (switch counts and effort)."""
+    out = [None] * len(plants)
+    for timed in (False, True):
+        ix = [i for i, t in enumerate(timelines) if (t is not None) == timed]
+        if not ix:
+            continue
+        kw = dict(record_u=record, record_relay=record, dtype=np.float32)
+        pcs, ccs = [plants[i] for i in ix], [controllers[i] for i in ix]
+        if timed:
+            lg = run_batch_timed(phase, [timelines[i] for i in ix], pcs, ccs, **kw)
+        else:
+            lg = run_batch(phase, pcs, ccs, progress=progress, **kw)
+        for i, sc in zip(ix, score_batch(phase, lg)):
+            out[i] = sc
+    return out
 
 
 def _coupled(p):
@@ -150,15 +176,9 @@ def run_group(phase, runs, batch, progress):
         for i in range(0, len(part), batch):
             chunk = part[i:i + batch]
             cfgs = [plant_for(ph, r.factors, r.seed) for r in chunk]
-            ts = [ticks_for(ph, r.factors, r.seed) for r in chunk]
-            if all(t is None for t in ts):
-                ts = None
-            else:
-                n = int(round(ph.schedule.duration_s / ph.controller.core.dt_s))
-                ts = np.stack([np.ones(n, dtype=np.int64) if t is None else t for t in ts],
-                              axis=1)
-            lg = run_batch(ph, cfgs, [ph.controller.core], dtype=np.float32, tick_steps=ts)
-            for r, sc in zip(chunk, score_batch(ph, lg)):
+            tls = [timeline_for(ph, r.factors, r.seed) for r in chunk]
+            scores = score_runs(ph, cfgs, [ph.controller.core] * len(chunk), tls)
+            for r, sc in zip(chunk, scores):
                 out.append((r, summarise(sc)))
             progress(len(chunk))
     return out

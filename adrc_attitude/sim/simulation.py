@@ -63,16 +63,14 @@ def with_actuator(phase: Phase, actuator: str) -> Phase:
 
 
 def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None,
-              tick_steps=None, command_timeout_s=None):
+              command_timeout_s=None, match_input=True):
     """Simulate ``phase``; returns ``{axis: AxisLog}`` for the controlled axes. With a
     :class:`adrc_attitude.sim.timing.Timeline`, the run has the live graph's timing instead of
-    ideal periods (:func:`run_phase_timed`). ``tick_steps`` (per control period,
-    :func:`adrc_attitude.sim.timing.tick_steps`) gives it late ticks on whole periods, as the
-    batch simulator has them: a period without a tick holds the last command, a late tick
-    catches up with the sample on its last step."""
+    ideal periods (:func:`run_phase_timed`); at ideal periods each axis steps once a
+    period through the node's step (:func:`adrc_attitude.core.loop.step_axis`)."""
     if timeline is not None:
         return run_phase_timed(phase, timeline, plant_cfg, plant_catch_up_s,
-                               command_timeout_s)
+                               command_timeout_s, match_input)
     from sim_plant import Plant
     ctrl = phase.controller
     cfg = ctrl.core
@@ -91,20 +89,15 @@ def run_phase(phase: Phase, plant_cfg=None, timeline=None, plant_catch_up_s=None
     sched = phase.schedule
     lo, hi = ctrl.setpoint_min_deg, ctrl.setpoint_max_deg
     cmd = [0.0] * plant.n
-    u_last = [0.0] * na
     for k in range(n_steps):
         t = k * dt
         T[k] = t
-        n = 1 if tick_steps is None else int(tick_steps[k])
         measured, applied = plant.measured, plant.applied     # this period's sample
         for j, (a, i, c) in enumerate(zip(ctrl.axes, idx, controllers)):
             sp = min(hi, max(lo, sched.target_at(a, t, initial[j])))
             y = measured[i][0] * RAD2DEG
-            if n:                  # no tick in this period (late): the command is held
-                u_last[j] = step_axis(c, sp, y, n, n - 1, u_last[j],
-                                      applied=applied[i] / per_u[j])
-                cmd[i] = float(c.relay_state) if relay_mode else u_last[j] * per_u[j]
-            u = u_last[j]
+            u = step_axis(c, sp, y, 1, 0, applied=applied[i] / per_u[j])
+            cmd[i] = float(c.relay_state) if relay_mode else u * per_u[j]
             SP[k, j], MEAS[k, j], TQ[k, j] = sp, y, u * per_u[j]
             ANG[k, j] = plant.angle[i] * RAD2DEG
             DIST[k, j] = plant.dist_acc[i] * RAD2DEG
@@ -130,7 +123,7 @@ def score_run(phase: Phase, logs):
 
 
 def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=None,
-                    command_timeout_s=None):
+                    command_timeout_s=None, match_input=True):
     """``phase`` under a live timeline: the plant node's and the controller node's timers
     fire when the timeline says, messages take its transport times, and both sides run
     the nodes' own logic (the controller's :class:`adrc_attitude.core.loop.ControlLoop`;
@@ -139,8 +132,11 @@ def run_phase_timed(phase: Phase, timeline, plant_cfg=None, plant_catch_up_s=Non
     node's), pausing only after a stall longer than ``plant_catch_up_s``, default the plant
     node's). The loop starts ``timeline.lead_s`` ahead of the schedule, holding the initial
     attitude, as the live graph does. Logged at the plant's ticks (the truth the live graph
-    publishes), on the schedule's time base, from its start."""
-    run = _TimedRun(phase, timeline, plant_cfg, plant_catch_up_s, command_timeout_s)
+    publishes), on the schedule's time base, from its start. ``match_input`` False: the
+    loop without its input match (an ablation). Many runs at once, compiled:
+    :func:`adrc_attitude.sim.timed_batch.run_batch_timed`."""
+    run = _TimedRun(phase, timeline, plant_cfg, plant_catch_up_s, command_timeout_s,
+                    match_input)
     handlers = (run.plant_tick, run.command_arrives, run.sample_arrives, run.controller_tick)
     while run.ev:
         t, kind, k = heapq.heappop(run.ev)
@@ -154,7 +150,8 @@ class _TimedRun:
     Events in time order: plant ticks (0), commands arriving at the plant (1), samples
     arriving at the controller (2), controller ticks (3)."""
 
-    def __init__(self, phase, timeline, plant_cfg, plant_catch_up_s, command_timeout_s):
+    def __init__(self, phase, timeline, plant_cfg, plant_catch_up_s, command_timeout_s,
+                 match_input=True):
         from sim_plant import Plant
         from sim_plant.drive import Drive
         from sim_plant.plant import COMMAND_TIMEOUT_S, MAX_CATCH_UP_S
@@ -174,7 +171,8 @@ class _TimedRun:
         self.plan_steps = 0 if self.relay_mode else ctrl.plan_steps
         self.loop = ControlLoop(self.controllers, cfg.dt_s, ctrl.feedback_timeout_s,
                                 hold_s=ctrl.actuator_hold_s, plan_steps=self.plan_steps,
-                                brake=(plant_cfg or phase.plant).loss_action == "brake")
+                                brake=(plant_cfg or phase.plant).loss_action == "brake",
+                                match=match_input)
         self.per_u = ctrl.torque_per_u_nm()
         self.initial = [plant.angle[i] * RAD2DEG for i in self.idx]
         self.sched = phase.schedule

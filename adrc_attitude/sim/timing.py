@@ -211,24 +211,6 @@ def draw_timeline(model: TimingModel, duration_s, dt_s, sensor_dt_s, seed=0):
                               len(ticks)), lead_s=lead)
 
 
-def tick_steps(model: TimingModel, n_periods, dt_s, seed=0):
-    """The controller's timer of ``model`` on whole control periods, for the simulators'
-    fixed-period loops (the batch simulator, and the scalar one replaying a campaign run):
-    per period, how many core steps its tick takes, 0 where no tick falls in it (the timer
-    is late and the plant holds the last command). A tick late by ``x`` periods fires in
-    period ``k + round(x)``, skips the slots it overran, and steps once per period since
-    the last tick, taking the sample on its last step (the node's StepClock and
-    sample_step rules). Transport times are not modelled here (the plant's sensor delay
-    stands in for them); :func:`draw_timeline` has the whole timing."""
-    tl = draw_timeline(model, n_periods * dt_s, dt_s, dt_s, seed)
-    p = np.unique(np.round((tl.tick_s - tl.lead_s) / dt_s).astype(np.int64))
-    p = p[(p >= 0) & (p < n_periods)]
-    out = np.zeros(n_periods, dtype=np.int64)
-    if len(p):
-        out[p] = np.diff(np.concatenate(([p[0] - 1], p)))
-    return out
-
-
 def _lateness(times, period):
     """Lateness of each tick of a timer on a ``period`` grid (rcl: late ticks skip slots).
     The grid's phase is where most ticks sit (the circular mean of their phases); a tick is

@@ -22,11 +22,11 @@ import re
 
 import numpy as np
 
-from adrc_attitude.sim.batch_sim import run_batch, score_batch
 from adrc_attitude.core.config import ControllerConfig, search_space
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.sim.phase import load_phase
-from adrc_attitude.sim.campaign import JOINT, JOINT_MILD, plant_for, summarise, ticks_for
+from adrc_attitude.sim.campaign import (JOINT, JOINT_MILD, plant_for, score_runs, summarise,
+                                        timeline_for)
 from adrc_attitude.sim.scoring import switching_floor_per_s
 
 HELD_OUT_OFFSET = 50_000          # held-out designs draw from seeds this far away
@@ -97,31 +97,23 @@ def _finite(x, fallback):
 
 @dataclass(frozen=True)
 class Prepared:
-    """A design made ready for a phase: every run's plant and controller ticks. They do
-    not depend on the candidates, so a study builds them once (:func:`prepare`)."""
+    """A design made ready for a phase: every run's plant and timeline. They do not
+    depend on the candidates, so a study builds them once (:func:`prepare`)."""
 
     plants: list
-    ticks: np.ndarray        # (steps, runs) core steps per period, or None: ideal timing
+    timelines: list          # per run: a Timeline, or None (ideal periods)
     kinds: tuple = ()        # per run: "nominal", "mild" or "wide"
 
 
 def prepare(phase, runs, timing=None) -> Prepared:
-    """The plants and ticks of ``runs`` on ``phase``. With a
-    :class:`adrc_attitude.sim.timing.TimingModel`, each run's controller ticks are drawn from
-    it (with the run's seed) instead of from the design's ``late`` factor."""
+    """The plants and timelines of ``runs`` on ``phase``. With a
+    :class:`adrc_attitude.sim.timing.TimingModel`, every run's timeline is drawn from it
+    (with the run's seed) instead of from the design's ``late`` factor
+    (:func:`adrc_attitude.sim.campaign.timeline_for`)."""
     plants = [plant_for(phase, r.factors, r.seed) for r in runs]
-    steps = int(round(phase.schedule.duration_s / phase.controller.core.dt_s))
-    if timing is not None:
-        from adrc_attitude.sim.timing import tick_steps
-        ticks = [tick_steps(timing, steps, phase.controller.core.dt_s, r.seed) for r in runs]
-    else:
-        ticks = [ticks_for(phase, r.factors, r.seed) for r in runs]
-    one = None
-    if any(t is not None for t in ticks):
-        one = np.stack([np.ones(steps, dtype=np.int64) if t is None else t for t in ticks],
-                       axis=1)
+    timelines = [timeline_for(phase, r.factors, r.seed, timing) for r in runs]
     kinds = tuple("wide" if r.wide else ("mild" if r.factors else "nominal") for r in runs)
-    return Prepared(plants, one, kinds)
+    return Prepared(plants, timelines, kinds)
 
 
 def evaluate(phase, candidates, runs, progress=None, timing=None):
@@ -133,11 +125,9 @@ def evaluate(phase, candidates, runs, progress=None, timing=None):
     plants = prep.plants
     kinds = prep.kinds
     n = len(plants)
-    ts = None if prep.ticks is None else np.tile(prep.ticks, (1, len(candidates)))
     ctrls = [c for c in candidates for _ in range(n)]
-    lg = run_batch(phase, plants * len(candidates), ctrls, record_u=True, record_relay=True,
-                   dtype=np.float32, tick_steps=ts, progress=progress)
-    scores = score_batch(phase, lg)
+    scores = score_runs(phase, plants * len(candidates), ctrls,
+                        list(prep.timelines) * len(candidates), record=True, progress=progress)
     floor = phase_floor(phase)
     limit = phase.scoring.settle_limit_s
     out = []

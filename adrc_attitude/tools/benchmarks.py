@@ -5,7 +5,8 @@ offline simulator runs, measured now, written to BENCHMARKS.md with the machine 
 
 - the controller step per axis, every variant, beside the PyPI ``adrc`` package's LADRC
   (if installed), timed in blocks of 100 (median and p99 of the block means, us);
-- the offline simulator, scalar and batch: axis-steps per second and the batch/scalar ratio;
+- the offline simulator, scalar and batch: axis-steps per second and the batch/scalar ratio,
+  at ideal periods and under the live timing model (the node's loop, ``timed``);
 - the ROS loop at 100, 500 and 1000 Hz (:mod:`adrc_attitude.tools.loop_bench`), the
   recorder's limit (:mod:`adrc_attitude.tools.recorder_bench`), peak memory;
 - growth with axes, batch size and run length; a profile of the batch step (pyinstrument);
@@ -121,6 +122,32 @@ def batch_rate(phase, runs, kind=None):
     return n / el, el
 
 
+LIVE_TIMING = "timing_live_tails.json"     # the timed rows' model (config/)
+
+
+def _timelines(phase, runs):
+    from adrc_attitude.sim.timing import TimingModel, draw_timeline
+    model = TimingModel.from_json(CONFIG / LIVE_TIMING)
+    dt = phase.controller.core.dt_s
+    return [draw_timeline(model, phase.schedule.duration_s, dt, 1.0 / phase.plant.sensor_rate_hz,
+                          seed=s) for s in range(runs)]
+
+
+def timed_rates(phase, tls, kind=None):
+    """Axis-steps per second of the timed scalar simulator (one run, ``tls[0]``) and of
+    the timed batch (``len(tls)`` runs, a seed each), the node's loop under live timing."""
+    from adrc_attitude.sim.timed_batch import run_batch_timed
+    ph = with_controller(phase, kind) if kind else phase
+    n = len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
+    t0 = time.perf_counter()
+    run_phase(ph, timeline=tls[0])
+    scalar = n / (time.perf_counter() - t0)
+    cfgs = [replace(ph.plant, seed=i) for i in range(len(tls))]
+    t0 = time.perf_counter()
+    run_batch_timed(ph, tls, cfgs, dtype=np.float32)
+    return scalar, n * len(tls) / (time.perf_counter() - t0)
+
+
 def scalar_rate(phase, kind=None):
     ph = with_controller(phase, kind) if kind else phase
     t0 = time.perf_counter()
@@ -172,7 +199,9 @@ def batch_section(phase, runs):
     # variant carries that
     scalar_rate(phase, CONTROLLER_TYPES[0])
     batch_rate(phase, 16, CONTROLLER_TYPES[0])
-    best = {k: [0.0, 0.0, 0.0] for k in CONTROLLER_TYPES}
+    tls = _timelines(phase, runs)
+    timed_rates(phase, tls[:16], CONTROLLER_TYPES[0])
+    best = {k: [0.0] * 5 for k in CONTROLLER_TYPES}
     for _ in range(REPEAT):
         for kind in CONTROLLER_TYPES:
             s_rate, _ = scalar_rate(phase, kind)
@@ -182,10 +211,13 @@ def batch_section(phase, runs):
                 one, _el = batch_rate(phase, runs, kind)
             finally:
                 set_threads(os.cpu_count() or 1)
-            best[kind] = [max(x, y) for x, y in zip(best[kind], (s_rate, b_rate, one))]
+            rates = (s_rate, b_rate, one) + timed_rates(phase, tls, kind)
+            best[kind] = [max(x, y) for x, y in zip(best[kind], rates)]
     return [{"controller": k, "scalar_axis_steps_s": s, "batch_axis_steps_s": b,
-             "batch_over_scalar": b / s, "batch_one_thread_axis_steps_s": one}
-            for k, (s, b, one) in best.items()]
+             "batch_over_scalar": b / s, "batch_one_thread_axis_steps_s": one,
+             "timed_scalar_axis_steps_s": ts, "timed_batch_axis_steps_s": tb,
+             "timed_batch_over_timed_scalar": tb / ts}
+            for k, (s, b, one, ts, tb) in best.items()]
 
 
 def tune_section(quick=False, trials=40):
@@ -372,9 +404,14 @@ def _measure_sims(res, args):
     per_kind = [(r["controller"], r["scalar_axis_steps_s"], r["batch_axis_steps_s"],
                  r["batch_over_scalar"]) for r in batch_rows]
     one_thread = {r["controller"]: r["batch_one_thread_axis_steps_s"] for r in batch_rows}
-    for kind, s_rate, b_rate, ratio in per_kind:
-        print(f"batch {kind:<10} {B} runs: {b_rate:,.0f} axis-steps/s, scalar {s_rate:,.0f}: "
-              f"x{ratio:.0f}", flush=True)
+    for r in batch_rows:
+        print(f"batch {r['controller']:<10} {B} runs: {r['batch_axis_steps_s']:,.0f} "
+              f"axis-steps/s, scalar {r['scalar_axis_steps_s']:,.0f}: "
+              f"x{r['batch_over_scalar']:.0f}; timed {r['timed_batch_axis_steps_s']:,.0f}, "
+              f"timed scalar "
+              f"{r['timed_scalar_axis_steps_s']:,.0f}: x{r['timed_batch_over_timed_scalar']:.0f}",
+              flush=True)
+    res.timed = batch_rows
     kern = kernel_section()
     for name in ("cold", "warm"):
         print(f"kernels {name}: ready {kern[name]['import_and_warm_s']:.2f} s after the "
@@ -486,6 +523,18 @@ def _md_sims(res):
            "The batch runs each run's control periods in one compiled loop "
            "(`adrc_attitude/sim/batch_kernel.py`) over the kernels the scalar simulator calls "
            "once per period from Python; the two agree bit for bit (test/test_batch.py)."]
+    md += ["", f"## Timed: the node's loop under the live timing model (`config/{LIVE_TIMING}`, "
+           f"a timeline per run; {B} runs, same rounds)", "",
+           "| controller | timed scalar [axis-steps/s] | timed batch [axis-steps/s] | "
+           "timed batch / timed scalar | timed batch / scalar at ideal periods |",
+           "|---|---|---|---|---|"]
+    md += [f"| {r['controller']} | {r['timed_scalar_axis_steps_s']:,.0f} | "
+           f"{r['timed_batch_axis_steps_s']:,.0f} | {r['timed_batch_over_timed_scalar']:.0f} | "
+           f"{r['timed_batch_axis_steps_s'] / r['scalar_axis_steps_s']:.1f} |" for r in res.timed]
+    md += ["", "The timed batch (`adrc_attitude/sim/timed_kernel.py`) runs every event of a "
+           "run (both timers' ticks, each sample and command in flight, the plant integrated "
+           "to each) in one compiled loop; each run equals the timed scalar run bit for bit "
+           "(test/test_timed_batch.py)."]
     return md
 
 

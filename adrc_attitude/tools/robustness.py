@@ -23,7 +23,7 @@ import numpy as np
 from adrc_attitude.sim.batch_sim import scalar_phase
 from adrc_attitude.sim.campaign import (COMPARATORS, JOINT, JOINT_MILD, JOINTS, SWEEPS,
                                         design_runs, plant_for, run_group, summarise,
-                                        ticks_for)
+                                        timeline_for)
 from adrc_attitude.tools.benchmarks import machine
 from adrc_attitude.cli import run_main
 from adrc_attitude.sim.phase import GAINS, PhaseFileError, comparator_file, config_dir, load_phase
@@ -238,7 +238,7 @@ def replay(run_id: str, runs_json: pathlib.Path):
                             rec["controller"])
     plant = plant_for(phase, rec["factors"], rec["seed"])
     scores = score_run(phase, run_phase(scalar_phase(phase, plant, phase.controller.core),
-                                        tick_steps=ticks_for(phase, rec["factors"], rec["seed"])))
+                                        timeline=timeline_for(phase, rec["factors"], rec["seed"])))
     got = summarise(scores)
     print(f"run {run_id}: {rec['design']} factors {rec['factors']} seed {rec['seed']}")
     for k in ("passed", "settle_s", "overshoot_deg", "ss_error_deg"):

@@ -97,8 +97,9 @@ def build_parser():
                         "controller's relay output; default: the file's)")
     add_gains_argument(p, "the phase file's own gains: the search starts from them")
     p.add_argument("--timing", metavar="FILE.json",
-                   help="controller ticks drawn from this timing model (the `timing` tool "
-                        "writes one from live recordings) instead of the design's late factor")
+                   help="every run under a timeline drawn from this timing model (the "
+                        "`timing` tool writes one from live recordings), in the node's loop, "
+                        "instead of the design's late factor")
     p.add_argument("--run-dir", default="runs/tune", metavar="DIR",
                    help="folder of the default storage and output (default runs/tune)")
     p.add_argument("--quiet", action="store_true", help="no progress line")
