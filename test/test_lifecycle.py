@@ -286,3 +286,24 @@ def test_a_plain_start_is_active():
     finally:
         op.close()
         assert stop(ctrl) == 0
+
+
+@pytest.mark.parametrize("shut_down, code", [(True, 0), (False, 1)])
+def test_a_signal_while_a_node_starts_ends_it_cleanly(shut_down, code):
+    """A SIGINT that lands while a node is still being built shuts the context down under
+    it (rclpy's handler), and the next call into rcl raises: the process then ends with 0
+    and no traceback, as after a stop. The same error with the context still up is a real
+    fault: a traceback and exit 1."""
+    script = ("import rclpy, sys\n"
+              "from adrc_attitude.base.ros import spin_node\n"
+              "def factory():\n"
+              f"    if {shut_down}:\n"
+              "        rclpy.shutdown()\n"
+              "    raise RuntimeError('publisher context is invalid')\n"
+              "sys.exit(spin_node(factory))\n")
+    env = ros_env(next_domain_id())
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
+    r = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == code, r.stderr
+    assert ("Traceback" in r.stderr) == (code != 0), r.stderr

@@ -176,6 +176,10 @@ def spin_node(factory, args=None, until=None):
         except ParameterError as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
+        except Exception:
+            if rclpy.ok():
+                raise
+            return 0        # interrupted while starting (the context went with the signal)
         ex = make_executor()
         ex.add_node(node)
         # what start-up allocated stays: keep it out of the cyclic GC's scans, so a
@@ -199,5 +203,9 @@ def spin_node(factory, args=None, until=None):
     finally:
         if node is not None:
             node.destroy_node()
-        rclpy.try_shutdown()
+        try:
+            rclpy.try_shutdown()
+        except Exception:   # rclpy's signal handler shut the context down meanwhile
+            if rclpy.ok():
+                raise
     return 0
