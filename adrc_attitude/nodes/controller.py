@@ -377,6 +377,8 @@ class ControllerNode(ManagedNode):
 
     # --- the loop ----------------------------------------------------------------------
     def on_tick(self):
+        if self.timer is None:
+            return          # queued before deactivate destroyed the timer: nothing more is sent
         now = time.monotonic()
         if self._last_tick is not None:
             period = now - self._last_tick
@@ -400,7 +402,7 @@ class ControllerNode(ManagedNode):
             self.stale = not self.loop.fresh(now)
             self._publish([0.0] * n, [0] * n)
             return
-        # staleness, resume, catch-up of late ticks, one correction per sample: core/loop_kernel.py
+        # staleness, resume, catch-up, one correction per sample: core/loop_kernel.py
         us = self.loop.tick(now, [self.setpoint.get(a, 0.0) for a in self.axes])
         if us is None:
             if not self.stale:
