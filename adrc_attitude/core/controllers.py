@@ -144,15 +144,6 @@ class AxisController:
         where there is one, integrates what was applied."""
         K.hold(self.p, self.s, float(u))
 
-    def braked_u(self, tau_s: float) -> float:
-        """The input a drive braking the axis applies, as this controller's observer
-        estimates it: its rate loop ``-rate / (a_c tau_s)`` at full authority (normalised);
-        0 for a controller with no observer to tell."""
-        if self.kind not in OBSERVERS:
-            return 0.0
-        u = -float(self.s[K.S_Z2]) / (self.cfg.a_c_deg_s2 * tau_s)
-        return 1.0 if u > 1.0 else (-1.0 if u < -1.0 else u)
-
     def plan(self, setpoint_deg: float, n: int):
         """The commands of the next ``n`` periods (the last one first) as this controller
         predicts them with no new sample: the plan a drive follows through a stall."""

@@ -71,9 +71,9 @@ class ControlLoop:
         self.controllers = list(controllers)
         na = len(self.controllers)
         self.hold_steps = hold_periods(hold_s, dt_s)
-        self.g, self.c, self.A = L.new_state(na, dt_s, feedback_timeout_s, self.hold_steps,
-                                             int(plan_steps), brake, match)
-        self.A[:, L.A_USES_APPLIED] = [c.uses_applied for c in self.controllers]
+        self.g, self.c, self.A = L.new_state(
+            na, dt_s, feedback_timeout_s, self.hold_steps, int(plan_steps), brake, match,
+            uses_applied=[c.uses_applied for c in self.controllers])
         # the controllers' vectors become rows of the loop's arrays
         self.P = np.ascontiguousarray([c.p for c in self.controllers]).reshape(na, -1)
         self.S = np.ascontiguousarray([c.s for c in self.controllers]).reshape(na, -1)

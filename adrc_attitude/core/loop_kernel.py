@@ -317,8 +317,9 @@ def warm():
 
 
 def new_state(na, dt_s, feedback_timeout_s, hold_steps, plan_steps, brake, match,
-              lazy_plan=False):
-    """Fresh ``(g, c, A)`` of a loop of ``na`` axes (``hold_steps`` None: held for ever)."""
+              lazy_plan=False, uses_applied=False):
+    """Fresh ``(g, c, A)`` of a loop of ``na`` axes (``hold_steps`` None: held for ever;
+    ``uses_applied``: per axis, or for all, the observer integrates the drive's report)."""
     import numpy as np
     c = np.zeros(NC)
     c[C_DT], c[C_MAX_CATCH_UP], c[C_TIMEOUT] = dt_s, MAX_CATCH_UP, feedback_timeout_s
@@ -331,4 +332,5 @@ def new_state(na, dt_s, feedback_timeout_s, hold_steps, plan_steps, brake, match
     g[G_STALE], g[G_SAMPLE_STEP] = 1.0, -1.0
     A = np.zeros((na, NA))
     A[:, A_USED] = A[:, A_M_STAMP] = A[:, A_M_TAKEN] = math.nan
+    A[:, A_USES_APPLIED] = uses_applied
     return g, c, A

@@ -84,8 +84,8 @@ def _loops(phase, controller_cfgs, plant_cfgs, na, relay_mode):
         steps = 0 if relay_mode else sec.plan_steps
         g, c, a = L.new_state(na, cc.dt_s, ctrl.feedback_timeout_s,
                               hold_periods(ctrl.actuator_hold_s, cc.dt_s), steps,
-                              pc.loss_action == "brake", True, lazy_plan=True)
-        a[:, L.A_USES_APPLIED] = uses_applied(cc)
+                              pc.loss_action == "brake", True, lazy_plan=True,
+                              uses_applied=uses_applied(cc))
         G0.append(g)
         LC.append(c)
         A0.append(a)
