@@ -39,6 +39,7 @@ setup(
             "plant = sim_plant.plant_node:main",
             "bench = adrc_attitude.tools.bench:entry",
             "recorder = adrc_attitude.nodes.recorder:main",
+            "mirror = adrc_attitude.nodes.mirror:main",
             "report = adrc_attitude.tools.report:entry",
             "replay = adrc_attitude.nodes.replay:entry",
             "rerun = adrc_attitude.tools.rerun:entry",

@@ -22,8 +22,8 @@ from support import PHASE_FILES, ROOT, next_domain_id, params_args
 pytestmark = pytest.mark.live
 
 PHASE3 = [p for p in PHASE_FILES if "phase3" in p.name][0]
-EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "report", "replay",
-               "rerun", "simulate", "compare", "phase-plane", "robustness", "timing",
+EXECUTABLES = ("controller", "plant", "sequencer", "bench", "recorder", "mirror", "report",
+               "replay", "rerun", "simulate", "compare", "phase-plane", "robustness", "timing",
                "live-acceptance", "tune", "benchmarks", "ablation")
 
 
@@ -313,6 +313,79 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     # while its receive times show the pause
     assert gaps["/controller/state"]["longest_gap_ms"] > 500
     assert rosbags_counts(tmp_path / "bag") == {t: n for t, n in counts.items() if n}
+
+
+def test_the_loop_talks_on_hidden_topics_that_the_mirror_copies(tmp_path, ros_context):
+    """The recorded graph as the bench starts it: the plant and the controller exchange
+    their messages on ``/_loop/...`` (adrc_attitude/base/topics.py), which only they, the
+    recorder and the mirror read; a plain subscriber to the public names (an operator's
+    ``ros2 topic echo``) gets the mirror's copies, every one of them numbered in turn; the bag
+    holds the loop's own messages under the public names and no copy."""
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.qos import QoSProfile, qos_profile_sensor_data
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64MultiArray
+    from adrc_attitude.base.topics import LOOP_NS, MIRROR_NODE
+    from adrc_attitude.recording.read import read_bag
+    from adrc_attitude.recording.seq import parse_label
+    ctx = ros_context()
+    domain = ctx.get_domain_id()
+    env = processes.ros_env(domain)
+    args = ["--ros-args", "--params-file", str(PHASE3)]
+    node = Node("operator", context=ctx)
+    got = {"js": [], "cmd": [], "state": []}
+    # best effort as the sensor-data profile, deep enough that this process's own pauses
+    # lose nothing: every copy is counted
+    deep = QoSProfile(depth=2000, reliability=qos_profile_sensor_data.reliability)
+    node.create_subscription(JointState, "turntable/joint_states",
+                             lambda m: got["js"].append(parse_label(m.header.frame_id)), deep)
+    node.create_subscription(Float64MultiArray, "turntable/effort_command",
+                             lambda m: got["cmd"].append(parse_label(m.layout.dim[-1].label)),
+                             deep)
+    node.create_subscription(Float64MultiArray, "controller/state",
+                             lambda m: got["state"].append(parse_label(m.layout.dim[-1].label)),
+                             QoSProfile(depth=2000))
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    procs = processes.start_graph(env, args, bag_dir=tmp_path / "bag")
+    try:
+        assert set(procs) == {"recorder", "mirror", "plant", "controller"}
+        bench.wait_until_controlling(domain, procs, 30.0)
+        # the mirror looks for readers of its copies every 0.5 s: the first copies come
+        # once it has seen this node's and its own reader has matched the loop's writers
+        t_end = time.monotonic() + 20.0
+        while not all(got.values()) and time.monotonic() < t_end:
+            ex.spin_once(timeout_sec=0.01)
+        t_end = time.monotonic() + 2.0
+        while time.monotonic() < t_end:
+            ex.spin_once(timeout_sec=0.01)
+        who = {t: sorted({i.node_name for i in node.get_publishers_info_by_topic(t)})
+               for t in ("/turntable/joint_states", "/turntable/effort_command",
+                         LOOP_NS + "/turntable/joint_states",
+                         LOOP_NS + "/turntable/effort_command", LOOP_NS + "/controller/state")}
+        readers = sorted({i.node_name for i in node.get_subscriptions_info_by_topic(
+            LOOP_NS + "/turntable/effort_command")})
+    finally:
+        ex.shutdown()
+        node.destroy_node()
+        for name in sorted(procs, key=lambda n: n == "recorder"):
+            processes.stop(procs[name])
+    print("publishers:", who, "; readers of the loop's commands:", readers)
+    assert who["/turntable/joint_states"] == [MIRROR_NODE]
+    assert who["/turntable/effort_command"] == [MIRROR_NODE]
+    assert who[LOOP_NS + "/turntable/joint_states"] == ["plant"]
+    assert who[LOOP_NS + "/turntable/effort_command"] == ["controller"]
+    assert who[LOOP_NS + "/controller/state"] == ["controller"]
+    assert readers == sorted(["plant", "recorder_reader", MIRROR_NODE + "_reader"])
+    # 2 s and more at 500 Hz of copies, every message of the loop's from the first, in order
+    for k, n in got.items():
+        assert len(n) > 500 and n == list(range(n[0], n[0] + len(n))), (k, len(n), n[:3])
+    _, counts, gaps = read_bag(tmp_path / "bag")
+    assert not [t for t in counts if t.startswith(LOOP_NS)], sorted(counts)
+    for t in ("/turntable/joint_states", "/turntable/effort_command", "/controller/state"):
+        q = gaps[t]["sequence"]
+        assert counts[t] > 500 and q["duplicates"] == 0, (t, counts[t], q)
 
 
 def children(pid):

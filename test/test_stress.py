@@ -4,7 +4,9 @@
 turntable's topics and are SIGKILLed one after another, half of them on the project's Fast
 DDS profile and half on Fast DDS's default one (adrc_attitude/tools/stress.py). Run once,
 no retry. With the shared-memory profile this froze the controller's and the plant's sends
-for 2.0-3.0 s (docs/ros_contract.md, "Transport")."""
+for 2.0-3.0 s, and a default-profile bystander still did now and then on UDP
+(docs/ros_contract.md, "Transport"); on the bench the bystanders read the mirror's copies
+of the loop's topics ("Isolation")."""
 import pathlib
 
 import pytest
@@ -46,6 +48,7 @@ def test_bystanders_killed_during_a_hold_never_stall_the_loop(tmp_path):
     assert sent["/turntable/effort_command"] <= COMMAND_TIMEOUT_S * 1e3, sent
     assert sent["/controller/state"] <= COMMAND_TIMEOUT_S * 1e3, sent
     assert live["passed"], (live.get("reasons"), live.get("steps"))
+    assert live["loop"].get("cpu_mirror_pct") is not None, live["loop"]   # the bench's layout
     # the nodes say how they are scheduled: at priority where this user may raise it
     wire, _, _ = read_bag(pathlib.Path(live["run_dir"]) / "bag")
     for node in ("controller", "plant"):

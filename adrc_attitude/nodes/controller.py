@@ -30,6 +30,7 @@ from adrc_attitude.base.managed import ManagedNode
 from adrc_attitude.base.ros import (declare, declare_from, declare_realtime, param_value,
                                     spin_node, values_of)
 from adrc_attitude.base.axes import AXES
+from adrc_attitude.base.topics import MIRROR_NODES
 
 RAD2DEG = 180.0 / math.pi
 NODE_DOCS = {
@@ -53,7 +54,8 @@ RANGES = {"rate_hz": (1.0, 10000.0), "u_max": (0.0, 1.0), "h0": (0.0, 1.0),
 SETPOINT_FLOOD_HZ = 200    # setpoints/s above which diagnostics warn of a flood
 DIAG_WINDOW_S = 2.0        # levels come from rates over this recent window
 FAULT_REPORT_S = 0.1       # a fault is reported at once, at most this often
-RECORDERS = ("recorder", "recorder_reader", "rosbag2_recorder")   # nodes that only record
+# nodes that only record or mirror (base/topics.py)
+RECORDERS = ("recorder", "recorder_reader", "rosbag2_recorder") + MIRROR_NODES
 STAMP_CLOCK_S = 1.0        # feedback stamped up to this long ago is dated by its stamp
 STATE_HISTORY_S = 2.0      # controller/state keeps this much history for a stalled reader
 # One row per axis per control tick. setpoint_deg and measured_deg are the inputs the core
@@ -536,9 +538,9 @@ class ControllerNode(ManagedNode):
         if not self.active:
             self._publish_idle_status()
             return
-        # relay commands go out while a node other than a recorder subscribes (a plant in
-        # relay mode, an operator's echo): for a recording they would repeat the relay
-        # column of controller/state, at the cost of 500 messages a second to record
+        # relay commands go out while a node other than a recorder or the mirror subscribes
+        # (a plant in relay mode, an operator's echo of an unmirrored loop): for a recording
+        # they would repeat the relay column of controller/state, at 500 messages a second
         self._relay_listened = any(i.node_name not in RECORDERS for i in
                                    self.get_subscriptions_info_by_topic(self.pub_relay.topic_name))
         st = DiagnosticStatus(name="adrc_attitude: controller", hardware_id="turntable")

@@ -10,9 +10,11 @@ import subprocess
 import sys
 import time
 
+from adrc_attitude.base.topics import loop_remaps
+
 EXECUTABLES = {"plant": "sim_plant.plant_node", "controller": "adrc_attitude.nodes.controller",
                "sequencer": "adrc_attitude.nodes.sequencer",
-               "recorder": "adrc_attitude.nodes.recorder"}
+               "recorder": "adrc_attitude.nodes.recorder", "mirror": "adrc_attitude.nodes.mirror"}
 
 
 def command_for(exe):
@@ -59,18 +61,25 @@ def start(name, ros_args, env, stderr=subprocess.PIPE, **popen):
 
 
 def start_graph(env, ros_args, bag_dir=None, plant_args=(), controller_args=(),
-                recorder_wait_s=0.0):
+                recorder_wait_s=0.0, isolated=True):
     """The recorded graph: the recorder (into ``bag_dir``, where given) first, then the
-    plant and the controller, each with ``ros_args`` and its own extra arguments.
-    ``{name: Popen}``; if one fails to start, the ones already started are stopped."""
+    mirror, the plant and the controller, each with ``ros_args`` and its own extra
+    arguments. ``isolated``: the plant and the controller exchange their messages on the
+    loop's hidden topics, which the mirror republishes on the public names
+    (adrc_attitude/base/topics.py); without it they use the public names themselves, and no
+    mirror runs. ``{name: Popen}``; if one fails to start, the ones already started are
+    stopped."""
     procs = {}
+    remaps = loop_remaps() if isolated else []
     try:
         if bag_dir is not None:
             procs["recorder"] = start("recorder", ["--ros-args", "-p", f"output_dir:={bag_dir}"],
                                       env)
             time.sleep(recorder_wait_s)
-        procs["plant"] = start("plant", [*ros_args, *plant_args], env)
-        procs["controller"] = start("controller", [*ros_args, *controller_args], env)
+        if isolated:
+            procs["mirror"] = start("mirror", [], env)
+        procs["plant"] = start("plant", [*ros_args, *plant_args, *remaps], env)
+        procs["controller"] = start("controller", [*ros_args, *controller_args, *remaps], env)
     except BaseException:
         for p in procs.values():
             stop(p)

@@ -28,11 +28,28 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
 from adrc_attitude.base.ros import declare, spin_node, values_of
+from adrc_attitude.base.topics import MIRROR_NODES, public_name
 
 
 def message_class(type_name):
     pkg, sub, name = type_name.split("/")
     return getattr(importlib.import_module(f"{pkg}.{sub}"), name)
+
+
+# 2 s of every topic at a bench run's highest rate (500 Hz) and more
+READER_DEPTH = 4000
+
+
+def reader_qos(infos, depth):
+    """A reader's QoS that matches every publisher in ``infos``: reliable and transient-local
+    only where all of them offer it, ``depth`` deep."""
+    reliable = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
+    latched = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
+    return QoSProfile(depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE if reliable
+                      else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
+                      else DurabilityPolicy.VOLATILE)
 
 
 def qos_yaml(infos):
@@ -67,7 +84,8 @@ class RecorderNode(Node):
         self.wanted = set(v["topics"])
         out = v["output_dir"] or os.path.join("runs", time.strftime("bag-%Y%m%d-%H%M%S"))
         self.bag = BagWriter(out, chunk_size=v["chunk_size_bytes"])
-        self.subs = {}
+        self.subs = {}            # DDS topic -> (name in the bag, subscription)
+        self.names = {}           # name in the bag -> DDS topic
         self.pending = []         # (received, topic, data, sent) that came after a take began
         self.per_message = v["take_period_s"] == 0.0
         self.reader = None if self.per_message else Node(
@@ -81,10 +99,17 @@ class RecorderNode(Node):
 
     def discover(self):
         for topic, types in self.get_topic_names_and_types():
-            if topic in self.subs or (self.wanted and topic not in self.wanted):
+            # a loop topic is recorded under its public name (base/topics.py); its public
+            # copy, which only the mirror publishes, is left out: the bag holds the loop's own
+            name = public_name(topic)
+            if topic in self.subs or (self.wanted and name not in self.wanted):
                 continue
             infos = self.get_publishers_info_by_topic(topic)
-            if not infos:
+            if not infos or all(i.node_name in MIRROR_NODES for i in infos):
+                continue
+            if name in self.names:
+                self.get_logger().warn(f"not recording {topic}: {name} is recorded already",
+                                       throttle_duration_sec=10.0)
                 continue
             type_name = types[0]
             try:
@@ -94,30 +119,23 @@ class RecorderNode(Node):
                 self.get_logger().warn(f"not recording {topic}: {exc}",
                                        throttle_duration_sec=10.0)
                 continue
-            reliable = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
-            latched = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
-                          for i in infos)
-            # 4000: 2 s of every topic at a bench run's highest rate (500 Hz) and more
-            qos = QoSProfile(depth=4000,
-                             reliability=ReliabilityPolicy.RELIABLE if reliable
-                             else ReliabilityPolicy.BEST_EFFORT,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
-                             else DurabilityPolicy.VOLATILE)
-            self.bag.add_topic(topic, type_name, definition, qos_yaml(infos))
+            qos = reader_qos(infos, READER_DEPTH)
+            self.bag.add_topic(name, type_name, definition, qos_yaml(infos))
+            self.names[name] = topic
             if self.per_message:
                 # the EventsExecutor passes no message info: the callback's clock stamps it
-                self.subs[topic] = self.create_subscription(
-                    cls, topic, lambda m, t=topic: self.bag.write(t, m, time.time_ns()), qos,
-                    raw=True)
+                self.subs[topic] = (name, self.create_subscription(
+                    cls, topic, lambda m, t=name: self.bag.write(t, m, time.time_ns()), qos,
+                    raw=True))
             else:
-                self.subs[topic] = self.reader.create_subscription(cls, topic, _unused, qos,
-                                                                   raw=True)
+                self.subs[topic] = (name, self.reader.create_subscription(
+                    cls, topic, _unused, qos, raw=True))
 
     def take(self, cut_ns=None):
         """Write what arrived before now (or ``cut_ns``), oldest first."""
         cut = time.time_ns() if cut_ns is None else cut_ns
         got, later = [], []
-        for topic, sub in self.subs.items():
+        for topic, sub in self.subs.values():
             with sub.handle:
                 while True:
                     m = sub.handle.take_message(sub.msg_type, True)

@@ -304,7 +304,7 @@ def graph_section(runs=3, quick=False):
             spec = spec_from_bag(pathlib.Path(tmp) / "run" / "bag")
         bare = measure(spec, 2.0 if quick else phase.schedule.duration_s, domain)
         graph = {r: loop.get(f"cpu_{r}_pct") for r in ("plant", "controller", "recorder",
-                                                       "sequencer")}
+                                                       "mirror", "sequencer")}
         graph["total"] = round(sum(v for v in graph.values() if v is not None), 1)
         rows.append({"graph": graph, "bare": bare,
                      "ratio": round(graph["total"] / bare["total"], 2) if bare["total"]
@@ -659,18 +659,20 @@ def _md_recorder_and_graph(res):
                    f"{rec_cpu[1]['cpu_pct'] / rec_cpu[0]['cpu_pct']:.2f}."]
     if graph_rows:
         md += ["", "## The recorded graph against bare rclpy (phase 3 at 500 Hz)", "",
-               "Each pair: a bench run (plant, controller, recorder, sequencer over DDS, "
-               "CPU over the schedule, the sequencer's start-up included) and the bare-rclpy "
+               "Each pair: a bench run (plant, controller, recorder, mirror, sequencer over "
+               "DDS, CPU over the schedule, the sequencer's start-up included; the mirror "
+               "reads nothing while no one reads its copies) and the bare-rclpy "
                "graph of the same topics, QoS, rates and message sizes and the same executor, "
                "built from that run's recording, doing nothing "
                "(`python -m adrc_attitude.tools.bare_graph BAG`), measured as long.", "",
-               "| pair | graph: plant / controller / recorder / sequencer = total [% of a "
-               "core] | bare: plant / controller / recorder / sequencer = total | graph / "
+               "| pair | graph: plant / controller / recorder / mirror / sequencer = total "
+               "[% of a core] | bare: plant / controller / recorder / sequencer = total | "
+               "graph / "
                "bare |", "|---|---|---|---|"]
         for i, r in enumerate(graph_rows):
             g, b = r["graph"], r["bare"]
             md.append(f"| {i + 1} | {g['plant']} / {g['controller']} / {g['recorder']} / "
-                      f"{g['sequencer']} = {g['total']} | {b['plant']} / {b['controller']} / "
+                      f"{g.get('mirror')} / {g['sequencer']} = {g['total']} | {b['plant']} / {b['controller']} / "
                       f"{b['recorder']} / {b['sequencer']} = {b['total']} | {r['ratio']} |")
         ratios = sorted(r["ratio"] for r in graph_rows)
         md += ["", f"Targets: the graph at most 1.3 times the bare graph (median here "

@@ -261,7 +261,7 @@ def write(args, results, draws, model, wall_s):
            "reader, counts what the report counts):", "",
            "| phase | run | result | worst overshoot [deg] | worst steady-state error [deg] | "
            "late ticks | latest tick [ms late] | longest interval between sent commands / "
-           "states [ms] | CPU: controller / plant / recorder / sequencer [%] | "
+           "states [ms] | CPU: controller / plant / recorder / mirror / sequencer [%] | "
            "reliable lost | best effort recorded | rosbags agrees | recording |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, (_, rows) in results.items():
@@ -275,7 +275,8 @@ def write(args, results, draws, model, wall_s):
                       f"{ov:.4f} | {ss:.4f} | {lp.get('overruns')} | "
                       f"{live.get('worst_late_ms', float('nan')):.1f} | {_sent(live)} | "
                       f"{lp.get('cpu_controller_pct')} / {lp.get('cpu_plant_pct')} / "
-                      f"{lp.get('cpu_recorder_pct')} / {lp.get('cpu_sequencer_pct')} | "
+                      f"{lp.get('cpu_recorder_pct')} / {lp.get('cpu_mirror_pct')} / "
+                      f"{lp.get('cpu_sequencer_pct')} | "
                       f"{lost} | {100 * share:.2f} % | {same} | "
                       f"`{live.get('run_dir', live.get('error', ''))}` |")
     out = pathlib.Path(args.out)
@@ -347,7 +348,7 @@ def write_stress(args, results, wall_s):
                   f"{max(ss, default=float('nan')):.4f} | {max(cpu, default='-')} | "
                   f"{max(scpu, default='-')} |")
     md += ["", "| phase | run | result | longest interval between sent commands / states "
-           "[ms] | late ticks | CPU: controller / plant / recorder / sequencer [%] | "
+           "[ms] | late ticks | CPU: controller / plant / recorder / mirror / sequencer [%] | "
            "recording |", "|---|---|---|---|---|---|---|"]
     for name, (_, rows) in results.items():
         for i, (live, _) in enumerate(rows):
@@ -356,7 +357,7 @@ def write_stress(args, results, wall_s):
             md.append(f"| {name} | {i + 1} | {'PASS' if ok else 'FAIL'} | {_sent(live)} | "
                       f"{lp.get('overruns')} | {lp.get('cpu_controller_pct')} / "
                       f"{lp.get('cpu_plant_pct')} / {lp.get('cpu_recorder_pct')} / "
-                      f"{lp.get('cpu_sequencer_pct')} | "
+                      f"{lp.get('cpu_mirror_pct')} / {lp.get('cpu_sequencer_pct')} | "
                       f"`{live.get('run_dir', live.get('error', ''))}` |")
     kinds[args.stress] = "\n".join(md) + "\n"
     body = "\n".join(kinds[k] for k in KINDS if k in kinds)

@@ -20,6 +20,7 @@ import time
 
 import numpy as np
 
+from adrc_attitude.base.topics import loop_name
 from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, start_graph, stop
 from adrc_attitude.tools.bench import close_graph
 from adrc_attitude.sim.phase import config_dir
@@ -148,7 +149,9 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
             fields.extend(next((d.label.split(":", 1)[1].split(",") for d in m.layout.dim
                                 if d.label.startswith("field:")), ()))
         rows.append(m.data[:len(fields)] if fields else m.data)
-    node.create_subscription(Float64MultiArray, "controller/state", on_state,
+    # the loop's own state (the bench's layout, adrc_attitude/base/topics.py): read as the
+    # recorder reads it, not through the mirror
+    node.create_subscription(Float64MultiArray, loop_name("controller/state"), on_state,
                              QoSProfile(depth=2000))
     procs = {}
     tmp = tempfile.TemporaryDirectory(prefix="loop_bench_")

@@ -6,13 +6,14 @@ recorded phases under one of :data:`KINDS`; the suite runs one hold under ``kill
 
     python -m adrc_attitude.tools.stress bystander     # one bystander, until stopped
     python -m adrc_attitude.tools.stress freeze [--writer-profile P] [--bystander-profile P]
-        [--kills 25]       # a bare 500 Hz writer, bystanders killed under it: its gaps
+        [--kills 25] [--mirrored]   # a bare 500 Hz writer, bystanders killed under it: its gaps
 
 A bystander is what a test engineer's ``ros2 topic echo`` or plotting tool is to DDS: a
 plain rclpy node that reads the loop's topics (the sensor-data ones best-effort, the state
 reliable, depth 10) and does nothing with them. Half the bystanders of a run get the
 project's Fast DDS profile (as a tool started from ``scripts/enter.sh``), half Fast DDS's
-default one (as a tool started from a plain shell).
+default one (as a tool started from a plain shell). On the bench they read the mirror's
+copies of the loop's topics (docs/ros_contract.md, "Isolation").
 """
 import os
 import signal
@@ -182,19 +183,24 @@ print(json.dumps({"ticks": len(sent), "longest_gap_ms": round(float(d.max()) * 1
 """
 
 
-def freeze(writer_profile, bystander_profile, kills, domain_id):
+def freeze(writer_profile, bystander_profile, kills, domain_id, mirrored=False):
     """A bare writer of the loop's topics at 500 Hz on ``writer_profile``, and ``kills``
     bystanders on ``bystander_profile`` ("" : Fast DDS's defaults), one after another,
-    each SIGKILLed 0.3-1.5 s after its start: the writer's longest send gap (JSON)."""
+    each SIGKILLed 0.3-1.5 s after its start: the writer's longest send gap (JSON).
+    ``mirrored``: the writer sends on the loop's hidden names and the mirror node (on the
+    writer's profile) republishes them, as on the bench; the bystanders read the copies."""
     import json
     import random
-    from adrc_attitude.nodes.processes import ros_env
+    from adrc_attitude.base.topics import loop_remaps
+    from adrc_attitude.nodes.processes import ros_env, start, stop
     env = ros_env(domain_id)
     w_env = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=writer_profile)
     b_env = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=bystander_profile)
     rng = random.Random(kills)
     plan = [rng.uniform(0.3, 1.5) for _ in range(kills)]
-    w = subprocess.Popen([sys.executable, "-c", WRITER, str(sum(plan) + 1.3 * kills + 4.0)],
+    mirror = start("mirror", [], w_env, stderr=subprocess.DEVNULL) if mirrored else None
+    w = subprocess.Popen([sys.executable, "-c", WRITER, str(sum(plan) + 1.3 * kills + 4.0),
+                          *(loop_remaps() if mirrored else [])],
                          env=w_env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
                          text=True)
     time.sleep(2.0)
@@ -207,8 +213,11 @@ def freeze(writer_profile, bystander_profile, kills, domain_id):
         b.wait()
         time.sleep(0.3)
     out = json.loads(w.communicate()[0].strip().splitlines()[-1])
+    if mirror is not None:
+        stop(mirror)
     out.update(writer_profile=writer_profile or "(Fast DDS defaults)",
-               bystander_profile=bystander_profile or "(Fast DDS defaults)", kills=kills)
+               bystander_profile=bystander_profile or "(Fast DDS defaults)", kills=kills,
+               mirrored=mirrored)
     return out
 
 
@@ -227,6 +236,9 @@ def main(argv=None):
     f.add_argument("--bystander-profile", default="",
                    help="... of the bystanders (default: Fast DDS's own)")
     f.add_argument("--kills", type=int, default=25)
+    f.add_argument("--mirrored", action="store_true",
+                   help="the writer on the loop's hidden names, the mirror between it and "
+                        "the bystanders (as on the bench)")
     f.add_argument("--domain-id", type=int, default=None)
     args = p.parse_args(sys.argv[1:] if argv is None else argv)
     if args.what == "bystander":
@@ -234,7 +246,8 @@ def main(argv=None):
     if args.kills < 1:
         p.error("--kills must be >= 1")
     domain = args.domain_id if args.domain_id is not None else 40 + os.getpid() % 50
-    print(json.dumps(freeze(args.writer_profile, args.bystander_profile, args.kills, domain)))
+    print(json.dumps(freeze(args.writer_profile, args.bystander_profile, args.kills, domain,
+                            args.mirrored)))
     return 0
 
 

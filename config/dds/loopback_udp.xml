@@ -7,9 +7,10 @@
      lock (Fast DDS times such a lock out after 1 s, twice). With the shared-memory profile
      (deep_shm.xml) a bystander SIGKILLed while it read the turntable's topics froze the
      controller's and the plant's sends for 2.0-3.0 s. A participant that announces only a
-     UDP locator cannot block a writer by dying, and its own writers then send over UDP to
-     every reader, so no reader anywhere on the host (one on Fast DDS's default profile
-     included) can freeze the loop: docs/ros_contract.md, "Transport", with the counts.
+     UDP locator cannot block a writer by dying. A reader on Fast DDS's default profile
+     still announces a shared-memory port, which this profile cannot refuse (below): on the
+     bench such readers read the mirror's copies of the loop's topics, never the loop's own
+     writers (docs/ros_contract.md, "Transport" and "Isolation").
 
      The buffers: a reader's receive socket is where a stalled reader's best-effort data
      waits. 8 MB is asked for (the kernel grants at most net.core.rmem_max, and reports
