@@ -204,6 +204,34 @@ def test_a_port_whose_lock_someone_holds_stays_though_no_process_here_maps_it(tm
     assert sorted(os.listdir(tmp_path)) == []
 
 
+def test_a_dead_readers_port_goes_even_while_a_writer_maps_it(tmp_path):
+    """The mirror's janitor (remove_dead_ports): a port whose reader held its ``_el`` lock
+    and died goes once 1 s old, though a writer here may map it (every process that wrote
+    to the reader does); a held one, a young one, one a writer made that no reader has
+    opened (no ``_el``) and another domain's stay."""
+    import fcntl
+    from adrc_attitude.base.dds import domain_ports, remove_dead_ports
+    dead, held, young, unread = (f"fastrtps_port{domain_ports(7)[k]}" for k in (11, 13, 15, 17))
+    other = f"fastrtps_port{domain_ports(8)[11]}"
+    for name in (dead, held, young, other):
+        for f in (name, name + "_el", f"sem.{name}_mutex"):
+            (tmp_path / f).write_bytes(b"\0" * 64)
+    (tmp_path / unread).write_bytes(b"\0" * 64)
+    past = time.time() - 5.0
+    for name in (dead, held, unread, other):
+        os.utime(tmp_path / name, (past, past))
+    fd = os.open(tmp_path / (held + "_el"), os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        assert remove_dead_ports(7, shm_dir=str(tmp_path)) == [dead]
+    finally:
+        os.close(fd)
+    left = set(os.listdir(tmp_path))
+    assert not {dead, dead + "_el", f"sem.{dead}_mutex"} & left
+    assert {held, young, young + "_el", unread, other, other + "_el"} <= left
+    assert remove_dead_ports(7, shm_dir=str(tmp_path)) == [held]      # its lock is gone now
+
+
 def test_stale_segments_go_and_held_or_young_ones_stay(tmp_path):
     """A SIGKILLed participant's segment (``fastrtps_<16 hex>``, 4 MB under the deep
     profile) goes once it is old enough and nobody holds its lock; a held one and a young

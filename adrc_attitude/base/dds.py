@@ -94,6 +94,41 @@ def _mapped_here():
     return mapped
 
 
+def remove_dead_ports(domain_id, shm_dir=SHM_DIR, min_age_s=1.0):
+    """Remove the listening ports of ``domain_id`` whose reader died: its ``_el`` lock file
+    is there and no one holds the lock, and the port is at least ``min_age_s`` old.
+
+    Whoever writes next to a dead reader's port number (the next participant of that number
+    on Fast DDS's default profile) checks the old port's health first, for up to 1 s, twice,
+    and holds every send of its participant meanwhile. Removed, the port is made anew. Other
+    processes' mappings of it stay valid; a port with no ``_el`` file (made by a writer that
+    no reader has opened yet) is kept. Returns the names removed."""
+    if not os.path.isdir(shm_dir):
+        return []
+    now = time.time()
+    removed = []
+    for name in sorted({f"fastrtps_port{p}" for p in domain_ports(domain_id)}.intersection(
+            os.listdir(shm_dir))):
+        path = os.path.join(shm_dir, name)
+        try:
+            if now - os.stat(path).st_mtime < min_age_s or not os.path.exists(path + "_el"):
+                continue
+        except OSError:
+            continue
+        if not _lock_held(path + "_el"):
+            _remove_port(shm_dir, name)
+            removed.append(name)
+    return removed
+
+
+def _remove_port(shm_dir, name):
+    for f in (name, name + "_el", f"sem.{name}_mutex"):
+        try:
+            os.remove(os.path.join(shm_dir, f))
+        except OSError:
+            pass
+
+
 def remove_stale_shm(domain_id, shm_dir=SHM_DIR, min_age_s=MIN_AGE_S, segments=True):
     """Remove what SIGKILLed Fast DDS participants left in ``shm_dir``: the listening ports
     of ``domain_id`` and the segments (``fastrtps_<16 hex>``, 4 MB each under
@@ -125,10 +160,6 @@ def remove_stale_shm(domain_id, shm_dir=SHM_DIR, min_age_s=MIN_AGE_S, segments=T
             continue
         if _lock_held(path + "_el"):
             continue
-        for f in (name, name + "_el", f"sem.{name}_mutex"):
-            try:
-                os.remove(os.path.join(shm_dir, f))
-            except OSError:
-                pass
+        _remove_port(shm_dir, name)
         removed.append(name)
     return removed

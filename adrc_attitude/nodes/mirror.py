@@ -7,7 +7,8 @@ The controller and the plant exchange their messages under ``loop_namespace``
 reliability, durability and depth its publishers offer, and each message is published
 unchanged on the name without the namespace (``/_loop/turntable/joint_states`` ->
 ``/turntable/joint_states``), where ``ros2 topic echo`` and plotting tools find it. A tool
-that dies while it reads can stall only this node's writers, never the loop's.
+that dies while it reads can stall only this node's writers, never the loop's. The
+shared-memory port such a tool leaves is removed (``shm_clean_period_s``).
 
 A loop topic is read only while some node reads its public copy (looked for every
 ``discovery_period_s``), so with no one watching the mirror costs next to nothing. As the
@@ -19,6 +20,7 @@ import sys
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
+from adrc_attitude.base.dds import remove_dead_ports
 from adrc_attitude.base.ros import declare, spin_node, values_of
 from adrc_attitude.base.topics import LOOP_NS, MIRROR_NODE, public_name
 from adrc_attitude.base.typed import ParameterError
@@ -35,7 +37,10 @@ class MirrorNode(Node):
                 float_range=(0.001, 0.5))
         declare(self, "depth", 4000, "messages kept per topic between takes (a stalled "
                 "writer of this node's copies loses none of the loop's for 8 s at 500 Hz)")
-        v = values_of(self, ["loop_namespace", "discovery_period_s", "take_period_s", "depth"])
+        declare(self, "shm_clean_period_s", 0.5, "[s] how often the shared-memory ports of "
+                "dead readers on this domain are removed (0: never)", float_range=(0.0, 10.0))
+        v = values_of(self, ["loop_namespace", "discovery_period_s", "take_period_s", "depth",
+                             "shm_clean_period_s"])
         self.ns = "/" + v["loop_namespace"].strip("/")
         if self.ns == "/":
             raise ParameterError("loop_namespace", "must name a namespace (/_loop)",
@@ -51,6 +56,9 @@ class MirrorNode(Node):
         self.take_timer.cancel()            # until some node reads a copy
         self.create_timer(v["discovery_period_s"], self.discover)
         self.discover()
+        self.ports_removed = 0
+        if v["shm_clean_period_s"] > 0:
+            self.create_timer(v["shm_clean_period_s"], self.clean_ports)
         self.get_logger().info(f"mirroring {self.ns}/* on the public names")
 
     def discover(self):
@@ -89,6 +97,15 @@ class MirrorNode(Node):
             self.take_timer.reset()
         elif not reading and not self.take_timer.is_canceled():
             self.take_timer.cancel()
+
+    def clean_ports(self):
+        """A tool on Fast DDS's default profile that died left its shared-memory port: the
+        next one of its number would make every writer to it, the loop's included, wait on
+        the old port's health (base/dds.py ``remove_dead_ports``)."""
+        gone = remove_dead_ports(self.context.get_domain_id())
+        if gone:
+            self.ports_removed += len(gone)
+            self.get_logger().info(f"removed the ports of dead readers: {', '.join(gone)}")
 
     def take(self):
         for sub, pub, _ in self.pairs.values():
