@@ -672,8 +672,9 @@ def _md_recorder_and_graph(res):
         for i, r in enumerate(graph_rows):
             g, b = r["graph"], r["bare"]
             md.append(f"| {i + 1} | {g['plant']} / {g['controller']} / {g['recorder']} / "
-                      f"{g.get('mirror')} / {g['sequencer']} = {g['total']} | {b['plant']} / {b['controller']} / "
-                      f"{b['recorder']} / {b['sequencer']} = {b['total']} | {r['ratio']} |")
+                      f"{g.get('mirror')} / {g['sequencer']} = {g['total']} | {b['plant']} / "
+                      f"{b['controller']} / {b['recorder']} / {b['sequencer']} = {b['total']} | "
+                      f"{r['ratio']} |")
         ratios = sorted(r["ratio"] for r in graph_rows)
         md += ["", f"Targets: the graph at most 1.3 times the bare graph (median here "
                f"{ratios[len(ratios) // 2]}) and at most 60 % of one core (median "
