@@ -7,7 +7,7 @@ The controller and the plant exchange their messages under ``loop_namespace``
 reliability, durability and depth its publishers offer, and each message is published
 unchanged on the name without the namespace (``/_loop/turntable/joint_states`` ->
 ``/turntable/joint_states``), where ``ros2 topic echo`` and plotting tools find it. A tool
-that dies while it reads can stall only this node's writers, never the loop's. The
+that dies while it reads can stall this node's writers, not the loop's data writers. The
 shared-memory port such a tool leaves is removed (``shm_clean_period_s``).
 
 A loop topic is read only while some node reads its public copy (looked for every
@@ -49,14 +49,12 @@ class MirrorNode(Node):
         if self.depth < 1:
             raise ParameterError("depth", "must be at least 1", self.depth)
         self.pairs = {}           # loop topic -> [subscription or None, public publisher, qos]
-        self.copied = 0
         self.reader = Node(f"{self.get_name()}_reader", context=self.context,
                            start_parameter_services=False, enable_rosout=False)
         self.take_timer = self.create_timer(v["take_period_s"], self.take)
         self.take_timer.cancel()            # until some node reads a copy
         self.create_timer(v["discovery_period_s"], self.discover)
         self.discover()
-        self.ports_removed = 0
         if v["shm_clean_period_s"] > 0:
             self.create_timer(v["shm_clean_period_s"], self.clean_ports)
         self.get_logger().info(f"mirroring {self.ns}/* on the public names")
@@ -104,7 +102,6 @@ class MirrorNode(Node):
         the old port's health (base/dds.py ``remove_dead_ports``)."""
         gone = remove_dead_ports(self.context.get_domain_id())
         if gone:
-            self.ports_removed += len(gone)
             self.get_logger().info(f"removed the ports of dead readers: {', '.join(gone)}")
 
     def take(self):
@@ -119,7 +116,6 @@ class MirrorNode(Node):
                 if m is None:
                     break
                 pub.publish(m[0])
-                self.copied += 1
 
     def destroy_node(self):
         self.reader.destroy_node()

@@ -85,7 +85,7 @@ class RecorderNode(Node):
         out = v["output_dir"] or os.path.join("runs", time.strftime("bag-%Y%m%d-%H%M%S"))
         self.bag = BagWriter(out, chunk_size=v["chunk_size_bytes"])
         self.subs = {}            # DDS topic -> (name in the bag, subscription)
-        self.names = {}           # name in the bag -> DDS topic
+        self.names = set()        # the names in the bag
         self.pending = []         # (received, topic, data, sent) that came after a take began
         self.per_message = v["take_period_s"] == 0.0
         self.reader = None if self.per_message else Node(
@@ -121,7 +121,7 @@ class RecorderNode(Node):
                 continue
             qos = reader_qos(infos, READER_DEPTH)
             self.bag.add_topic(name, type_name, definition, qos_yaml(infos))
-            self.names[name] = topic
+            self.names.add(name)
             if self.per_message:
                 # the EventsExecutor passes no message info: the callback's clock stamps it
                 self.subs[topic] = (name, self.create_subscription(
