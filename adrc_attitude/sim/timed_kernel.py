@@ -26,7 +26,7 @@ PLANT_TICK, COMMAND, SAMPLE, TICK = 0, 1, 2, 3      # event kinds, in their orde
 # per run, from the driver: the loop's lead, its timers' ticks, the plant node's rules
 R_LEAD, R_N_EVENTS, R_CAP, R_STALL, R_TIMEOUT, R_BRAKE = range(6)
 NR = 6
-# per run, in the loop: integers and times
+# per run, in the loop: integers (I_DPL_READY: the rows of the drive's plan made) and times
 (I_PK, I_DEFERRED, I_SEG, I_LOGGED, I_DPL_READY) = range(5)
 F_T0, F_LAST_PLANT = range(2)
 
@@ -86,16 +86,18 @@ def _earlier(t, kind, k, t2, kind2, k2):
 
 
 @jit(inline=True)
-def _drive_plan(dv, dseed, dpl, lp, idx, per_u):
-    """The rows of the plan the drive follows, made from its seeds (the state and setpoint
-    of the tick that sent it): the command's values, each axis's prediction on its own."""
+def _drive_plan(dv, dseed, dpl, lp, idx, per_u, rows):
+    """Rows ``0 .. rows - 1`` of the plan the drive follows, made from its seeds (the state
+    and setpoint of the tick that sent it): the command's values, each axis's prediction on
+    its own. A prediction's first rows do not depend on how many follow, so the drive makes
+    only the rows it has reached (a plan is mostly left in its second row)."""
     ns = dseed.shape[1] - 1
-    tmp = np.empty(dpl.shape[0])
-    for m in range(dpl.shape[0]):
+    tmp = np.empty(rows)
+    for m in range(rows):
         dpl[m, :] = dv
     for j in range(idx.shape[0]):
         C.predict(lp[j], dseed[j, :ns], dseed[j, ns], tmp)
-        for m in range(dpl.shape[0]):
+        for m in range(rows):
             dpl[m, idx[j]] = tmp[m] * per_u[j]
 
 
@@ -108,9 +110,10 @@ def _run_to(w, iv, d, dv, dseed, dpl, lp, idx, per_u, k1, t0, h, coupled, relay_
     k = iv[I_PK]
     while k < k1:
         n, m = D.next_segment(d, k, k1, t0, h)
-        if m >= 1 and iv[I_DPL_READY] == 0:      # row 0 is the command itself
-            _drive_plan(dv, dseed, dpl, lp, idx, per_u)
-            iv[I_DPL_READY] = 1
+        if m >= 1 and m >= iv[I_DPL_READY]:      # row 0 is the command itself
+            rows = min(dpl.shape[0], max(m + 1, 2 * iv[I_DPL_READY]))
+            _drive_plan(dv, dseed, dpl, lp, idx, per_u, rows)
+            iv[I_DPL_READY] = rows
         for i in range(ss.shape[0]):
             if m == D.NOTHING:
                 ss[i, K.X_CMD] = 0.0
