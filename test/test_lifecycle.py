@@ -285,7 +285,8 @@ def test_a_plain_start_is_active():
         assert op.commands and all(u == [0.0, 0.0] for _, u in op.commands)
     finally:
         op.close()
-        assert stop(ctrl) == 0
+        rc = stop(ctrl)
+        assert rc == 0, f"exit {rc} on SIGINT; its stderr ends:\n{ctrl.stderr.read()[-2000:]}"
 
 
 @pytest.mark.parametrize("shut_down, code", [(True, 0), (False, 1)])
