@@ -90,7 +90,7 @@ def _drive_plan(dv, dseed, dpl, lp, idx, per_u, rows):
     """Rows ``0 .. rows - 1`` of the plan the drive follows, made from its seeds (the state
     and setpoint of the tick that sent it): the command's values, each axis's prediction on
     its own. A prediction's first rows do not depend on how many follow, so the drive makes
-    only the rows it has reached (a plan is mostly left in its second row)."""
+    only the rows it has reached."""
     ns = dseed.shape[1] - 1
     tmp = np.empty(rows)
     for m in range(rows):
