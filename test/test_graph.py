@@ -281,8 +281,9 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     env = processes.ros_env(domain)
     args = ["--ros-args", "--params-file", str(PHASE3)]
     procs = processes.start_graph(env, args, bag_dir=tmp_path / "bag")
+    env = processes.loop_env(env)           # the graph's own domain
     try:
-        bench.wait_until_controlling(domain, procs, 30.0)
+        bench.wait_until_controlling(int(env["ROS_DOMAIN_ID"]), procs, 30.0)
         seq = procs["sequencer"] = processes.start(
             "sequencer", args + ["-p", "wait_for_nodes:=[controller, recorder_reader]"], env)
         time.sleep(4.0)
@@ -315,18 +316,23 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     assert rosbags_counts(tmp_path / "bag") == {t: n for t, n in counts.items() if n}
 
 
-def test_the_loop_talks_on_hidden_topics_that_the_mirror_copies(tmp_path, ros_context):
-    """The recorded graph as the bench starts it: the plant and the controller exchange
-    their messages on ``/_loop/...`` (adrc_attitude/base/topics.py), which only they, the
-    recorder and the mirror read; a plain subscriber to the public names (an operator's
-    ``ros2 topic echo``) gets the mirror's copies, every one of them numbered in turn; the bag
-    holds the loop's own messages under the public names and no copy."""
+def test_the_loop_talks_on_its_own_domain_and_the_mirror_copies_it_out(tmp_path, ros_context):
+    """The recorded graph as the bench starts it: the plant, the controller and the recorder
+    on the loop's domain, where the plant and the controller exchange their messages on
+    ``/_loop/...`` (adrc_attitude/base/topics.py). On the public domain an operator finds
+    the mirror alone: a plain subscriber to the public names (``ros2 topic echo``) gets the
+    mirror's copies, every one numbered in turn, and /diagnostics; a setpoint it publishes
+    reaches the loop's domain. The bag holds the loop's own messages under the public names
+    and no copy."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    import rclpy
+    from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.qos import QoSProfile, qos_profile_sensor_data
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Float64MultiArray
-    from adrc_attitude.base.topics import LOOP_NS, MIRROR_NODE
+    from adrc_attitude.base.topics import LOOP_NS, MIRROR_NODE, loop_domain_id
     from adrc_attitude.recording.read import read_bag
     from adrc_attitude.recording.seq import parse_label
     ctx = ros_context()
@@ -334,7 +340,7 @@ def test_the_loop_talks_on_hidden_topics_that_the_mirror_copies(tmp_path, ros_co
     env = processes.ros_env(domain)
     args = ["--ros-args", "--params-file", str(PHASE3)]
     node = Node("operator", context=ctx)
-    got = {"js": [], "cmd": [], "state": []}
+    got = {"js": [], "cmd": [], "state": [], "diag": []}
     # best effort as the sensor-data profile, deep enough that this process's own pauses
     # lose nothing: every copy is counted
     deep = QoSProfile(depth=2000, reliability=qos_profile_sensor_data.reliability)
@@ -346,40 +352,65 @@ def test_the_loop_talks_on_hidden_topics_that_the_mirror_copies(tmp_path, ros_co
     node.create_subscription(Float64MultiArray, "controller/state",
                              lambda m: got["state"].append(parse_label(m.layout.dim[-1].label)),
                              QoSProfile(depth=2000))
-    ex = SingleThreadedExecutor(context=ctx)
+    node.create_subscription(DiagnosticArray, "/diagnostics",
+                             lambda m: got["diag"].append(len(m.status)), QoSProfile(depth=10))
+    setpoint = node.create_publisher(JointState, "attitude/setpoint", QoSProfile(depth=10))
+    lctx = Context()
+    rclpy.init(context=lctx, domain_id=loop_domain_id(domain))
+    watcher = Node("watcher", context=lctx)
+    seen = []
+    watcher.create_subscription(JointState, "attitude/setpoint",
+                                lambda m: seen.append(list(m.name)), QoSProfile(depth=10))
+    ex, lex = SingleThreadedExecutor(context=ctx), SingleThreadedExecutor(context=lctx)
     ex.add_node(node)
+    lex.add_node(watcher)
     procs = processes.start_graph(env, args, bag_dir=tmp_path / "bag")
     try:
         assert set(procs) == {"recorder", "mirror", "plant", "controller"}
-        bench.wait_until_controlling(domain, procs, 30.0)
-        # the mirror looks for readers of its copies every 0.5 s: the first copies come
-        # once it has seen this node's and its own reader has matched the loop's writers
+        bench.wait_until_controlling(loop_domain_id(domain), procs, 30.0)
+        # the mirror looks for readers of its copies and for inbound publishers every 0.5 s
         t_end = time.monotonic() + 20.0
-        while not all(got.values()) and time.monotonic() < t_end:
-            ex.spin_once(timeout_sec=0.01)
+        while not (all(got.values()) and seen) and time.monotonic() < t_end:
+            setpoint.publish(JointState(name=["operator"], position=[0.0]))
+            for _ in range(10):
+                ex.spin_once(timeout_sec=0.005)
+                lex.spin_once(timeout_sec=0.005)
         t_end = time.monotonic() + 2.0
         while time.monotonic() < t_end:
             ex.spin_once(timeout_sec=0.01)
         who = {t: sorted({i.node_name for i in node.get_publishers_info_by_topic(t)})
-               for t in ("/turntable/joint_states", "/turntable/effort_command",
-                         LOOP_NS + "/turntable/joint_states",
-                         LOOP_NS + "/turntable/effort_command", LOOP_NS + "/controller/state")}
-        readers = sorted({i.node_name for i in node.get_subscriptions_info_by_topic(
+               for t in ("/turntable/joint_states", "/turntable/effort_command")}
+        who.update({t: sorted({i.node_name for i in watcher.get_publishers_info_by_topic(t)})
+                    for t in (LOOP_NS + "/turntable/joint_states",
+                              LOOP_NS + "/turntable/effort_command",
+                              LOOP_NS + "/controller/state", "/attitude/setpoint")})
+        readers = sorted({i.node_name for i in watcher.get_subscriptions_info_by_topic(
             LOOP_NS + "/turntable/effort_command")})
+        public_nodes = sorted(set(node.get_node_names()))
+        public_topics = [t for t, _ in node.get_topic_names_and_types()]
     finally:
         ex.shutdown()
+        lex.shutdown()
         node.destroy_node()
+        watcher.destroy_node()
+        rclpy.try_shutdown(context=lctx)
         for name in sorted(procs, key=lambda n: n == "recorder"):
             processes.stop(procs[name])
-    print("publishers:", who, "; readers of the loop's commands:", readers)
+    print("publishers:", who, "; readers of the loop's commands:", readers,
+          "; nodes on the public domain:", public_nodes)
+    assert public_nodes == sorted(["operator", MIRROR_NODE])
+    assert not [t for t in public_topics if t.startswith(LOOP_NS)], public_topics
     assert who["/turntable/joint_states"] == [MIRROR_NODE]
     assert who["/turntable/effort_command"] == [MIRROR_NODE]
     assert who[LOOP_NS + "/turntable/joint_states"] == ["plant"]
     assert who[LOOP_NS + "/turntable/effort_command"] == ["controller"]
     assert who[LOOP_NS + "/controller/state"] == ["controller"]
+    assert who["/attitude/setpoint"] == [MIRROR_NODE]
+    assert ["operator"] in seen
     assert readers == sorted(["plant", "recorder_reader", MIRROR_NODE + "_reader"])
     # 2 s and more at 500 Hz of copies, every message of the loop's from the first, in order
-    for k, n in got.items():
+    for k in ("js", "cmd", "state"):
+        n = got[k]
         assert len(n) > 500 and n == list(range(n[0], n[0] + len(n))), (k, len(n), n[:3])
     _, counts, gaps = read_bag(tmp_path / "bag")
     assert not [t for t in counts if t.startswith(LOOP_NS)], sorted(counts)

@@ -16,8 +16,8 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
-from adrc_attitude.base.topics import (LOOP_NS, LOOP_TOPICS, MIRROR_NODE, loop_name,
-                                       loop_remaps, public_name)
+from adrc_attitude.base.topics import (LOOP_NS, LOOP_TOPICS, MIRROR_NODE, loop_domain_id,
+                                       loop_name, loop_remaps, public_name)
 from adrc_attitude.base.typed import ParameterError
 from adrc_attitude.nodes.mirror import MirrorNode
 from adrc_attitude.nodes.recorder import RecorderNode
@@ -101,8 +101,34 @@ def test_the_mirror_copies_the_loop_and_the_recorder_keeps_the_loops_own(
     assert counts == {"/controller/state": 40, "/turntable/joint_states": 40}, counts
 
 
-@pytest.mark.parametrize("name, value", [("depth", 0), ("loop_namespace", "/")])
+@pytest.mark.parametrize("name, value", [("depth", 0), ("loop_namespace", "/"),
+                                         ("public_domain_id", 233)])
 def test_a_bad_mirror_parameter_is_refused_by_name(ros_context, name, value):
     ctx = ros_context()
     with pytest.raises(ParameterError, match=name):
         MirrorNode(context=ctx, parameter_overrides=[Parameter(name, value=value)])
+
+
+@pytest.mark.parametrize("name, value, says", [
+    ("inbound_topics", ["diagnostics"], "both ways"),
+    ("public_topics", [LOOP_NS + "/controller/state"], "loop's own")])
+def test_a_topic_the_mirror_would_copy_in_circles_is_refused(ros_context, name, value, says):
+    """With a public domain of its own, a topic copied out and in (or a hidden one copied
+    by name) would bring the mirror's own copies back: refused, by parameter."""
+    ctx = ros_context()
+    other = loop_domain_id(ctx.get_domain_id())
+    with pytest.raises(ParameterError, match=f"{name}.*{says}"):
+        MirrorNode(context=ctx, parameter_overrides=[
+            Parameter("public_domain_id", value=other), Parameter(name, value=value)])
+
+
+def test_the_loop_domain_rule_pairs_ids_within_the_safe_range():
+    """0-101 are the ids safe on Linux (ROS 2's domain id docs): every public id there has
+    a loop id there, never 0 (the default domain) or 1 and never itself; from 2 on the rule
+    undoes itself, so two benches there share a loop domain only where one's public id is
+    the other's loop id."""
+    loops = [loop_domain_id(p) for p in range(102)]
+    assert all(2 <= d <= 101 and d != p for p, d in enumerate(loops))
+    assert [loop_domain_id(d) for d in loops[2:]] == list(range(2, 102))
+    with pytest.raises(ValueError, match="233"):
+        loop_domain_id(233)

@@ -10,7 +10,7 @@ import subprocess
 import sys
 import time
 
-from adrc_attitude.base.topics import loop_remaps
+from adrc_attitude.base.topics import loop_domain_id, loop_remaps
 
 EXECUTABLES = {"plant": "sim_plant.plant_node", "controller": "adrc_attitude.nodes.controller",
                "sequencer": "adrc_attitude.nodes.sequencer",
@@ -43,6 +43,19 @@ def ros_env(domain_id):
     return use_dds_profile(env)
 
 
+def loop_env(env, isolated=True):
+    """The environment of the graph's own processes when :func:`start_graph` starts them
+    from ``env``: with ``isolated``, the same on the loop's domain
+    (:func:`adrc_attitude.base.topics.loop_domain_id` of ``env``'s), whose stale ports go
+    first; without, ``env`` itself."""
+    if not isolated:
+        return env
+    domain = loop_domain_id(env["ROS_DOMAIN_ID"])
+    from adrc_attitude.base.dds import remove_stale_shm
+    remove_stale_shm(domain, segments=False)
+    return dict(env, ROS_DOMAIN_ID=str(domain))
+
+
 def cpu_seconds(pid):
     """User + system CPU time of a process [s], from /proc (Linux); None elsewhere."""
     try:
@@ -64,20 +77,24 @@ def start_graph(env, ros_args, bag_dir=None, plant_args=(), controller_args=(),
                 recorder_wait_s=0.0, isolated=True):
     """The recorded graph: the recorder (into ``bag_dir``, where given) first, then the
     mirror, the plant and the controller, each with ``ros_args`` and its own extra
-    arguments. ``isolated``: the plant and the controller exchange their messages on the
-    loop's hidden topics, which the mirror republishes on the public names
-    (adrc_attitude/base/topics.py); without it they use the public names themselves, and no
-    mirror runs. ``{name: Popen}``; if one fails to start, the ones already started are
-    stopped."""
+    arguments. ``isolated``: they run on the loop's domain (:func:`loop_env`, where the
+    caller talks to them too), the plant and the controller exchange their messages on the
+    loop's hidden topics, and the mirror republishes them on the public names on ``env``'s
+    domain (adrc_attitude/base/topics.py); without it all use ``env`` and the public names,
+    and no mirror runs. ``{name: Popen}``; if one fails to start, the ones already started
+    are stopped."""
     procs = {}
     remaps = loop_remaps() if isolated else []
+    public = env["ROS_DOMAIN_ID"]
+    env = loop_env(env, isolated)
     try:
         if bag_dir is not None:
             procs["recorder"] = start("recorder", ["--ros-args", "-p", f"output_dir:={bag_dir}"],
                                       env)
             time.sleep(recorder_wait_s)
         if isolated:
-            procs["mirror"] = start("mirror", [], env)
+            procs["mirror"] = start("mirror", ["--ros-args", "-p",
+                                               f"public_domain_id:={public}"], env)
         procs["plant"] = start("plant", [*ros_args, *plant_args, *remaps], env)
         procs["controller"] = start("controller", [*ros_args, *controller_args, *remaps], env)
     except BaseException:

@@ -25,7 +25,8 @@ import time
 from adrc_attitude.cli import add_gains_argument, run_main
 from adrc_attitude.sim.phase import for_actuator, load_phase, write_layered
 from adrc_attitude.sim.scoring import format_table, verdict
-from adrc_attitude.nodes.processes import cpu_seconds, ros_env, start, start_graph, stop
+from adrc_attitude.nodes.processes import (cpu_seconds, loop_env, ros_env, start, start_graph,
+                                           stop)
 from adrc_attitude.sim.wire import score_wire
 
 
@@ -114,9 +115,12 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
         # the plant reads the controller's command arrays in the controller's axis order
         procs = start_graph(env, args, bag_dir=run_dir / "bag", plant_args=[
             "-p", f"command_axes:=[{','.join(phase.controller.axes)}]"])
-        wait_until_controlling(domain_id, procs, ready_timeout_s)
-        print(f"bench: plant and controller up on domain {domain_id}; running "
-              f"{phase.name} ({phase.schedule.duration_s} s)", file=log, flush=True)
+        env = loop_env(env)                     # the sequencer's, and this process's
+        loop_domain = int(env["ROS_DOMAIN_ID"])
+        wait_until_controlling(loop_domain, procs, ready_timeout_s)
+        print(f"bench: plant and controller up on domain {loop_domain}, their copies on "
+              f"domain {domain_id}; running {phase.name} ({phase.schedule.duration_s} s)",
+              file=log, flush=True)
         cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
         own0, wall0 = time.process_time(), time.monotonic()
         seq_args = args + ["-p", "wait_for_nodes:=[controller, recorder_reader]"]

@@ -21,7 +21,8 @@ import time
 import numpy as np
 
 from adrc_attitude.base.topics import loop_name
-from adrc_attitude.nodes.processes import command_for, cpu_seconds, ros_env, start_graph, stop
+from adrc_attitude.nodes.processes import (command_for, cpu_seconds, loop_env, ros_env,
+                                           start_graph, stop)
 from adrc_attitude.tools.bench import close_graph
 from adrc_attitude.sim.phase import config_dir
 
@@ -137,7 +138,8 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
     from std_msgs.msg import Float64MultiArray
     env = ros_env(domain_id)
     ctx = Context()
-    rclpy.init(context=ctx, domain_id=domain_id)
+    # on the loop's domain, where the graph start_graph starts runs
+    rclpy.init(context=ctx, domain_id=int(loop_env(env)["ROS_DOMAIN_ID"]))
     node = Node("loop_bench", context=ctx)
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)

@@ -187,18 +187,20 @@ def freeze(writer_profile, bystander_profile, kills, domain_id, mirrored=False):
     """A bare writer of the loop's topics at 500 Hz on ``writer_profile``, and ``kills``
     bystanders on ``bystander_profile`` ("" : Fast DDS's defaults), one after another,
     each SIGKILLed 0.3-1.5 s after its start: the writer's longest send gap (JSON).
-    ``mirrored``: the writer sends on the loop's hidden names and the mirror node (on the
-    writer's profile) republishes them, as on the bench; the bystanders read the copies."""
+    ``mirrored``: the writer sends on the loop's hidden names and domain and the mirror node
+    (on the writer's profile) republishes them on ``domain_id``, as on the bench; the
+    bystanders read the copies."""
     import json
     import random
     from adrc_attitude.base.topics import loop_remaps
-    from adrc_attitude.nodes.processes import ros_env, start, stop
+    from adrc_attitude.nodes.processes import loop_env, ros_env, start, stop
     env = ros_env(domain_id)
-    w_env = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=writer_profile)
+    w_env = dict(loop_env(env, mirrored), FASTRTPS_DEFAULT_PROFILES_FILE=writer_profile)
     b_env = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=bystander_profile)
     rng = random.Random(kills)
     plan = [rng.uniform(0.3, 1.5) for _ in range(kills)]
-    mirror = start("mirror", [], w_env, stderr=subprocess.DEVNULL) if mirrored else None
+    mirror = start("mirror", ["--ros-args", "-p", f"public_domain_id:={domain_id}"], w_env,
+                   stderr=subprocess.DEVNULL) if mirrored else None
     w = subprocess.Popen([sys.executable, "-c", WRITER, str(sum(plan) + 1.3 * kills + 4.0),
                           *(loop_remaps() if mirrored else [])],
                          env=w_env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
