@@ -33,45 +33,35 @@ def _broadcast(B, **lists):
     return [lst * (B // len(lst)) for lst in lists.values()]
 
 
-def _events(timelines, dur):
-    """Each run's timer ticks (those in ``0 .. dur + lead`` of the timeline, on the
-    schedule's clock), both timers merged in the order a heap pops them, with their kinds
-    and indices; the transports; per run their counts; the rows logged; and the ring slots
-    the messages in flight need (more than are ever sent while one is in flight)."""
+def _timers(timelines, dur, RUN):
+    """Each run's timer ticks and transports as the kernel reads them (padded to the
+    longest), the range of each timer's ticks in ``0 .. dur + lead`` of its timeline
+    (written into ``RUN``), and the most rows a run logs (its plant ticks from time 0)."""
     B = len(timelines)
-    ets, eks, eis, fts, cts, logged = [], [], [], [], [], []
-    flight = {T.PLANT_TICK: 0, T.TICK: 0}
-    for tl in timelines:
+    cols = [[], [], [], []]                 # plant ticks, controller ticks, transports
+    logged = 1
+    for b, tl in enumerate(timelines):
         lead = float(tl.lead_s)
-        parts = []
-        for times, transport, kind in ((tl.plant_s, tl.feedback_transport_s, T.PLANT_TICK),
-                                       (tl.tick_s, tl.command_transport_s, T.TICK)):
+        for (lo_slot, hi_slot), times, transport, tcol, xcol in (
+                ((T.R_P_LO, T.R_P_HI), tl.plant_s, tl.feedback_transport_s, 0, 2),
+                ((T.R_T_LO, T.R_T_HI), tl.tick_s, tl.command_transport_s, 1, 3)):
             times = np.asarray(times, dtype=float)
             if np.any(np.diff(times) < 0.0):
                 raise ValueError("run_batch_timed: a timeline's ticks are not in time order")
-            keep = np.nonzero((0.0 <= times) & (times <= dur + lead))[0]
-            t = times[keep] - lead
-            parts.append((t, np.full(len(keep), kind), keep))
-            arrive = t + np.asarray(transport, dtype=float)[keep]
-            ahead = np.searchsorted(t, arrive, side="right") - np.arange(len(t))
-            flight[kind] = max(flight[kind], int(ahead.max(initial=0)))
-        t, kinds, ks = (np.concatenate(x) for x in zip(*parts))
-        order = np.lexsort((ks, kinds, t))
-        ets.append(t[order])
-        eks.append(kinds[order])
-        eis.append(ks[order])
-        fts.append(np.asarray(tl.feedback_transport_s, dtype=float))
-        cts.append(np.asarray(tl.command_transport_s, dtype=float))
-        logged.append(int(np.count_nonzero(parts[0][0] >= 0.0)))
+            lo = int(np.searchsorted(times, 0.0, side="left"))
+            hi = int(np.searchsorted(times, dur + lead, side="right"))
+            RUN[b, lo_slot], RUN[b, hi_slot] = lo, max(lo, hi)
+            cols[tcol].append(times)
+            cols[xcol].append(np.asarray(transport, dtype=float))
+            if tcol == 0:
+                logged = max(logged, int(np.count_nonzero(times[lo:hi] - lead >= 0.0)))
 
-    def pad(arrays, dtype):
-        out = np.zeros((B, max(1, max(len(a) for a in arrays))), dtype=dtype)
+    def pad(arrays):
+        out = np.zeros((B, max(1, max(len(a) for a in arrays))))
         for b, a in enumerate(arrays):
             out[b, :len(a)] = a
         return out
-    return ((pad(ets, float), pad(eks, np.int64), pad(eis, np.int64), pad(fts, float),
-             pad(cts, float)), [len(x) for x in ets], max(1, max(logged)),
-            flight[T.TICK] + 2, flight[T.PLANT_TICK] + 2)
+    return [pad(c) for c in cols], logged
 
 
 def _loops(phase, controller_cfgs, plant_cfgs, na, relay_mode):
@@ -119,13 +109,12 @@ def run_batch_timed(phase, timelines, plant_cfgs=None, controller_cfgs=None, rec
                         for k in range(len(sched.times_s))]).reshape(len(sched.times_s), na)
     spk = np.ascontiguousarray(np.minimum(hi, np.maximum(lo, targets)))
     times = np.asarray(sched.times_s, dtype=float)
-    ev, n_events, n_rows, rc, rs = _events(timelines, sched.duration_s)
+    RUN = np.zeros((B, T.NR))
+    ticks, n_rows = _timers(timelines, sched.duration_s, RUN)
     cap = MAX_CATCH_UP_S if plant_catch_up_s is None else float(plant_catch_up_s)
     timeout = COMMAND_TIMEOUT_S if command_timeout_s is None else float(command_timeout_s)
-    RUN = np.zeros((B, T.NR))
     for b, (tl, pc) in enumerate(zip(timelines, plant_cfgs)):
         RUN[b, T.R_LEAD] = float(tl.lead_s)
-        RUN[b, T.R_N_EVENTS] = n_events[b]
         RUN[b, T.R_CAP], RUN[b, T.R_TIMEOUT] = cap, timeout
         RUN[b, T.R_STALL] = 1.5 / pc.sensor_rate_hz
         RUN[b, T.R_BRAKE] = pc.loss_action == "brake"
@@ -137,8 +126,8 @@ def run_batch_timed(phase, timelines, plant_cfgs=None, controller_cfgs=None, rec
     SPL = sp0.copy()
     rows = np.zeros(B, dtype=np.int64)
     T.run_timed(P, S0, G0, LC, A0, plant.PP, plant.SS, plant.EV, plant.event_t0, plant.BASES,
-                plant.HIST, idx, per_u, sp0, times, spk, *ev, RUN, plant.h, plant.coupled,
-                plant.relay_mode, plant.body, plant.sensor_every, rc, rs, LT, ANG, U, REL, SPL,
-                rows, bool(record_u), bool(record_relay))
+                plant.HIST, idx, per_u, sp0, times, spk, *ticks, RUN, plant.h, plant.coupled,
+                plant.relay_mode, plant.body, plant.sensor_every, LT, ANG, U, REL, SPL, rows,
+                bool(record_u), bool(record_relay))
     return BatchLog(tuple(ctrl.axes), LT, ANG, U if record_u else None,
                     REL if record_relay else None, SPL, rows)

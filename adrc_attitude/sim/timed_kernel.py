@@ -9,8 +9,8 @@ catches up; publish a sample), a command's arrival (it acts from then; deferred 
 plant is stalled), a sample's arrival (:func:`adrc_attitude.core.loop_kernel.feedback`) and
 the controller's tick (:func:`adrc_attitude.core.loop_kernel.tick`, the node's period, its
 plans made where they are used). It holds no rule of its own, so a run is the scalar timed
-run, bit for bit (``test/test_timed_batch.py``). The ticks of both timers come in order,
-merged by the driver; only the messages in flight wait in a heap.
+run, bit for bit (``test/test_timed_batch.py``). The ticks of both timers are merged here
+as they come (each timer's in order); only the messages in flight wait in a heap.
 """
 import math
 
@@ -23,9 +23,10 @@ from sim_plant import drive as D, kernel as K, noise
 RAD2DEG = 180.0 / math.pi
 DEPENDS = (C.__file__, L.__file__, D.__file__, K.__file__, noise.__file__)
 PLANT_TICK, COMMAND, SAMPLE, TICK = 0, 1, 2, 3      # event kinds, in their order at a tie
-# per run, from the driver: the loop's lead, its timers' ticks, the plant node's rules
-R_LEAD, R_N_EVENTS, R_CAP, R_STALL, R_TIMEOUT, R_BRAKE = range(6)
-NR = 6
+# per run, from the driver: the loop's lead, the plant node's rules, and the range of each
+# timer's ticks that falls in the run (timeline indices ``lo .. hi - 1``)
+R_LEAD, R_CAP, R_STALL, R_TIMEOUT, R_BRAKE, R_P_LO, R_P_HI, R_T_LO, R_T_HI = range(9)
+NR = 9
 # per run, in the loop: integers (I_DPL_READY: the rows of the drive's plan made) and times
 (I_PK, I_DEFERRED, I_SEG, I_LOGGED, I_DPL_READY) = range(5)
 F_T0, F_LAST_PLANT = range(2)
@@ -78,6 +79,25 @@ def _pop(ht, hk, hi, n):
             return n
         _swap(ht, hk, hi, i, m)
         i = m
+
+
+@jit(inline=True)
+def _in_flight(times, transport, lo, hi, lead):
+    """The most messages a timer's ticks ``lo .. hi - 1`` (schedule time ``times - lead``)
+    have on their way at once: per tick, the ticks sent by its message's arrival, less
+    those before it."""
+    most = 0
+    for i in range(lo, hi):
+        arrive = (times[i] - lead) + transport[i]
+        a, b = lo, hi                   # the first tick sent after ``arrive``
+        while a < b:
+            m = (a + b) // 2
+            if times[m] - lead <= arrive:
+                a = m + 1
+            else:
+                b = m
+        most = max(most, a - i)
+    return most
 
 
 @jit(inline=True)
@@ -202,10 +222,15 @@ def _log(r, t, b, ss, ls, idx, LT, ANG, U, REL, rec_u, rec_rel):
 
 
 @jit(depends=DEPENDS)
-def _one_run(b, P, S0, G0, LC, A0, w, ev_t0, idx, per_u, sp0, times, spk, et, ek, ei, ft,
-             ct, run, h, coupled, relay_mode, body, every, rc, rs, LT, ANG, U, REL, SPL,
-             rec_u, rec_rel):
+def _one_run(b, P, S0, G0, LC, A0, w, ev_t0, idx, per_u, sp0, times, spk, pt, tt, ft, ct,
+             run, h, coupled, relay_mode, body, every, LT, ANG, U, REL, SPL, rec_u, rec_rel):
     """Run ``b`` of :func:`run_timed` through all its events; the rows it logged."""
+    lead = run[R_LEAD]
+    ip, p_hi, it, t_hi = int(run[R_P_LO]), int(run[R_P_HI]), int(run[R_T_LO]), \
+        int(run[R_T_HI])
+    # ring slots for the commands and samples in flight: more than are ever at once
+    rc = _in_flight(tt, ct, it, t_hi, lead) + 2
+    rs = _in_flight(pt, ft, ip, p_hi, lead) + 2
     na, nx, ns = idx.shape[0], w[1].shape[0], S0.shape[1]
     lp, ls = P[b * na:(b + 1) * na], S0[b * na:(b + 1) * na].copy()
     g, c, a = G0[b].copy(), LC[b], A0[b].copy()
@@ -227,14 +252,21 @@ def _one_run(b, P, S0, G0, LC, A0, w, ev_t0, idx, per_u, sp0, times, spk, et, ek
     last_sp = sp0.copy()
     sps, us, meas, app, cur = np.empty(na), np.empty(na), np.empty(na), np.empty(na), \
         np.zeros(nx)
-    ne, e, nh = int(run[R_N_EVENTS]), 0, 0
-    while e < ne or nh > 0:
-        if nh > 0 and (e >= ne or _earlier(ht[0], hk[0], hi[0], et[e], ek[e], ei[e])):
+    nh, t, kind, k = 0, 0.0, TICK, 0
+    while ip < p_hi or it < t_hi or nh > 0:
+        timer = ip < p_hi or it < t_hi
+        if timer:       # the timers' next tick: the plant's first at a tie (its kind is)
+            if ip < p_hi and (it >= t_hi or pt[ip] - lead <= tt[it] - lead):
+                t, kind, k = pt[ip] - lead, PLANT_TICK, ip
+            else:
+                t, kind, k = tt[it] - lead, TICK, it
+        if nh > 0 and (not timer or _earlier(ht[0], hk[0], hi[0], t, kind, k)):
             nh = _pop(ht, hk, hi, nh)               # a message arrives
             t, kind, k = ht[nh], hk[nh], hi[nh]
-        else:                                       # a timer ticks
-            t, kind, k = et[e], ek[e], ei[e]
-            e += 1
+        elif kind == PLANT_TICK:                    # a timer ticks
+            ip += 1
+        else:
+            it += 1
         if kind == PLANT_TICK:
             _plant_tick(t, k, w, run, iv, fv, d, dv, dseed, dpl, dfr, lp, idx, per_u, ev_t0,
                         h, coupled, relay_mode, body, every, sr[k % rs], dt)
@@ -272,26 +304,24 @@ def _one_run(b, P, S0, G0, LC, A0, w, ev_t0, idx, per_u, sp0, times, spk, et, ek
 
 @jit(parallel=True, depends=DEPENDS)
 def run_timed(P, S0, G0, LC, A0, PP, SS, EV, EV_T0, BASES, HIST, idx, per_u, sp0, times, SPK,
-              ET, EK, EI, FT, CT, RUN, h, coupled, relay_mode, body, every, rc, rs, LT, ANG, U,
-              REL, SPL, rows, rec_u, rec_rel):
+              PT, TT, FT, CT, RUN, h, coupled, relay_mode, body, every, LT, ANG, U, REL, SPL,
+              rows, rec_u, rec_rel):
     """Every run ``b`` through its events (in parallel over the runs).
 
     ``P``, ``S0``: controller rows (run ``b``'s axis ``j`` at ``b * na + j``); ``G0``,
     ``LC``, ``A0``: each run's loop state, configuration and axis rows (:mod:`loop_kernel`);
     ``PP`` .. ``HIST``: the plant rows, ``EV_T0`` the events' configured times. ``sp0[b]``,
     ``SPK``: the clamped start and schedule setpoints, entry ``g`` from ``times[g]``.
-    ``ET[b, :RUN[b, R_N_EVENTS]]``: both timers' ticks (schedule time) in order, of kind
-    ``EK`` and timeline index ``EI``; ``FT``, ``CT``: the samples' and the commands'
-    transports, by that index.
-    ``rc``, ``rs``: ring slots for the commands and samples in flight (more than ever are
-    at once). Logged at plant ticks from time 0 into ``LT``, ``ANG``, ``U``, ``REL`` (where
+    ``PT``, ``TT``: the plant's and the controller's ticks (the timeline's clock, in order;
+    run ``b`` uses ``RUN[b, R_P_LO] .. RUN[b, R_P_HI] - 1`` and the ``R_T_`` range),
+    ``FT``, ``CT``: the samples' and the commands' transports, by the same index.
+    Logged at plant ticks from time 0 into ``LT``, ``ANG``, ``U``, ``REL`` (where
     ``rec_u``, ``rec_rel``), ``SPL`` the setpoint at the first; ``rows[b]`` their count."""
     for b in prange(PP.shape[0]):
         w = (PP[b], SS[b], EV[b], BASES[b], HIST[b])
         rows[b] = _one_run(b, P, S0, G0, LC, A0, w, EV_T0[b], idx, per_u[b], sp0[b], times,
-                           SPK, ET[b], EK[b], EI[b], FT[b], CT[b], RUN[b], h, coupled,
-                           relay_mode, body, every, rc, rs, LT, ANG, U, REL, SPL, rec_u,
-                           rec_rel)
+                           SPK, PT[b], TT[b], FT[b], CT[b], RUN[b], h, coupled, relay_mode,
+                           body, every, LT, ANG, U, REL, SPL, rec_u, rec_rel)
 
 
 def warm():

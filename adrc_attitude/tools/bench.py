@@ -4,14 +4,16 @@
 
     bench config/phase3_docking_initial.yaml [--json] [--domain-id N]
 
-Starts ``recorder``, ``plant`` and ``controller`` as separate processes with the phase
-file, waits until the controller reports that it is controlling, starts ``sequencer``,
-waits for the schedule to end, stops the nodes with SIGINT (the recorder last), then scores
-the run from the recording (``plant/truth``, ``controller/state``, ``attitude/setpoint``)
-with the report's code, exactly as the offline simulator scores its log, and prints the
-loop's achieved rate and period jitter from the recorded ``/diagnostics`` and every
-process's CPU share. Nothing of the bench listens beside the recorder. DDS stays on this
-host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``) on a domain of its own.
+Starts ``recorder``, ``mirror``, ``plant`` and ``controller`` as separate processes with
+the phase file on the loop's domain (``loop_domain_id`` of ``--domain-id``; the mirror
+copies the loop's topics to ``--domain-id``: adrc_attitude/base/topics.py), waits until
+the controller reports that it is controlling, starts ``sequencer``, waits for the
+schedule to end, stops the nodes with SIGINT (the recorder last), then scores the run from
+the recording (``plant/truth``, ``controller/state``, ``attitude/setpoint``) with the
+report's code, exactly as the offline simulator scores its log, and prints the loop's
+achieved rate and period jitter from the recorded ``/diagnostics`` and every process's CPU
+share. Nothing of the bench listens beside the recorder. DDS stays on this host
+(``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``).
 """
 import argparse
 import dataclasses

@@ -135,17 +135,21 @@ def _timelines(phase, runs):
 
 def timed_rates(phase, tls, kind=None):
     """Axis-steps per second of the timed scalar simulator (one run, ``tls[0]``) and of
-    the timed batch (``len(tls)`` runs, a seed each), the node's loop under live timing."""
+    the timed batch (``len(tls)`` runs, a seed each), the node's loop under live timing.
+    A run simulates its timeline's lead (the graph's start before schedule time 0) and the
+    schedule: its axis-steps count both, so a long or a short lead of ``tls[0]`` does not
+    tilt the ratio."""
     from adrc_attitude.sim.timed_batch import run_batch_timed
     ph = with_controller(phase, kind) if kind else phase
-    n = len(ph.controller.axes) * ph.schedule.duration_s * ph.controller.core.rate_hz
+    per_s = len(ph.controller.axes) * ph.controller.core.rate_hz
+    n = [per_s * (float(tl.lead_s) + ph.schedule.duration_s) for tl in tls]
     t0 = time.perf_counter()
     run_phase(ph, timeline=tls[0])
-    scalar = n / (time.perf_counter() - t0)
+    scalar = n[0] / (time.perf_counter() - t0)
     cfgs = [replace(ph.plant, seed=i) for i in range(len(tls))]
     t0 = time.perf_counter()
     run_batch_timed(ph, tls, cfgs, dtype=np.float32)
-    return scalar, n * len(tls) / (time.perf_counter() - t0)
+    return scalar, sum(n) / (time.perf_counter() - t0)
 
 
 def scalar_rate(phase, kind=None):
