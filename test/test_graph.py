@@ -376,8 +376,10 @@ def test_the_loop_talks_on_its_own_domain_and_the_mirror_copies_it_out(tmp_path,
                 ex.spin_once(timeout_sec=0.005)
                 lex.spin_once(timeout_sec=0.005)
         t_end = time.monotonic() + 2.0
-        while time.monotonic() < t_end:
-            ex.spin_once(timeout_sec=0.01)
+        while time.monotonic() < t_end:      # and the recorder finds the copied setpoints
+            setpoint.publish(JointState(name=["operator"], position=[0.0]))
+            for _ in range(10):
+                ex.spin_once(timeout_sec=0.01)
         who = {t: sorted({i.node_name for i in node.get_publishers_info_by_topic(t)})
                for t in ("/turntable/joint_states", "/turntable/effort_command")}
         who.update({t: sorted({i.node_name for i in watcher.get_publishers_info_by_topic(t)})
@@ -417,6 +419,9 @@ def test_the_loop_talks_on_its_own_domain_and_the_mirror_copies_it_out(tmp_path,
     for t in ("/turntable/joint_states", "/turntable/effort_command", "/controller/state"):
         q = gaps[t]["sequence"]
         assert counts[t] > 500 and q["duplicates"] == 0, (t, counts[t], q)
+    # the operator's setpoints, which only the mirror publishes on the loop's domain, are
+    # what the controller was given: recorded
+    assert counts.get("/attitude/setpoint", 0) > 0, sorted(counts)
 
 
 def children(pid):

@@ -308,3 +308,31 @@ def test_a_signal_while_a_node_starts_ends_it_cleanly(shut_down, code):
                        timeout=60)
     assert r.returncode == code, r.stderr
     assert ("Traceback" in r.stderr) == (code != 0), r.stderr
+
+
+@pytest.mark.parametrize("shut_down, code", [(True, 0), (False, 1)])
+def test_a_signal_while_a_callback_runs_ends_it_cleanly(shut_down, code):
+    """The same once spinning: a SIGINT that shuts the context down while a timer's
+    callback runs makes its next publish raise ("publisher's context is invalid"); the
+    process ends with 0 and no traceback. With the context still up the error is a fault."""
+    script = ("import rclpy, sys\n"
+              "from rclpy.node import Node\n"
+              "from std_msgs.msg import Empty\n"
+              "from adrc_attitude.base.ros import spin_node\n"
+              "class Ticker(Node):\n"
+              "    def __init__(self):\n"
+              "        super().__init__('ticker')\n"
+              "        self.pub = self.create_publisher(Empty, 'tick', 1)\n"
+              "        self.create_timer(0.01, self.on_tick)\n"
+              "    def on_tick(self):\n"
+              f"        if {shut_down}:\n"
+              "            rclpy.shutdown()          # what rclpy's signal handler does\n"
+              "            self.pub.publish(Empty())\n"
+              "        raise RuntimeError('a real fault')\n"
+              "sys.exit(spin_node(Ticker))\n")
+    env = ros_env(next_domain_id())
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
+    r = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == code, r.stderr
+    assert ("Traceback" in r.stderr) == (code != 0), r.stderr

@@ -197,7 +197,14 @@ def spin_node(factory, args=None, until=None):
         # a managed node that was shut down (finalized) ends the process, as ros2_control's do
         while rclpy.ok(context=node.context) and not getattr(node, "finalized", False) \
                 and not (until and until(node)):
-            ex.spin_once(timeout_sec=0.1)
+            try:
+                ex.spin_once(timeout_sec=0.1)
+            except Exception:
+                # a callback that publishes while a signal shuts the context down fails
+                # ("publisher's context is invalid"): that is the stop asked for, not a fault
+                if rclpy.ok(context=node.context):
+                    raise
+                break
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -28,7 +28,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from adrc_attitude.recording.bag import BagWriter
 from adrc_attitude.recording.msgdefs import message_definition
 from adrc_attitude.base.ros import declare, spin_node, values_of
-from adrc_attitude.base.topics import MIRROR_NODES, public_name
+from adrc_attitude.base.topics import MIRROR_NODES, loop_name, public_name
 
 
 def message_class(type_name):
@@ -98,14 +98,19 @@ class RecorderNode(Node):
         self.get_logger().info(f"recording to {out}")
 
     def discover(self):
-        for topic, types in self.get_topic_names_and_types():
+        found = self.get_topic_names_and_types()
+        present = {t for t, _ in found}
+        for topic, types in found:
             # a loop topic is recorded under its public name (base/topics.py); its public
-            # copy, which only the mirror publishes, is left out: the bag holds the loop's own
+            # copy, which only the mirror publishes, is left out: the bag holds the loop's
+            # own. What the mirror brings in from another domain (an operator's setpoints)
+            # has no loop topic of its name, and is recorded.
             name = public_name(topic)
             if topic in self.subs or (self.wanted and name not in self.wanted):
                 continue
             infos = self.get_publishers_info_by_topic(topic)
-            if not infos or all(i.node_name in MIRROR_NODES for i in infos):
+            if not infos or (all(i.node_name in MIRROR_NODES for i in infos)
+                             and loop_name(topic) in present):
                 continue
             if name in self.names:
                 self.get_logger().warn(f"not recording {topic}: {name} is recorded already",
