@@ -289,6 +289,17 @@ def test_a_plain_start_is_active():
         assert rc == 0, f"exit {rc} on SIGINT; its stderr ends:\n{ctrl.stderr.read()[-2000:]}"
 
 
+def _ends_with(script, code):
+    """Run ``script`` as a process of the project's environment: it exits ``code``, with a
+    traceback exactly where that is not 0."""
+    env = ros_env(next_domain_id())
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
+    r = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == code, r.stderr
+    assert ("Traceback" in r.stderr) == (code != 0), r.stderr
+
+
 @pytest.mark.parametrize("shut_down, code", [(True, 0), (False, 1)])
 def test_a_signal_while_a_node_starts_ends_it_cleanly(shut_down, code):
     """A SIGINT that lands while a node is still being built shuts the context down under
@@ -302,12 +313,7 @@ def test_a_signal_while_a_node_starts_ends_it_cleanly(shut_down, code):
               "        rclpy.shutdown()\n"
               "    raise RuntimeError('publisher context is invalid')\n"
               "sys.exit(spin_node(factory))\n")
-    env = ros_env(next_domain_id())
-    env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
-    r = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
-                       timeout=60)
-    assert r.returncode == code, r.stderr
-    assert ("Traceback" in r.stderr) == (code != 0), r.stderr
+    _ends_with(script, code)
 
 
 @pytest.mark.parametrize("shut_down, code", [(True, 0), (False, 1)])
@@ -330,9 +336,4 @@ def test_a_signal_while_a_callback_runs_ends_it_cleanly(shut_down, code):
               "            self.pub.publish(Empty())\n"
               "        raise RuntimeError('a real fault')\n"
               "sys.exit(spin_node(Ticker))\n")
-    env = ros_env(next_domain_id())
-    env["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in sys.path if p])
-    r = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
-                       timeout=60)
-    assert r.returncode == code, r.stderr
-    assert ("Traceback" in r.stderr) == (code != 0), r.stderr
+    _ends_with(script, code)

@@ -109,16 +109,10 @@ class MirrorNode(Node):
             if topic in self.pairs or not (topic.startswith(self.ns + "/")
                                            or topic in self.out_names):
                 continue
-            infos = self.get_publishers_info_by_topic(topic)
-            if not infos:
+            found = self._offered(self, topic, types, "mirroring")
+            if found is None:
                 continue
-            try:
-                cls = message_class(types[0])
-            except (ImportError, AttributeError, ValueError) as exc:
-                self.get_logger().warn(f"not mirroring {topic}: {exc}",
-                                       throttle_duration_sec=10.0)
-                continue
-            offered = reader_qos(infos, max(1, max(i.qos_profile.depth for i in infos)))
+            cls, infos, offered = found
             pub = self.public.create_publisher(cls, public_name(topic, self.ns),
                                                _like(offered))
             self.pairs[topic] = [None, pub, reader_qos(infos, self.depth)]
@@ -148,22 +142,29 @@ class MirrorNode(Node):
         for topic, types in self.public.get_topic_names_and_types():
             if topic in self.inbound or topic not in self.in_names:
                 continue
-            infos = self.public.get_publishers_info_by_topic(topic)
-            if not infos:
+            found = self._offered(self.public, topic, types, "copying in")
+            if found is None:
                 continue
-            try:
-                cls = message_class(types[0])
-            except (ImportError, AttributeError, ValueError) as exc:
-                self.get_logger().warn(f"not copying {topic} in: {exc}",
-                                       throttle_duration_sec=10.0)
-                continue
-            offered = reader_qos(infos, max(1, max(i.qos_profile.depth for i in infos)))
+            cls, infos, offered = found
             pub = self.create_publisher(cls, topic, _like(offered))
             sub = self.public.create_subscription(cls, topic, _unused,
                                                   reader_qos(infos, self.depth), raw=True)
             self.inbound[topic] = (sub, pub)
             self.get_logger().info(f"copying {topic} in from domain "
                                    f"{self.public_ctx.get_domain_id()}")
+
+    def _offered(self, node, topic, types, doing):
+        """``(message class, publishers' infos, the QoS they offer)`` of a topic ``node``
+        sees published, or None (no publisher yet, or a type that cannot be loaded)."""
+        infos = node.get_publishers_info_by_topic(topic)
+        if not infos:
+            return None
+        try:
+            cls = message_class(types[0])
+        except (ImportError, AttributeError, ValueError) as exc:
+            self.get_logger().warn(f"not {doing} {topic}: {exc}", throttle_duration_sec=10.0)
+            return None
+        return cls, infos, reader_qos(infos, max(1, max(i.qos_profile.depth for i in infos)))
 
     def clean_ports(self):
         """A tool on Fast DDS's default profile that died left its shared-memory port: the

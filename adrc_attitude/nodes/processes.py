@@ -46,14 +46,11 @@ def ros_env(domain_id):
 def loop_env(env, isolated=True):
     """The environment of the graph's own processes when :func:`start_graph` starts them
     from ``env``: with ``isolated``, the same on the loop's domain
-    (:func:`adrc_attitude.base.topics.loop_domain_id` of ``env``'s), whose stale ports go
-    first; without, ``env`` itself."""
+    (:func:`adrc_attitude.base.topics.loop_domain_id` of ``env``'s); without, ``env``
+    itself."""
     if not isolated:
         return env
-    domain = loop_domain_id(env["ROS_DOMAIN_ID"])
-    from adrc_attitude.base.dds import remove_stale_shm
-    remove_stale_shm(domain, segments=False)
-    return dict(env, ROS_DOMAIN_ID=str(domain))
+    return dict(env, ROS_DOMAIN_ID=str(loop_domain_id(env["ROS_DOMAIN_ID"])))
 
 
 def cpu_seconds(pid):
@@ -87,6 +84,9 @@ def start_graph(env, ros_args, bag_dir=None, plant_args=(), controller_args=(),
     remaps = loop_remaps() if isolated else []
     public = env["ROS_DOMAIN_ID"]
     env = loop_env(env, isolated)
+    if isolated:                    # a killed participant's ports on the loop's domain
+        from adrc_attitude.base.dds import remove_stale_shm
+        remove_stale_shm(int(env["ROS_DOMAIN_ID"]), segments=False)
     try:
         if bag_dir is not None:
             procs["recorder"] = start("recorder", ["--ros-args", "-p", f"output_dir:={bag_dir}"],

@@ -195,7 +195,8 @@ def freeze(writer_profile, bystander_profile, kills, domain_id, mirrored=False):
     from adrc_attitude.base.topics import loop_remaps
     from adrc_attitude.nodes.processes import loop_env, ros_env, start, stop
     env = ros_env(domain_id)
-    w_env = dict(loop_env(env, mirrored), FASTRTPS_DEFAULT_PROFILES_FILE=writer_profile)
+    w_env = ros_env(int(loop_env(env, mirrored)["ROS_DOMAIN_ID"]))  # its stale ports go
+    w_env["FASTRTPS_DEFAULT_PROFILES_FILE"] = writer_profile
     b_env = dict(env, FASTRTPS_DEFAULT_PROFILES_FILE=bystander_profile)
     rng = random.Random(kills)
     plan = [rng.uniform(0.3, 1.5) for _ in range(kills)]
