@@ -80,3 +80,24 @@ def test_the_stamp_follows_the_content_not_the_time(tmp_path):
     assert source_stamp([f]) == first
     f.write_text("a = 2\n")
     assert source_stamp([f]) != first
+
+
+def test_a_borrowed_view_is_the_array_it_borrows():
+    """Reference: the owner itself, by numpy (each write through a borrowed row must land in
+    it, and nothing else); the timed batch's bit-for-bit tests cover the kernels that use
+    borrowed views."""
+    import numpy as np
+    from numba import njit
+    from adrc_attitude.base.compiled import borrowed
+
+    @njit
+    def write_rows(a, n):
+        for i in range(n):
+            v = borrowed(a[i % a.shape[0]])
+            v[1] += 1.0
+        return borrowed(a).shape[0]
+
+    a = np.zeros((3, 4))
+    assert write_rows(a, 9) == 3
+    np.testing.assert_array_equal(a[:, 1], [3.0, 3.0, 3.0])
+    assert not a[:, [0, 2, 3]].any()

@@ -87,6 +87,33 @@ def inlined(kernel):
     return jit(inline=True)(getattr(kernel, "py_func", kernel))
 
 
+if numba is not None:
+    from numba.core.extending import intrinsic as _intrinsic
+
+    @_intrinsic
+    def borrowed(typingctx, a):
+        """``a`` seen through a view that owns nothing (no reference count), for a kernel's
+        inner loop over arrays a caller keeps alive. Every array a compiled function takes,
+        slices or hands on counts its owner up and down, atomically, and an array that the
+        parallel runs share has one count for both cores: in an event loop that costs more
+        than the arithmetic (``benchmarks --only batch``). Only for the duration of a call
+        that the owner outlives, and never returned from it."""
+        if not isinstance(a, numba.types.Array):
+            return None
+
+        def codegen(context, builder, sig, args):
+            src = context.make_array(sig.args[0])(context, builder, args[0])
+            out = context.make_array(sig.return_type)(context, builder)
+            context.populate_array(out, data=src.data, shape=src.shape, strides=src.strides,
+                                   itemsize=src.itemsize, meminfo=None)
+            return out._getvalue()
+        return a(a), codegen
+else:                                             # pragma: no cover
+    def borrowed(a):
+        """``a`` itself: Python counts no references in a kernel's loop."""
+        return a
+
+
 def set_threads(n: int) -> None:
     """Use ``n`` threads for the parallel kernels of this process (at most the machine's).
     Processes that share the cores each take their share: two processes spinning a thread

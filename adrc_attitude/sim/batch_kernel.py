@@ -17,7 +17,7 @@ import numpy as np
 
 from adrc_attitude.core import kernel as C, loop_kernel as L
 from sim_plant import kernel as K, noise
-from adrc_attitude.base.compiled import inlined, jit, prange
+from adrc_attitude.base.compiled import borrowed as B, inlined, jit, prange
 
 RAD2DEG = 180.0 / math.pi
 # the kernels this loop is built of (its cache follows their files), and the ones it calls
@@ -39,12 +39,17 @@ def run_periods(P, S, PP, SS, EV, BASES, HIST, idx, per_u, by_applied, sp0, SPK,
     controller axis ``j`` on plant axis ``idx[j]``. ``per_u[b, j]``: torque per unit of
     ``u``; ``by_applied[b]``: the run's observers integrate the drive's report. Setpoint of
     period ``k``: ``sp0[b]`` while ``seg[k] < 0``, else ``SPK[seg[k]]``.
-    ``ANG``/``U``/``REL[k, b, j]``: the log (``U``, ``REL`` where ``rec_u``, ``rec_rel``)."""
+    ``ANG``/``U``/``REL[k, b, j]``: the log (``U``, ``REL`` where ``rec_u``, ``rec_rel``).
+    The loop works on views that count no references (:func:`adrc_attitude.base.compiled.
+    borrowed`) of arrays this call owns or is given."""
     na = idx.shape[0]
     no_plan = np.zeros(0)
+    rows = np.zeros((PP.shape[0], L.NA))        # the axis row step_axis reads and keeps
+    P, S, idx, per_u, sp0, SPK, seg = B(P), B(S), B(idx), B(per_u), B(sp0), B(SPK), B(seg)
+    ANG, U, REL = B(ANG), B(U), B(REL)
     for b in prange(PP.shape[0]):
-        pp, ss, ev, bases, hist = PP[b], SS[b], EV[b], BASES[b], HIST[b]
-        a = np.zeros(L.NA)                       # the axis row step_axis reads and keeps
+        pp, ss, ev, bases, hist = B(PP[b]), B(SS[b]), B(EV[b]), B(BASES[b]), B(HIST[b])
+        a = B(rows[b])
         a[L.A_USES_APPLIED] = 1.0 if by_applied[b] else 0.0
         for k in range(k0, k1):
             g = seg[k]

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from adrc_attitude.base.compiled import jit, prange
+from adrc_attitude.base.compiled import borrowed as B, jit, prange
 from adrc_attitude.core import kernel as C, loop_kernel as L
 from sim_plant import drive as D, kernel as K, noise
 
@@ -224,34 +224,57 @@ def _log(r, t, b, ss, ls, idx, LT, ANG, U, REL, rec_u, rec_rel):
 @jit(depends=DEPENDS)
 def _one_run(b, P, S0, G0, LC, A0, w, ev_t0, idx, per_u, sp0, times, spk, pt, tt, ft, ct,
              run, h, coupled, relay_mode, body, every, LT, ANG, U, REL, SPL, rec_u, rec_rel):
-    """Run ``b`` of :func:`run_timed` through all its events; the rows it logged."""
+    """Run ``b`` of :func:`run_timed`: its working arrays made here, which own them while
+    :func:`_events` runs it on borrowed views; the rows it logged."""
+    lead = run[R_LEAD]
+    # ring slots for the commands and samples in flight: more than are ever at once
+    rc = _in_flight(tt, ct, int(run[R_T_LO]), int(run[R_T_HI]), lead) + 2
+    rs = _in_flight(pt, ft, int(run[R_P_LO]), int(run[R_P_HI]), lead) + 2
+    na, nx, ns = idx.shape[0], w[1].shape[0], S0.shape[1]
+    steps = int(LC[b, L.C_PLAN_STEPS])
+    loop = (S0[b * na:(b + 1) * na].copy(), G0[b].copy(), A0[b].copy(),
+            np.zeros((na, steps)), np.zeros((na, ns + 1)))
+    drive = (np.zeros(D.ND), np.zeros(nx), np.zeros((na, ns + 1)), np.zeros((steps, nx)),
+             np.zeros(nx), np.zeros((na, ns + 1)), np.zeros(1, dtype=np.bool_))
+    rings = (np.zeros((rc, nx)), np.zeros((rc, na, ns + 1)), np.zeros(rc, dtype=np.bool_),
+             np.zeros((rs, 1 + 2 * na)), np.empty(rc + rs + 2),
+             np.empty(rc + rs + 2, np.int64), np.empty(rc + rs + 2, np.int64))
+    scratch = (np.zeros(5, dtype=np.int64), np.zeros(2), sp0.copy(), np.empty(na),
+               np.empty(na), np.empty(na), np.empty(na), np.zeros(nx))
+    return _events(b, P, LC, w, ev_t0, idx, per_u, sp0, times, spk, pt, tt, ft, ct, run, h,
+                   coupled, relay_mode, body, every, LT, ANG, U, REL, SPL, rec_u, rec_rel,
+                   loop, drive, rings, scratch)
+
+
+@jit(depends=DEPENDS)
+def _events(b, P, LC, w, ev_t0, idx, per_u, sp0, times, spk, pt, tt, ft, ct, run, h,
+            coupled, relay_mode, body, every, LT, ANG, U, REL, SPL, rec_u, rec_rel,
+            loop, drive, rings, scratch):
+    """Run ``b`` through all its events, in time order, on views that count no references
+    (:func:`adrc_attitude.base.compiled.borrowed`: the caller owns every array)."""
     lead = run[R_LEAD]
     ip, p_hi, it, t_hi = int(run[R_P_LO]), int(run[R_P_HI]), int(run[R_T_LO]), \
         int(run[R_T_HI])
-    # ring slots for the commands and samples in flight: more than are ever at once
-    rc = _in_flight(tt, ct, it, t_hi, lead) + 2
-    rs = _in_flight(pt, ft, ip, p_hi, lead) + 2
-    na, nx, ns = idx.shape[0], w[1].shape[0], S0.shape[1]
-    lp, ls = P[b * na:(b + 1) * na], S0[b * na:(b + 1) * na].copy()
-    g, c, a = G0[b].copy(), LC[b], A0[b].copy()
-    steps = int(c[L.C_PLAN_STEPS])
+    na = idx.shape[0]
+    lp, c = B(P[b * na:(b + 1) * na]), B(LC[b])
+    ls, g, a, pl, ps = B(loop[0]), B(loop[1]), B(loop[2]), B(loop[3]), B(loop[4])
+    d, dv, dseed, dpl = B(drive[0]), B(drive[1]), B(drive[2]), B(drive[3])
+    dfr = (B(drive[4]), B(drive[5]), B(drive[6]))
+    cr, csd, chp, sr = B(rings[0]), B(rings[1]), B(rings[2]), B(rings[3])
+    ht, hk, hi = B(rings[4]), B(rings[5]), B(rings[6])
+    rc, rs = cr.shape[0], sr.shape[0]
+    iv, fv, last_sp = B(scratch[0]), B(scratch[1]), B(scratch[2])
+    sps, us, meas, app, cur = B(scratch[3]), B(scratch[4]), B(scratch[5]), B(scratch[6]), \
+        B(scratch[7])
+    w = (B(w[0]), B(w[1]), B(w[2]), B(w[3]), B(w[4]))
+    ev_t0, idx, per_u, sp0, times, spk = B(ev_t0), B(idx), B(per_u), B(sp0), B(times), B(spk)
+    pt, tt, ft, ct, run, body = B(pt), B(tt), B(ft), B(ct), B(run), B(body)
+    LT, ANG, U, REL, SPL = B(LT), B(ANG), B(U), B(REL), B(SPL)
     dt = lp[0, C.P_DT]
-    pl, ps = np.zeros((na, steps)), np.zeros((na, ns + 1))
-    d = np.zeros(D.ND)
     d[D.D_TIMEOUT], d[D.D_TIMED_OUT] = run[R_TIMEOUT], 1.0
-    dv, dseed, dpl = np.zeros(nx), np.zeros((na, ns + 1)), np.zeros((steps, nx))
-    dfr = (np.zeros(nx), np.zeros((na, ns + 1)), np.zeros(1, dtype=np.bool_))
-    cr, csd = np.zeros((rc, nx)), np.zeros((rc, na, ns + 1))
-    chp, sr = np.zeros(rc, dtype=np.bool_), np.zeros((rs, 1 + 2 * na))
-    ht, hk, hi = np.empty(rc + rs + 2), np.empty(rc + rs + 2, np.int64), \
-        np.empty(rc + rs + 2, np.int64)
-    iv = np.zeros(5, dtype=np.int64)
     iv[I_SEG] = -1
-    fv = np.array([-run[R_LEAD], -run[R_LEAD]])
+    fv[F_T0] = fv[F_LAST_PLANT] = -lead
     _shift(w[2], ev_t0, fv[F_T0])
-    last_sp = sp0.copy()
-    sps, us, meas, app, cur = np.empty(na), np.empty(na), np.empty(na), np.empty(na), \
-        np.zeros(nx)
     nh, t, kind, k = 0, 0.0, TICK, 0
     while ip < p_hi or it < t_hi or nh > 0:
         timer = ip < p_hi or it < t_hi
