@@ -16,12 +16,18 @@ import math
 
 import numpy as np
 
-from adrc_attitude.base.compiled import borrowed as B, jit, prange
+from adrc_attitude.base.compiled import borrowed as B, inlined, jit, prange
 from adrc_attitude.core import kernel as C, loop_kernel as L
 from sim_plant import drive as D, kernel as K, noise
 
 RAD2DEG = 180.0 / math.pi
 DEPENDS = (C.__file__, L.__file__, D.__file__, K.__file__, noise.__file__)
+# the kernels each event calls, inlined here (the same source): the compiler then optimises
+# the event loop across them, as the batch's period loop (batch_kernel.py) does
+_advance_row = inlined(K.advance_row)
+_tick = inlined(L.tick)
+_feedback = inlined(L.feedback)
+_next_segment = inlined(D.next_segment)
 PLANT_TICK, COMMAND, SAMPLE, TICK = 0, 1, 2, 3      # event kinds, in their order at a tie
 # per run, from the driver: the loop's lead, the plant node's rules, and the range of each
 # timer's ticks that falls in the run (timeline indices ``lo .. hi - 1``)
@@ -129,7 +135,7 @@ def _run_to(w, iv, d, dv, dseed, dpl, lp, idx, per_u, k1, t0, h, coupled, relay_
     pp, ss, ev, bases, hist = w
     k = iv[I_PK]
     while k < k1:
-        n, m = D.next_segment(d, k, k1, t0, h)
+        n, m = _next_segment(d, k, k1, t0, h)
         if m >= 1 and m >= iv[I_DPL_READY]:      # row 0 is the command itself
             rows = min(dpl.shape[0], max(m + 1, 2 * iv[I_DPL_READY]))
             _drive_plan(dv, dseed, dpl, lp, idx, per_u, rows)
@@ -141,7 +147,7 @@ def _run_to(w, iv, d, dv, dseed, dpl, lp, idx, per_u, k1, t0, h, coupled, relay_
             else:
                 ss[i, K.X_BRAKE] = 0.0
                 ss[i, K.X_CMD] = dv[i] if m <= 0 else dpl[m, i]
-        K.advance_row(pp, ss, ev, bases, hist, k, n, h, coupled, relay_mode, body, every)
+        _advance_row(pp, ss, ev, bases, hist, k, n, h, coupled, relay_mode, body, every)
         k += n
     iv[I_PK] = k
 
@@ -200,7 +206,7 @@ def _controller_tick(t, k, g, c, a, lp, ls, pl, ps, iv, times, sp0, spk, last_sp
     for j in range(na):
         sps[j] = sp0[j] if iv[I_SEG] < 0 else spk[iv[I_SEG], j]
         last_sp[j] = sps[j]
-    status = L.tick(g, c, a, lp, ls, pl, ps, t, sps, us)
+    status = _tick(g, c, a, lp, ls, pl, ps, t, sps, us)
     for j in range(na):
         rel = 0.0 if status == 0 else float(int(ls[j, C.S_RELAY]))
         cur[idx[j]] = rel if relay_mode else us[j] * per_u[j]
@@ -315,7 +321,7 @@ def _events(b, P, LC, w, ev_t0, idx, per_u, sp0, times, spk, pt, tt, ft, ct, run
             smp = sr[k % rs]
             meas[:] = smp[1:1 + na]
             app[:] = smp[1 + na:]
-            L.feedback(g, a, meas, t, smp[0], app, True)
+            _feedback(g, a, meas, t, smp[0], app, True)
         else:
             s = k % rc
             _controller_tick(t, k, g, c, a, lp, ls, pl, ps, iv, times, sp0, spk, last_sp,
