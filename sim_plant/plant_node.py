@@ -217,6 +217,8 @@ class PlantNode(ManagedNode):
     def on_schedule_start(self, msg):
         """Schedule time 0 was at ``msg.stamp`` (this host's clock): the disturbance events
         happen at their times from then (``events_clock: schedule``)."""
+        if self.plant is None:
+            return          # queued before cleanup released the plant
         st = msg.stamp.sec + msg.stamp.nanosec * 1e-9
         if not math.isfinite(st) or abs(time.time() - st) > 3600.0:
             self.rejected += 1
@@ -273,6 +275,8 @@ class PlantNode(ManagedNode):
                 self.last_brake = tuple(self.brake[1:])
 
     def on_tick(self):
+        if self.timer is None:
+            return          # queued before deactivate destroyed the timer
         self.advance_to(time.monotonic())
         if self.drive.timed_out:
             # Silent while no command holds (until the first, and once commands stop for

@@ -287,3 +287,26 @@ def test_a_nan_in_the_observer_gives_zero_torque_and_error_within_one_period(ros
     node.on_tick()
     assert all(math.isfinite(t) for t in cap.torques[-1]) and any(cap.torques[-1])
     node.destroy_node()
+
+
+def test_inputs_queued_before_cleanup_are_dropped(ros_context):
+    """A message or request the executor queued before a ``cleanup`` released the loop is
+    delivered after it (the EventsExecutor takes what arrived first): each is dropped or
+    refused, and the node stays up to answer the lifecycle (an exception here ended the
+    controller's process, and a lifecycle manager then found it gone)."""
+    node = make_node(ros_context, PHASE_FILES[-1])
+    node.on_feedback(feedback(["rx", "rz"], [0.0, 0.0]))
+    node.trigger_deactivate()
+    assert node.lifecycle_state == "inactive"
+    node.trigger_cleanup()
+    assert node.lifecycle_state == "unconfigured"
+    node.on_feedback(feedback(["rx", "rz"], [0.01, 0.0]))
+    node.on_setpoint(feedback(["rx", "rz"], [0.02, 0.0]))
+    node.on_tick()
+    r = node.on_reset(Trigger.Request(), Trigger.Response())
+    assert not r.success and "not configured" in r.message
+    r = node.on_enable(SetBool.Request(data=True), SetBool.Response())
+    assert not r.success and "not configured" in r.message
+    node.trigger_configure()
+    assert node.lifecycle_state == "inactive"
+    node.destroy_node()

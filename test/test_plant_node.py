@@ -198,3 +198,24 @@ def _stamp(t):
     st = Header().stamp
     st.sec, st.nanosec = int(t), int((t % 1) * 1e9)
     return st
+
+
+def test_inputs_queued_before_cleanup_are_dropped(plant_node):
+    """A tick, command, plan, disturbance or schedule start queued before a ``cleanup``
+    released the plant is delivered after it: each is dropped, the node stays up."""
+    from geometry_msgs.msg import Vector3Stamped
+    from std_msgs.msg import Float64MultiArray, Header
+    node, _clock, command = plant_node
+    node.trigger_deactivate()
+    assert node.lifecycle_state == "inactive"
+    node.trigger_cleanup()
+    assert node.lifecycle_state == "unconfigured"
+    node.on_tick()
+    command(0.5)
+    node.on_plan(Float64MultiArray(data=[0.5, 0.5]))
+    node.on_disturbance(Vector3Stamped())
+    start = Header()
+    start.stamp.sec = 1
+    node.on_schedule_start(start)
+    node.trigger_configure()
+    assert node.lifecycle_state == "inactive"

@@ -306,6 +306,8 @@ class ControllerNode(ManagedNode):
 
     # --- inputs ------------------------------------------------------------------------
     def on_feedback(self, msg):
+        if self.loop is None:
+            return          # queued before cleanup released the loop: nothing to take it
         # Stamped feedback must move forward: an older sample arriving after a newer one
         # (reordered) is refused, a repeated one (duplicated) dropped. Unstamped feedback
         # (stamp 0) is taken as it comes. Once feedback has lapsed (stale), any stamp is
@@ -340,6 +342,8 @@ class ControllerNode(ManagedNode):
         self.loop.feedback([self.measured[a] for a in self.axes], arrival, sample_t, applied)
 
     def on_setpoint(self, msg):
+        if self.section is None:
+            return          # queued before cleanup: an unconfigured node has no range
         self.setpoints_received += 1
         try:
             pos = parse_joint_state(msg, self.axes, require_all=False)
@@ -360,6 +364,10 @@ class ControllerNode(ManagedNode):
 
     # --- services ----------------------------------------------------------------------
     def on_reset(self, request, response):
+        if self.loop is None:
+            response.success = False
+            response.message = "not configured: nothing to reset"
+            return response
         if not self.measured:
             response.success = False
             response.message = "no feedback yet: nothing to reset on"
@@ -370,6 +378,10 @@ class ControllerNode(ManagedNode):
         return response
 
     def on_enable(self, request, response):
+        if self.loop is None:
+            response.success = False
+            response.message = "not configured"
+            return response
         if request.data and not self.enabled:
             self._reset_all()
         self.enabled = bool(request.data)
