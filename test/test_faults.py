@@ -613,6 +613,23 @@ SLEW = {"rx": 12.0, "rz": TARGET["rz"]}
 SPIN_DEG_S = 5.0
 
 
+def brake_allowed_s(spin_deg_s):
+    """How long the drive may take to stop rx from ``spin_deg_s`` once the controller is
+    killed (phase 3's plant and controller): its last plan, the plant's next tick and a
+    truth sample (0.05 s), the rate the plan can add (``a_c`` over the plan) taken back at
+    ``limit / I`` less the bias, and five of the brake's 10 ms rate-loop time constants."""
+    from adrc_attitude.sim.phase import load_phase
+    ph = load_phase(PHASE3)
+    i = ph.plant.axes.index("rx")
+    a_max = math.degrees(ph.plant.torque_limit_nm[i] / ph.plant.inertia_kgm2[i])
+    plan = ph.controller.command_plan_s
+    w0 = spin_deg_s + ph.controller.core.a_c_deg_s2 * plan
+    return plan + 0.05 + w0 / (a_max - ph.plant.bias_deg_s2) + 5 * 0.01
+
+
+BRAKE_WATCH_S = 0.3         # the truth watched past the allowed stop, before the restart
+
+
 @pytest.fixture(scope="module")
 def timeline_b(tmp_path_factory):
     return with_canary(lambda: run_timeline_b(tmp_path_factory.mktemp("faults_b")))
@@ -635,7 +652,8 @@ def run_timeline_b(tmp):
         w["controller_killed"] = g.kill("controller")
         g.target = dict(TARGET)
         g.publish_setpoint()
-        g.spin(1.0)
+        # the restart waits until the stop could be seen: the faster rx turned, the longer
+        g.spin(max(1.0, brake_allowed_s(w["spin_deg_s"]) + BRAKE_WATCH_S + 0.1))
         g.procs["controller"] = start("controller", g.domain)
         w["controller_started"] = time.monotonic()
         g.wait_controlling()
@@ -673,16 +691,14 @@ def test_the_drive_brakes_the_axis_to_rest_when_the_controller_is_killed(timelin
     t_k = w["controller_killed"]
     i = ph.plant.axes.index("rx")
     a_max = math.degrees(ph.plant.torque_limit_nm[i] / ph.plant.inertia_kgm2[i])
-    plan = ph.controller.command_plan_s
-    w0 = w["spin_deg_s"] + ph.controller.core.a_c_deg_s2 * plan
-    allowed = plan + 0.05 + w0 / (a_max - ph.plant.bias_deg_s2) + 5 * 0.01
+    allowed = brake_allowed_s(w["spin_deg_s"])
     rates = [(t, r["rx"]) for t, r in g.rate if t_k <= t < w["controller_started"]]
     moving = [t for t, r in rates if abs(r) >= 0.05]
     stop = (moving[-1] - t_k) if moving else 0.0
     print(f"brake: rx at {w['spin_deg_s']:.2f} deg/s when the controller was killed, at rest "
           f"{stop:.3f} s later (allowed {allowed:.3f})")
     assert w["spin_deg_s"] >= SPIN_DEG_S
-    assert rates and rates[-1][0] > t_k + allowed + 0.3      # truth seen after the stop
+    assert rates and rates[-1][0] > t_k + allowed + BRAKE_WATCH_S    # seen after the stop
     assert stop <= allowed
     reports = [c for t, _, c in g.plant_diag if t_k < t < w["controller_started"] + 1.0
                and "brake_to_rest_s" in c]
