@@ -337,6 +337,10 @@ class PlantNode(ManagedNode):
                      KeyValue(key="rejected_commands", value=str(self.rejected)),
                      KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}"),
                      KeyValue(key="brakes", value=str(self.brakes)),
+                     # the readers matched to plant/truth (a recorder, a scorer): discovery
+                     # of a restarted plant can take seconds, and a bag has no truth until
+                     KeyValue(key="truth_readers",
+                              value=str(self.pub_truth.get_subscription_count())),
                      KeyValue(key="scheduling", value=realtime.describe()),
                      KeyValue(key="lifecycle_state", value=self.lifecycle_state)]
         if self.last_brake is not None:

@@ -254,6 +254,18 @@ class Graph:
         raise AssertionError(f"not back in the band within {timeout} s: error "
                              f"{self.error(time.monotonic() - hold, time.monotonic()):.4f} deg")
 
+    def wait_plant_report(self, holds, since, timeout=15.0):
+        """Spin until a plant report sent after ``since`` satisfies ``holds`` (its values);
+        returns when it was sent. An AssertionError after ``timeout``."""
+        t_end = time.monotonic() + timeout
+        while time.monotonic() < t_end:
+            self.spin(0.1)
+            sent = [t for t, _, c in self.plant_diag if t > since and holds(c)]
+            if sent:
+                return sent[0]
+        raise AssertionError(f"no plant report as wanted within {timeout} s of waiting: "
+                             f"last {self.plant_diag[-1][2] if self.plant_diag else None}")
+
     def kill(self, name):
         """SIGKILL one process; returns when it was sent (monotonic)."""
         p = self.procs[name]
@@ -665,6 +677,10 @@ def run_timeline_b(tmp):
         w["plant_started"] = time.monotonic()
         g.spin(1.0)
         g.wait_in_band()
+        # the recorder is killed once it reads the new plant's truth: matching a restarted
+        # participant's reliable writer took 3.8 s once, and the bag had no truth of it
+        w["truth_matched"] = g.wait_plant_report(
+            lambda c: int(c.get("truth_readers", 0)) >= 2, w["plant_started"])
         w["recorder_killed"] = g.kill("recorder")
         g.spin(2.0)
         w["end"] = time.monotonic()
@@ -752,6 +768,8 @@ def test_recorder_killed_keeps_what_it_had_and_the_loop_runs_on(timeline_b):
     assert g.error(t_k, w["end"]) <= TOL                  # control does not notice
     msgs = bag_messages(g.bag)
     offset = w["wall_minus_mono"]
+    print(f"the restarted plant's truth had the recorder as a reader "
+          f"{w['truth_matched'] - w['plant_started']:.2f} s after its start")
     for topic in ("/turntable/joint_states", "/controller/state", "/plant/truth",
                   "/turntable/effort_command"):
         last = msgs[topic][-1][0] - offset                # on the monotonic clock

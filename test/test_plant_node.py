@@ -4,6 +4,7 @@
 process. The node is built in-process on a private context and driven by hand on a fake
 monotonic clock (no timers spin)."""
 import math
+import time
 
 import pytest
 
@@ -219,3 +220,29 @@ def test_inputs_queued_before_cleanup_are_dropped(plant_node):
     node.on_schedule_start(start)
     node.trigger_configure()
     assert node.lifecycle_state == "inactive"
+
+
+def test_the_diagnostics_count_the_readers_of_the_truth(plant_node):
+    """``truth_readers`` is the publisher's matched-reader count (rmw's, no estimate): 0
+    before any reader, 1 once a reader of ``plant/truth`` has matched (a node of the same
+    context; the DDS match is waited for up to 10 s)."""
+    from rclpy.node import Node
+    from sensor_msgs.msg import JointState
+    node, _, _ = plant_node
+    sent = []
+    node._send_status = sent.append
+
+    def readers():
+        node.publish_diagnostics()
+        return {kv.key: kv.value for kv in sent[-1].values}["truth_readers"]
+    assert readers() == "0"
+    other = Node("truth_reader", context=node.context)
+    try:
+        other.create_subscription(JointState, "plant/truth", lambda m: None, 10)
+        for _ in range(1000):
+            if node.pub_truth.get_subscription_count():
+                break
+            time.sleep(0.01)            # the fixture fakes time.monotonic only
+        assert readers() == "1"
+    finally:
+        other.destroy_node()
