@@ -316,6 +316,9 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
     assert rosbags_counts(tmp_path / "bag") == {t: n for t, n in counts.items() if n}
 
 
+COPIES = 500
+
+
 def test_the_loop_talks_on_its_own_domain_and_the_mirror_copies_it_out(tmp_path, ros_context):
     """The recorded graph as the bench starts it: the plant, the controller and the recorder
     on the loop's domain, where the plant and the controller exchange their messages on
@@ -375,8 +378,14 @@ def test_the_loop_talks_on_its_own_domain_and_the_mirror_copies_it_out(tmp_path,
             for _ in range(10):
                 ex.spin_once(timeout_sec=0.005)
                 lex.spin_once(timeout_sec=0.005)
-        t_end = time.monotonic() + 2.0
-        while time.monotonic() < t_end:      # and the recorder finds the copied setpoints
+        # 2 s (the recorder finds the copied setpoints), and until this process has taken
+        # more than COPIES of each stream (at 500 Hz 1 s; on a busy machine this process
+        # takes its callbacks slower than the loop sends, and what it has not taken yet
+        # stays queued in its readers)
+        t_min, t_end = time.monotonic() + 2.0, time.monotonic() + 20.0
+        while time.monotonic() < t_min or (
+                min(len(got[k]) for k in ("js", "cmd", "state")) <= COPIES
+                and time.monotonic() < t_end):
             setpoint.publish(JointState(name=["operator"], position=[0.0]))
             for _ in range(10):
                 ex.spin_once(timeout_sec=0.01)
@@ -410,10 +419,10 @@ def test_the_loop_talks_on_its_own_domain_and_the_mirror_copies_it_out(tmp_path,
     assert who["/attitude/setpoint"] == [MIRROR_NODE]
     assert ["operator"] in seen
     assert readers == sorted(["plant", "recorder_reader", MIRROR_NODE + "_reader"])
-    # 2 s and more at 500 Hz of copies, every message of the loop's from the first, in order
+    # more than 1 s at 500 Hz of copies, every message of the loop's from the first, in order
     for k in ("js", "cmd", "state"):
         n = got[k]
-        assert len(n) > 500 and n == list(range(n[0], n[0] + len(n))), (k, len(n), n[:3])
+        assert len(n) > COPIES and n == list(range(n[0], n[0] + len(n))), (k, len(n), n[:3])
     _, counts, gaps = read_bag(tmp_path / "bag")
     assert not [t for t in counts if t.startswith(LOOP_NS)], sorted(counts)
     for t in ("/turntable/joint_states", "/turntable/effort_command", "/controller/state"):
