@@ -338,7 +338,8 @@ class PlantNode(ManagedNode):
                      KeyValue(key="sim_paused_s", value=f"{self.paused_s:.3f}"),
                      KeyValue(key="brakes", value=str(self.brakes)),
                      # the readers matched to plant/truth (a recorder, a scorer): discovery
-                     # of a restarted plant can take seconds, and a bag has no truth until
+                     # of a restarted plant can take seconds, and until a recorder is among
+                     # them its bag gets none of this plant's truth
                      KeyValue(key="truth_readers",
                               value=str(self.pub_truth.get_subscription_count())),
                      KeyValue(key="scheduling", value=realtime.describe()),

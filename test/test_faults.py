@@ -625,6 +625,12 @@ SLEW = {"rx": 12.0, "rz": TARGET["rz"]}
 SPIN_DEG_S = 5.0
 
 
+def rx_torque_limit_deg_s2(ph):
+    """[deg/s^2] what the torque limit gives rx: ``limit / I``."""
+    i = ph.plant.axes.index("rx")
+    return math.degrees(ph.plant.torque_limit_nm[i] / ph.plant.inertia_kgm2[i])
+
+
 def brake_allowed_s(spin_deg_s):
     """How long the drive may take to stop rx from ``spin_deg_s`` once the controller is
     killed (phase 3's plant and controller): its last plan, the plant's next tick and a
@@ -632,8 +638,7 @@ def brake_allowed_s(spin_deg_s):
     ``limit / I`` less the bias, and five of the brake's 10 ms rate-loop time constants."""
     from adrc_attitude.sim.phase import load_phase
     ph = load_phase(PHASE3)
-    i = ph.plant.axes.index("rx")
-    a_max = math.degrees(ph.plant.torque_limit_nm[i] / ph.plant.inertia_kgm2[i])
+    a_max = rx_torque_limit_deg_s2(ph)
     plan = ph.controller.command_plan_s
     w0 = spin_deg_s + ph.controller.core.a_c_deg_s2 * plan
     return plan + 0.05 + w0 / (a_max - ph.plant.bias_deg_s2) + 5 * 0.01
@@ -705,8 +710,7 @@ def test_the_drive_brakes_the_axis_to_rest_when_the_controller_is_killed(timelin
     g, w = timeline_b
     ph = load_phase(PHASE3)
     t_k = w["controller_killed"]
-    i = ph.plant.axes.index("rx")
-    a_max = math.degrees(ph.plant.torque_limit_nm[i] / ph.plant.inertia_kgm2[i])
+    a_max = rx_torque_limit_deg_s2(ph)
     allowed = brake_allowed_s(w["spin_deg_s"])
     rates = [(t, r["rx"]) for t, r in g.rate if t_k <= t < w["controller_started"]]
     moving = [t for t, r in rates if abs(r) >= 0.05]
