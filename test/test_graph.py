@@ -448,7 +448,8 @@ def children(pid):
 
 def test_a_bench_stopped_with_sigterm_stops_its_nodes(tmp_path):
     """``kill PID`` of a running bench (a CI job cancelled, a supervisor's stop, a kill from
-    another terminal) stops the recorder, plant, controller and sequencer it started."""
+    another terminal) stops the recorder, mirror, plant and controller it started, while its
+    own sequencer plays the schedule."""
     env = processes.ros_env(next_domain_id())
     bench_proc = subprocess.Popen([sys.executable, "-m", "adrc_attitude.tools.bench",
                                    str(PHASE3), "--runs", str(tmp_path / "runs")],
@@ -462,9 +463,9 @@ def test_a_bench_stopped_with_sigterm_stops_its_nodes(tmp_path):
             assert line or bench_proc.poll() is None, "bench ended before it ran the phase"
             seen = line
         assert "running" in seen, "bench did not start the phase in 90 s"
-        time.sleep(1.5)                     # the sequencer starts just after that line
+        time.sleep(1.5)                     # the schedule plays just after that line
         kids = children(bench_proc.pid)
-        assert len(kids) >= 4, kids         # recorder, plant, controller, sequencer
+        assert len(kids) >= 4, kids         # recorder, mirror, plant, controller
         bench_proc.terminate()
         assert bench_proc.wait(timeout=60) == 143
         time.sleep(0.5)

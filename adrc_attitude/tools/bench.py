@@ -7,13 +7,14 @@
 Starts ``recorder``, ``mirror``, ``plant`` and ``controller`` as separate processes with
 the phase file on the loop's domain (``loop_domain_id`` of ``--domain-id``; the mirror
 copies the loop's topics to ``--domain-id``: adrc_attitude/base/topics.py), waits until
-the controller reports that it is controlling, starts ``sequencer``, waits for the
-schedule to end, stops the nodes with SIGINT (the recorder last), then scores the run from
-the recording (``plant/truth``, ``controller/state``, ``attitude/setpoint``) with the
-report's code, exactly as the offline simulator scores its log, and prints the loop's
-achieved rate and period jitter from the recorded ``/diagnostics`` and every process's CPU
-share. Nothing of the bench listens beside the recorder. DDS stays on this host
-(``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``).
+the controller reports that it is controlling, plays the schedule with the ``sequencer``
+node in its own process (:func:`play_schedule`), stops the nodes with SIGINT (the recorder
+last), then scores the run from the recording (``plant/truth``, ``controller/state``,
+``attitude/setpoint``) with the report's code, exactly as the offline simulator scores its
+log, and prints the loop's achieved rate and period jitter from the recorded
+``/diagnostics`` and every process's CPU share. Nothing of the bench listens beside the
+recorder. DDS stays on this host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), this
+process's own participants included.
 """
 import argparse
 import dataclasses
@@ -27,8 +28,7 @@ import time
 from adrc_attitude.cli import add_gains_argument, run_main
 from adrc_attitude.sim.phase import for_actuator, load_phase, write_layered
 from adrc_attitude.sim.scoring import format_table, verdict
-from adrc_attitude.nodes.processes import (cpu_seconds, loop_env, ros_env, start, start_graph,
-                                           stop)
+from adrc_attitude.nodes.processes import cpu_seconds, loop_env, ros_env, start_graph, stop
 from adrc_attitude.sim.wire import score_wire
 
 
@@ -85,6 +85,42 @@ def wait_until_controlling(domain_id, procs, timeout_s):
         rclpy.try_shutdown(context=ctx)
 
 
+def play_schedule(ros_args, domain_id, procs, timeout_s):
+    """Play the phase's schedule with the ``sequencer`` node in this process (a context of
+    its own on the loop's ``domain_id``, ``ros_args`` its parameters), spun until it is done:
+    no second interpreter's imports and no second process's start-up in the schedule's first
+    seconds. A node of ``procs`` that exits meanwhile ends the run with its error. Returns
+    the CPU seconds this process spent meanwhile (the sequencer's cost)."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from adrc_attitude.nodes.sequencer import SequencerNode
+    cpu0 = time.process_time()
+    ctx = Context()
+    rclpy.init(args=["bench"] + list(ros_args), context=ctx, domain_id=domain_id)
+    ex = node = None
+    try:
+        node = SequencerNode(context=ctx)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        t_end = time.monotonic() + timeout_s
+        while not node.done:
+            if time.monotonic() > t_end:
+                raise RuntimeError(f"the schedule did not end within {timeout_s:.0f} s")
+            ex.spin_once(timeout_sec=0.05)
+            for name, p in procs.items():
+                if p.poll() is not None:
+                    raise RuntimeError(f"{name} exited with {p.returncode} during the "
+                                       f"schedule: {p.stderr.read().strip()[-2000:]}")
+    finally:
+        if ex is not None:
+            ex.shutdown()
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    return time.process_time() - cpu0
+
+
 def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_dir=None,
               actuator=None, gains=None):
     """Run the phase over DDS, recorded, and score it from the recording. Returns
@@ -104,6 +140,7 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
             print(f"bench: the {actuator} actuator's gains from {gains}", file=log, flush=True)
     phase = load_phase(phase_file, gains)  # refuse a bad file before starting anything
     env = ros_env(domain_id)
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = env["ROS_AUTOMATIC_DISCOVERY_RANGE"]
     keep = run_dir is not None
     run_dir = pathlib.Path(run_dir if keep else tempfile.mkdtemp(prefix="bench-"))
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -117,33 +154,23 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
         # the plant reads the controller's command arrays in the controller's axis order
         procs = start_graph(env, args, bag_dir=run_dir / "bag", plant_args=[
             "-p", f"command_axes:=[{','.join(phase.controller.axes)}]"])
-        env = loop_env(env)                     # the sequencer's, and this process's
+        env = loop_env(env)                     # the loop's domain: this process's too
         loop_domain = int(env["ROS_DOMAIN_ID"])
         wait_until_controlling(loop_domain, procs, ready_timeout_s)
         print(f"bench: plant and controller up on domain {loop_domain}, their copies on "
               f"domain {domain_id}; running {phase.name} ({phase.schedule.duration_s} s)",
               file=log, flush=True)
         cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
-        own0, wall0 = time.process_time(), time.monotonic()
+        wall0 = time.monotonic()
         seq_args = args + ["-p", "wait_for_nodes:=[controller, recorder_reader]"]
-        procs["sequencer"] = seq = start("sequencer", seq_args, env)
-        cpu0["sequencer"] = 0.0                 # from its start: its imports count
-        seq_cpu = 0.0
-        t_end = time.monotonic() + phase.schedule.duration_s + ready_timeout_s
-        while seq.poll() is None and time.monotonic() < t_end:
-            c = cpu_seconds(seq.pid)            # the last reading before it exits
-            seq_cpu = c if c is not None else seq_cpu
-            time.sleep(0.05)
-        if seq.poll() is None:
-            raise RuntimeError("sequencer did not finish in time")
-        if seq.returncode != 0:
-            raise RuntimeError(f"sequencer failed: {seq.stderr.read()[-2000:]}")
+        seq_cpu = play_schedule(seq_args, loop_domain, procs,
+                                phase.schedule.duration_s + ready_timeout_s)
         wall = time.monotonic() - wall0
         cpu = {}
         for n, c0 in cpu0.items():
-            c1 = seq_cpu if n == "sequencer" else cpu_seconds(procs[n].pid)
+            c1 = cpu_seconds(procs[n].pid)
             cpu[n] = None if c0 is None or c1 is None else round(100.0 * (c1 - c0) / wall, 1)
-        cpu["bench"] = round(100.0 * (time.process_time() - own0) / wall, 1)
+        cpu["sequencer"] = round(100.0 * seq_cpu / wall, 1)      # this process, meanwhile
         time.sleep(1.0)                         # the last diagnostics reach the recorder
     finally:
         for name in sorted(procs, key=lambda n: n == "recorder"):   # the recorder last

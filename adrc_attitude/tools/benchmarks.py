@@ -663,9 +663,11 @@ def _md_recorder_and_graph(res):
                    f"{rec_cpu[1]['cpu_pct'] / rec_cpu[0]['cpu_pct']:.2f}."]
     if graph_rows:
         md += ["", "## The recorded graph against bare rclpy (phase 3 at 500 Hz)", "",
-               "Each pair: a bench run (plant, controller, recorder, mirror, sequencer over "
-               "DDS, CPU over the schedule, the sequencer's start-up included; the mirror "
-               "reads nothing while no one reads its copies) and the bare-rclpy "
+               "Each pair: a bench run (plant, controller, recorder, mirror over DDS, the "
+               "sequencer's node in the bench's process, CPU over the schedule, the "
+               "sequencer's start-up included: the bench's process's CPU from the "
+               "sequencer's creation to its end; the mirror reads nothing while no one "
+               "reads its copies) and the bare-rclpy "
                "graph of the same topics, QoS, rates and message sizes and the same executor, "
                "built from that run's recording, doing nothing "
                "(`python -m adrc_attitude.tools.bare_graph BAG`), measured as long.", "",
