@@ -17,6 +17,7 @@ recorder. DDS stays on this host (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``), 
 process's own participants included.
 """
 import argparse
+import contextlib
 import dataclasses
 import json
 import os
@@ -43,15 +44,49 @@ def close_graph(procs, ex, node, ctx):
     rclpy.try_shutdown(context=ctx)
 
 
+@contextlib.contextmanager
+def in_process_node(domain_id, make, args=()):
+    """A node of this process on ``domain_id`` (a context of its own, ``args`` its ROS
+    arguments), built by ``make(context)`` and added to a single-threaded executor:
+    yields ``(node, executor)``; all three are gone afterwards."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    ctx = Context()
+    rclpy.init(args=["bench"] + list(args), context=ctx, domain_id=domain_id)
+    ex = node = None
+    try:
+        node = make(ctx)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        yield node, ex
+    finally:
+        if ex is not None:
+            ex.shutdown()
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+
+
+def spin_watching(ex, procs, done, timeout_s, during=""):
+    """Spin ``ex`` until ``done()`` or ``timeout_s``; a process of ``procs`` that exits
+    meanwhile raises with its stderr. Returns ``done()``."""
+    t_end = time.monotonic() + timeout_s
+    while not done() and time.monotonic() < t_end:
+        ex.spin_once(timeout_sec=0.05)
+        for name, p in procs.items():
+            if p.poll() is not None:
+                raise RuntimeError(f"{name} exited with {p.returncode}{during}: "
+                                   f"{p.stderr.read().strip()[-2000:]}")
+    return done()
+
+
 def wait_until_controlling(domain_id, procs, timeout_s):
     """Block until the controller reports on /diagnostics that it is controlling (feedback
     flows, commands go out). The only subscription of the bench: /diagnostics, a few
     messages a second; its node and context are gone by the time the run starts, so nothing of
     the bench listens beside the recorder."""
-    import rclpy
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.qos import QoSProfile
     ok = DiagnosticStatus.OK
@@ -63,61 +98,25 @@ def wait_until_controlling(domain_id, procs, timeout_s):
             lvl = st.level[0] if isinstance(st.level, (bytes, bytearray)) else st.level
             if st.name.endswith(": controller") and lvl == ok:
                 seen.append(True)
-    ctx = Context()
-    rclpy.init(context=ctx, domain_id=domain_id)
-    node = Node("bench", context=ctx)
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, QoSProfile(depth=10))
-    try:
-        t_end = time.monotonic() + timeout_s
-        while not seen and time.monotonic() < t_end:
-            ex.spin_once(timeout_sec=0.05)
-            for name, p in procs.items():
-                if p.poll() is not None:
-                    raise RuntimeError(f"{name} exited with {p.returncode}: "
-                                       f"{p.stderr.read().strip()[-2000:]}")
-        if not seen:
+    with in_process_node(domain_id, lambda ctx: Node("bench", context=ctx)) as (node, ex):
+        node.create_subscription(DiagnosticArray, "/diagnostics", on_diag,
+                                 QoSProfile(depth=10))
+        if not spin_watching(ex, procs, lambda: bool(seen), timeout_s):
             raise RuntimeError(f"the controller was not controlling within {timeout_s} s")
-    finally:
-        ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
 
 
 def play_schedule(ros_args, domain_id, procs, timeout_s):
-    """Play the phase's schedule with the ``sequencer`` node in this process (a context of
-    its own on the loop's ``domain_id``, ``ros_args`` its parameters), spun until it is done:
-    no second interpreter's imports and no second process's start-up in the schedule's first
-    seconds. A node of ``procs`` that exits meanwhile ends the run with its error. Returns
-    the CPU seconds this process spent meanwhile (the sequencer's cost)."""
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
+    """Play the phase's schedule with the ``sequencer`` node in this process (on the loop's
+    ``domain_id``, ``ros_args`` its parameters), spun until it is done: no second
+    interpreter's imports and no second process's start-up in the schedule's first seconds.
+    A node of ``procs`` that exits meanwhile ends the run with its error. Returns the CPU
+    seconds this process spent meanwhile (the sequencer's cost)."""
     from adrc_attitude.nodes.sequencer import SequencerNode
     cpu0 = time.process_time()
-    ctx = Context()
-    rclpy.init(args=["bench"] + list(ros_args), context=ctx, domain_id=domain_id)
-    ex = node = None
-    try:
-        node = SequencerNode(context=ctx)
-        ex = SingleThreadedExecutor(context=ctx)
-        ex.add_node(node)
-        t_end = time.monotonic() + timeout_s
-        while not node.done:
-            if time.monotonic() > t_end:
-                raise RuntimeError(f"the schedule did not end within {timeout_s:.0f} s")
-            ex.spin_once(timeout_sec=0.05)
-            for name, p in procs.items():
-                if p.poll() is not None:
-                    raise RuntimeError(f"{name} exited with {p.returncode} during the "
-                                       f"schedule: {p.stderr.read().strip()[-2000:]}")
-    finally:
-        if ex is not None:
-            ex.shutdown()
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+    with in_process_node(domain_id, lambda ctx: SequencerNode(context=ctx),
+                         ros_args) as (node, ex):
+        if not spin_watching(ex, procs, lambda: node.done, timeout_s, " during the schedule"):
+            raise RuntimeError(f"the schedule did not end within {timeout_s:.0f} s")
     return time.process_time() - cpu0
 
 
@@ -154,8 +153,7 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
         # the plant reads the controller's command arrays in the controller's axis order
         procs = start_graph(env, args, bag_dir=run_dir / "bag", plant_args=[
             "-p", f"command_axes:=[{','.join(phase.controller.axes)}]"])
-        env = loop_env(env)                     # the loop's domain: this process's too
-        loop_domain = int(env["ROS_DOMAIN_ID"])
+        loop_domain = int(loop_env(env)["ROS_DOMAIN_ID"])   # this process's nodes' too
         wait_until_controlling(loop_domain, procs, ready_timeout_s)
         print(f"bench: plant and controller up on domain {loop_domain}, their copies on "
               f"domain {domain_id}; running {phase.name} ({phase.schedule.duration_s} s)",
