@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job: one test phase end to end over DDS (recorder, plant, controller as
-# processes, the sequencer in bench's own) on the built-in simulated plant, scored from
+# The main job: one test phase end to end over DDS (recorder, mirror, plant, controller
+# as processes, the sequencer in bench's own) on the built-in simulated plant, scored from
 # what crossed the wire.
 #   scripts/run.sh [PHASE_FILE] [options of bench]
 set -euo pipefail

@@ -36,7 +36,7 @@ import time
 import pytest
 
 from adrc_attitude.nodes import processes
-from adrc_attitude.nodes.processes import ros_env, stop
+from adrc_attitude.nodes.processes import ros_env
 from adrc_attitude.nodes.controller import DIAG_WINDOW_S
 from support import PHASE_FILES, ROOT, next_domain_id
 
@@ -276,8 +276,7 @@ class Graph:
         return t
 
     def close(self):
-        for name in sorted(self.procs, key=lambda n: n == "recorder"):
-            stop(self.procs[name])
+        processes.stop_graph(self.procs)
         self.ex.shutdown()
         self.node.destroy_node()
         import gc

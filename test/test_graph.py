@@ -294,8 +294,7 @@ def test_recorder_stopped_for_a_second_loses_nothing_reliable(tmp_path):
         time.sleep(1.0)
     finally:
         os.kill(procs["recorder"].pid, sig.SIGCONT)
-        for name in sorted(procs, key=lambda n: n == "recorder"):
-            processes.stop(procs[name])
+        processes.stop_graph(procs)
     _, counts, gaps = read_bag(tmp_path / "bag")
     seqs = {t: gaps[t]["sequence"] for t in RELIABLE + BEST_EFFORT if t in gaps}
     print("sequence counts with the recorder stopped for 1 s:", seqs)
@@ -405,8 +404,7 @@ def test_the_loop_talks_on_its_own_domain_and_the_mirror_copies_it_out(tmp_path,
         node.destroy_node()
         watcher.destroy_node()
         rclpy.try_shutdown(context=lctx)
-        for name in sorted(procs, key=lambda n: n == "recorder"):
-            processes.stop(procs[name])
+        processes.stop_graph(procs)
     print("publishers:", who, "; readers of the loop's commands:", readers,
           "; nodes on the public domain:", public_nodes)
     assert public_nodes == sorted(["operator", MIRROR_NODE])

@@ -98,10 +98,16 @@ def start_graph(env, ros_args, bag_dir=None, plant_args=(), controller_args=(),
         procs["plant"] = start("plant", [*ros_args, *plant_args, *remaps], env)
         procs["controller"] = start("controller", [*ros_args, *controller_args, *remaps], env)
     except BaseException:
-        for p in procs.values():
-            stop(p)
+        stop_graph(procs)
         raise
     return procs
+
+
+def stop_graph(procs):
+    """Stop the processes of :func:`start_graph`, the recorder last, so that it has
+    everything the others sent."""
+    for name in sorted(procs, key=lambda n: n == "recorder"):
+        stop(procs[name])
 
 
 def stop(proc, timeout=10.0):

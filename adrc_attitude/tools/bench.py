@@ -29,19 +29,8 @@ import time
 from adrc_attitude.cli import add_gains_argument, run_main
 from adrc_attitude.sim.phase import for_actuator, load_phase, write_layered
 from adrc_attitude.sim.scoring import format_table, verdict
-from adrc_attitude.nodes.processes import cpu_seconds, loop_env, ros_env, start_graph, stop
+from adrc_attitude.nodes.processes import cpu_seconds, loop_env, ros_env, start_graph, stop_graph
 from adrc_attitude.sim.wire import score_wire
-
-
-def close_graph(procs, ex, node, ctx):
-    """Stop the processes (the recorder last, so it has everything the others sent), then
-    the in-process listener and its context."""
-    import rclpy
-    for name in sorted(procs, key=lambda n: n == "recorder"):
-        stop(procs[name])
-    ex.shutdown()
-    node.destroy_node()
-    rclpy.try_shutdown(context=ctx)
 
 
 @contextlib.contextmanager
@@ -171,8 +160,7 @@ def run_bench(phase_file, domain_id, log=sys.stderr, ready_timeout_s=30.0, run_d
         cpu["sequencer"] = round(100.0 * seq_cpu / wall, 1)      # this process, meanwhile
         time.sleep(1.0)                         # the last diagnostics reach the recorder
     finally:
-        for name in sorted(procs, key=lambda n: n == "recorder"):   # the recorder last
-            stop(procs[name])
+        stop_graph(procs)
     try:
         data, counts, gaps = read_bag(run_dir / "bag")
         scores = score_wire(phase, data)

@@ -22,8 +22,8 @@ import numpy as np
 
 from adrc_attitude.base.topics import loop_name
 from adrc_attitude.nodes.processes import (command_for, cpu_seconds, loop_env, ros_env,
-                                           start_graph, stop)
-from adrc_attitude.tools.bench import close_graph
+                                           start_graph, stop, stop_graph)
+from adrc_attitude.tools.bench import in_process_node, spin_watching
 from adrc_attitude.sim.phase import config_dir
 
 PHASE = config_dir() / "phase3_docking_initial.yaml"
@@ -130,19 +130,10 @@ def _figures(rows, fields, rate_hz, wall, phase_file):
 
 
 def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=None):
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.qos import QoSProfile
     from std_msgs.msg import Float64MultiArray
     env = ros_env(domain_id)
-    ctx = Context()
-    # on the loop's domain, where the graph start_graph starts runs
-    rclpy.init(context=ctx, domain_id=int(loop_env(env)["ROS_DOMAIN_ID"]))
-    node = Node("loop_bench", context=ctx)
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
     rows = []
     fields = []
 
@@ -151,42 +142,38 @@ def run_loop(rate_hz, seconds, domain_id, phase_file=PHASE, record=True, log=Non
             fields.extend(next((d.label.split(":", 1)[1].split(",") for d in m.layout.dim
                                 if d.label.startswith("field:")), ()))
         rows.append(m.data[:len(fields)] if fields else m.data)
-    # the loop's own state (the bench's layout, adrc_attitude/base/topics.py): read as the
-    # recorder reads it, not through the mirror
-    node.create_subscription(Float64MultiArray, loop_name("controller/state"), on_state,
-                             QoSProfile(depth=2000))
-    procs = {}
-    tmp = tempfile.TemporaryDirectory(prefix="loop_bench_")
-    gc.collect()
-    gc.freeze()
-    gc.disable()
-    try:
-        procs.update(start_graph(env, [], pathlib.Path(tmp.name) / "bag" if record else None,
-                                 plant_args(rate_hz, phase_file),
-                                 controller_args(rate_hz, phase_file), recorder_wait_s=1.0))
-        t_end = time.monotonic() + 30.0
-        while len(rows) < 100 and time.monotonic() < t_end:
-            ex.spin_once(timeout_sec=0.05)
-            for n, p in procs.items():
-                if p.poll() is not None:
-                    err = p.stderr.read()[-1500:] if p.stderr else ""
-                    raise RuntimeError(f"{n} exited with {p.returncode}: {err}")
-        if len(rows) < 100:
-            raise RuntimeError("the controller did not start publishing its state")
-        ex.spin_once(timeout_sec=0.5)
-        rows.clear()
-        cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
-        w0 = time.monotonic()
-        while time.monotonic() - w0 < seconds:
-            ex.spin_once(timeout_sec=0.01)
-        wall = time.monotonic() - w0
-        cpu = {n: (cpu_seconds(p.pid) - cpu0[n]) / wall * 100.0 for n, p in procs.items()}
-        mem = {n: peak_rss_mb(p.pid) for n, p in procs.items()}
-    finally:
-        gc.enable()
-        gc.unfreeze()
-        close_graph(procs, ex, node, ctx)
-        tmp.cleanup()
+    # on the loop's domain, where the graph start_graph starts runs
+    with in_process_node(int(loop_env(env)["ROS_DOMAIN_ID"]),
+                         lambda ctx: Node("loop_bench", context=ctx)) as (node, ex):
+        # the loop's own state (the bench's layout, adrc_attitude/base/topics.py): read as
+        # the recorder reads it, not through the mirror
+        node.create_subscription(Float64MultiArray, loop_name("controller/state"), on_state,
+                                 QoSProfile(depth=2000))
+        procs = {}
+        tmp = tempfile.TemporaryDirectory(prefix="loop_bench_")
+        gc.collect()
+        gc.freeze()
+        gc.disable()
+        try:
+            procs.update(start_graph(env, [], pathlib.Path(tmp.name) / "bag" if record else None,
+                                     plant_args(rate_hz, phase_file),
+                                     controller_args(rate_hz, phase_file), recorder_wait_s=1.0))
+            if not spin_watching(ex, procs, lambda: len(rows) >= 100, 30.0):
+                raise RuntimeError("the controller did not start publishing its state")
+            ex.spin_once(timeout_sec=0.5)
+            rows.clear()
+            cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
+            w0 = time.monotonic()
+            while time.monotonic() - w0 < seconds:
+                ex.spin_once(timeout_sec=0.01)
+            wall = time.monotonic() - w0
+            cpu = {n: (cpu_seconds(p.pid) - cpu0[n]) / wall * 100.0 for n, p in procs.items()}
+            mem = {n: peak_rss_mb(p.pid) for n, p in procs.items()}
+        finally:
+            gc.enable()
+            gc.unfreeze()
+            stop_graph(procs)       # before the listener goes
+            tmp.cleanup()
     out = _figures(rows, fields, rate_hz, wall, phase_file)
     out.update({f"cpu_{n}_pct": round(v, 1) for n, v in cpu.items()})
     out.update({f"peak_rss_{n}_mb": v for n, v in mem.items()})
