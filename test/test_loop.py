@@ -16,7 +16,8 @@ from adrc_attitude.core import kernel as K
 from adrc_attitude.core.errors import ParameterError
 from adrc_attitude.core import loop_kernel as L
 from adrc_attitude.core.loop import MATCH_LIMIT, ControlLoop, step_axis
-from adrc_attitude.sim.timing import TimingModel, _grid_ticks, _lateness, draw_timeline
+from adrc_attitude.sim.timing import (TimingModel, _grid_ticks, _lateness, command_transport,
+                                      draw_timeline)
 
 pytestmark = pytest.mark.unit
 
@@ -206,6 +207,22 @@ def test_lateness_is_recovered_from_tick_times():
     assert len(est) == len(t)
     assert np.sum(est > 0.5 * DT) == pytest.approx(np.sum(late > 0.5 * DT), abs=3)
     assert est.max() == pytest.approx(late.max(), abs=1e-4)
+
+
+def test_a_command_recorded_before_its_tick_s_stamp_is_not_a_period_late():
+    """The controller stamps a tick's state row after publishing its commands, so the
+    recorder gets some commands before their own stamp. Built here: every other command
+    arrives 0.1 ms before its stamp, the rest 0.3 ms after, one tick sends none. The
+    transport is 0 or 0.3 ms (by construction), never the 1.9 ms of the stamp before."""
+    ticks = 0.5 + DT * np.arange(400)
+    arrive = ticks + np.where(np.arange(400) % 2 == 0, -1e-4, 3e-4)
+    sent = np.delete(arrive, 7)                  # tick 7's command never came
+    tr = command_transport(ticks, sent)
+    want = np.where(np.arange(400) % 2 == 0, 0.0, 3e-4)
+    want[7] = np.median(want[np.arange(400) != 7])
+    assert tr == pytest.approx(want, abs=1e-9)
+    late = command_transport(ticks, ticks + 0.4 * DT)  # under half a period: its own tick
+    assert late == pytest.approx(np.full(400, 0.4 * DT), abs=1e-9)
 
 
 def test_a_drawn_timeline_has_the_model_s_share_of_late_ticks():

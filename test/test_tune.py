@@ -117,6 +117,29 @@ def test_evaluation_of_nominal_runs_agrees_with_the_scalar_simulator():
         assert ev.runs == 2
 
 
+def test_a_margin_to_the_band_counts_the_nominal_runs_steady_state_error():
+    # the reference: each nominal run's own worst steady-state error from the scalar
+    # simulator (summarise over score_run), against margins between two runs' errors (the
+    # batch kernels agree with it to rounding, not bit for bit); the mild run keeps the band
+    from dataclasses import replace
+    from adrc_attitude.sim.campaign import summarise
+    phase = load_phase(PHASE3)                    # the shipped controller
+    runs = tuning.design(3, 1, 5)
+    nominal = [r for r in runs if not r.factors]
+    assert len(nominal) == 3
+    ss = [summarise(score_run(p, run_phase(p)))["ss_error_deg"]
+          for p in (replace(phase, plant=replace(phase.plant, seed=r.seed)) for r in nominal)]
+    plain = tuning.evaluate(phase, [phase.controller.core], runs)[0]
+    assert plain.pass_share == 1.0, ss            # the band alone: every run passes
+    cuts = sorted(ss)
+    assert cuts[-1] - cuts[0] > 1e-5, ss          # the runs differ: the cuts mean something
+    for margin in [(a + b) / 2.0 for a, b in zip(cuts, cuts[1:])] + [1.01 * cuts[-1]]:
+        ev = tuning.evaluate(phase, [phase.controller.core], runs, max_ss=margin)[0]
+        assert ev.pass_share == pytest.approx((sum(x <= margin for x in ss) + 1) / 4)
+    tight = tuning.evaluate(phase, [phase.controller.core], runs, max_ss=min(ss) / 2)[0]
+    assert tight.pass_share == pytest.approx(1 / 4)   # the mild run alone
+
+
 def test_choose_orders_pass_share_then_switching_then_cost():
     E = tuning.Evaluation
     ev = [("a", E(0.9, 1, 0.5, 1, 1, 10)), ("b", E(1.0, 9, 3.0, 1, 1, 10)),
@@ -251,6 +274,7 @@ def test_tune_writes_a_loadable_file_and_refuses_to_overwrite(tmp_path):
     (["--controller", "pid", "--wide", "-1"], "--mild and --wide must be >= 0"),
     (["--controller", "pid", "--max-switching", "0"], "--max-switching must be > 0"),
     (["--controller", "pid", "--min-wide", "2"], "--min-wide must be in [0, 1]"),
+    (["--controller", "pid", "--max-ss", "-0.001"], "--max-ss must be > 0 deg"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, args, needle):
     args = [str(PHASE3) if a == "PHASE" else a for a in args]

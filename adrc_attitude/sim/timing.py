@@ -247,16 +247,27 @@ def _series(phase, wire):
     plant = fb[:, 0] - t0
     fb_tr = np.clip(fb[:, 1] - fb[:, 0], 0.0, None)
     cmd = np.sort(np.array(wire.commands)) - t0
-    # each command leaves right before its state row: its transport is the arrival at the
-    # recorder (same host) less the tick's time, matched to the tick just before it
-    if len(cmd):
-        k = np.clip(np.searchsorted(ticks, cmd, side="right") - 1, 0, len(ticks) - 1)
-        tr = np.clip(cmd - ticks[k], 0.0, 0.05)
-        cmd_tr = np.full(len(ticks), float(np.median(tr)))
-        cmd_tr[k] = tr
-    else:
-        cmd_tr = np.full(len(ticks), 3e-4)
-    return ticks, plant, fb_tr, cmd_tr
+    return ticks, plant, fb_tr, command_transport(ticks, cmd)
+
+
+def command_transport(ticks, arrivals):
+    """Per tick, the transport of its command: the arrival at the recorder (same host)
+    less the tick's time. A tick's state row is stamped after its commands are published,
+    so a command reaches the recorder shortly before or shortly after its own stamp: it is
+    matched to the nearest stamp (to the one before it, a command that came first was
+    taken for the previous tick's, a whole period late), and one that came first counts 0.
+    Ticks with no command matched take the median. A delay over half a period is not
+    told apart from the next tick's command; the recorder's own lateness counts in it."""
+    ticks = np.asarray(ticks, dtype=float)
+    arrivals = np.asarray(arrivals, dtype=float)
+    if not len(arrivals) or len(ticks) < 2:
+        return np.full(len(ticks), 3e-4)
+    j = np.clip(np.searchsorted(ticks, arrivals), 1, len(ticks) - 1)
+    k = np.where(arrivals - ticks[j - 1] <= ticks[j] - arrivals, j - 1, j)
+    tr = np.clip(arrivals - ticks[k], 0.0, 0.05)
+    out = np.full(len(ticks), float(np.median(tr)))
+    out[k] = tr
+    return out
 
 
 def timeline_from_wire(phase, wire):

@@ -116,11 +116,14 @@ def prepare(phase, runs, timing=None) -> Prepared:
     return Prepared(plants, timelines, kinds)
 
 
-def evaluate(phase, candidates, runs, progress=None, timing=None):
+def evaluate(phase, candidates, runs, progress=None, timing=None, max_ss=None):
     """Every candidate (a :class:`ControllerConfig` of the phase's controller) on every
     run of the design (a list of :class:`DesignRun`, or a :class:`Prepared` one), in one
     batch; a list of :class:`Evaluation` in candidate order. ``timing``: see
-    :func:`prepare`."""
+    :func:`prepare`. ``max_ss`` [deg]: a nominal run counts as passed only when its worst
+    steady-state error is at most this as well (a procedure's margin to the band, on the
+    bench as built; the mild and wide runs, the plant off its nominal values, keep the
+    band alone)."""
     prep = runs if isinstance(runs, Prepared) else prepare(phase, runs, timing)
     plants = prep.plants
     kinds = prep.kinds
@@ -136,6 +139,7 @@ def evaluate(phase, candidates, runs, progress=None, timing=None):
         wide = [sc for sc, k in zip(every, kinds) if k == "wide"]
         mine = [sc for sc, k in zip(every, kinds) if k != "wide"]
         summ = [summarise(sc) for sc in mine]
+        margin = [max_ss if k == "nominal" else None for k in kinds if k != "wide"]
         sw = [max((_finite(s.switches_per_s_settled, 0.0) for s in sc), default=0.0)
               for sc in mine]
         nominal = [r for r, k in zip(sw, (k for k in kinds if k != "wide")) if k == "nominal"]
@@ -144,7 +148,7 @@ def evaluate(phase, candidates, runs, progress=None, timing=None):
                   else 0.0 for s in summ]
         rate = float(np.mean(sw))
         out.append(Evaluation(
-            pass_share=float(np.mean([s["passed"] for s in summ])),
+            pass_share=float(np.mean([_passed(s, m) for s, m in zip(summ, margin)])),
             switches_per_s=rate,
             switching_over_floor=rate / floor if floor > 0.0 else rate,
             effort_u_s=float(np.mean(eff)), settle_s=float(np.mean(settle)), runs=len(mine),
@@ -153,6 +157,10 @@ def evaluate(phase, candidates, runs, progress=None, timing=None):
             nominal_switches_per_s=float(np.mean(nominal)) if nominal else math.nan,
             wide_runs=len(wide)))
     return out
+
+
+def _passed(summary, max_ss=None) -> bool:
+    return bool(summary["passed"]) and (max_ss is None or summary["ss_error_deg"] <= max_ss)
 
 
 def candidate(phase, values: dict) -> ControllerConfig:

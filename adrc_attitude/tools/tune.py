@@ -89,6 +89,10 @@ def build_parser():
     p.add_argument("--min-wide", type=float, default=None, metavar="P",
                    help="then among those that pass at least this share of the wide runs "
                         "(if any does; default: the highest share)")
+    p.add_argument("--max-ss", type=float, default=None, metavar="DEG",
+                   help="a nominal run passes only with its worst steady-state error at "
+                        "most DEG as well: a margin to the phase's band (default: the band "
+                        "alone)")
     p.add_argument("--held-out", type=int, default=48, metavar="N",
                    help="runs of the held-out design (half nominal, half mild; and as many "
                         "wide runs as --wide)")
@@ -119,6 +123,8 @@ def _check(args):
         raise TuneError(f"--max-switching must be > 0, got {args.max_switching}")
     if args.min_wide is not None and not 0.0 <= args.min_wide <= 1.0:
         raise TuneError(f"--min-wide must be in [0, 1], got {args.min_wide}")
+    if args.max_ss is not None and not args.max_ss > 0:
+        raise TuneError(f"--max-ss must be > 0 deg, got {args.max_ss}")
 
 
 def _settings(args, phase_text: str, timing_text: str = "", fixed=None):
@@ -132,7 +138,10 @@ def _settings(args, phase_text: str, timing_text: str = "", fixed=None):
             "controller": args.controller, "actuator": args.actuator,
             "seed": args.seed, "nominal": args.nominal,
             "mild": args.mild, "wide": args.wide, "population": args.population,
-            "fixed": dict(sorted((fixed or {}).items()))}
+            "fixed": dict(sorted((fixed or {}).items())),
+            # a margin changes the objective, so it is part of what the study is (absent
+            # without one, so a study without a margin keeps its settings)
+            **({"max_ss": args.max_ss} if args.max_ss is not None else {})}
 
 
 SCHEMA_TRIES = 20          # workers creating one server's schema at once: retry this often
@@ -221,7 +230,7 @@ def _phase(phase_file, controller, actuator, fixed=None, gains=None):
 
 def work(url, name, settings, phase_file, controller, target, population, seed, nominal,
          mild, timing=None, actuator=None, quiet=True, worker=0, threads=None, wide=0,
-         max_switching=None, min_wide=None, fixed=None, gains=None):
+         max_switching=None, min_wide=None, fixed=None, gains=None, max_ss=None):
     """One worker: ask up to a population of trials, evaluate them in one batch, tell,
     until the study holds ``target`` complete trials. Returns the trials it evaluated.
     ``threads``: the batch kernels' threads in this worker (default: every core)."""
@@ -243,7 +252,7 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
         batch = []
         try:
             finished = _generation(study, storage, phase, runs, ranges, target, population,
-                                   batch, done)
+                                   batch, done, max_ss)
         except BaseException:           # an interrupt or a crash: nothing left RUNNING
             for t, _c in batch:
                 if t.number not in done:
@@ -258,7 +267,8 @@ def work(url, name, settings, phase_file, controller, target, population, seed, 
     return done
 
 
-def _generation(study, storage, phase, runs, ranges, target, population, batch, done):
+def _generation(study, storage, phase, runs, ranges, target, population, batch, done,
+                max_ss=None):
     """Ask up to ``population`` trials into ``batch``, evaluate them in one batch, tell
     them (their numbers go to ``done``). True when the study has its trials."""
     from optuna.trial import TrialState
@@ -285,7 +295,8 @@ def _generation(study, storage, phase, runs, ranges, target, population, batch, 
     def beat(*_):
         for t, _c in batch:
             storage.record_heartbeat(t._trial_id)
-    evals = tuning.evaluate(phase, [c for _, c in good], runs, beat) if good else []
+    evals = tuning.evaluate(phase, [c for _, c in good], runs, beat,
+                            max_ss=max_ss) if good else []
     by_trial = {t.number: e for (t, _c), e in zip(good, evals)}
     for t, _c in batch:
         e = by_trial.get(t.number)
@@ -417,7 +428,8 @@ def _header(args, phase_path, name, best, e, held):
         + "".join(f" --set {s}" for s in args.set or ())
         + (f" --wide {args.wide}" if args.wide else "")
         + (f" --max-switching {args.max_switching:g}" if args.max_switching else "")
-        + (f" --min-wide {args.min_wide:g}" if args.min_wide is not None else ""),
+        + (f" --min-wide {args.min_wide:g}" if args.min_wide is not None else "")
+        + (f" --max-ss {args.max_ss:g}" if args.max_ss is not None else ""),
         f"study {name!r} (NSGA-II, population {args.population}), {args.trials} complete "
         f"trials, chosen trial #{best.number}",
         f"design: {args.nominal} nominal + {args.mild} mild-joint runs"
@@ -467,7 +479,7 @@ def main(argv=None):
               controller=args.controller, target=args.trials, population=args.population,
               seed=args.seed, nominal=args.nominal, mild=args.mild, timing=args.timing,
               actuator=args.actuator, wide=args.wide, max_switching=args.max_switching,
-              min_wide=args.min_wide, fixed=fixed, gains=args.gains,
+              min_wide=args.min_wide, fixed=fixed, gains=args.gains, max_ss=args.max_ss,
               threads=max(1, (os.cpu_count() or 1) // args.workers))   # the cores, shared
     t0 = time.monotonic()
     _run_workers(kw, args.workers, args.quiet)
@@ -487,7 +499,7 @@ def main(argv=None):
     held = tuning.evaluate(phase, [tuning.candidate(phase, values)],
                            tuning.design(args.held_out // 2, args.held_out - args.held_out // 2,
                                          args.seed + tuning.HELD_OUT_OFFSET, args.wide),
-                           timing=model)[0]
+                           timing=model, max_ss=args.max_ss)[0]
     header = _header(args, phase_path, name, best, e, held)
     tuning.write_tuned(phase_path, out, args.controller, values, header,
                        f"tuned ({name} #{best.number})", actuator=args.actuator, fixed=fixed,
