@@ -49,3 +49,25 @@ def test_graph_benchmark_measures_the_graph_and_bare_rclpy_in_one_run():
             v = rows[0][side][role]
             assert v is not None and math.isfinite(v) and v > 0, (side, role, rows)
     assert rows[0]["ratio"] == round(rows[0]["graph"]["total"] / rows[0]["bare"]["total"], 2)
+
+
+def test_a_recorder_measurement_that_fails_leaves_no_recorder_running(monkeypatch):
+    """An error in the middle of a recorder measurement goes on up, and the recorder
+    process it started is stopped on the way (not left recording, nor its context open)."""
+    import subprocess
+    from adrc_attitude.tools import recorder_bench
+    from support import next_domain_id
+    started = []
+    real = subprocess.Popen
+
+    def popen(*args, **kwargs):
+        started.append(real(*args, **kwargs))
+        return started[-1]
+
+    def fail(pid):
+        raise RuntimeError("measurement failed")
+    monkeypatch.setattr(subprocess, "Popen", popen)
+    monkeypatch.setattr(recorder_bench, "cpu_seconds", fail)
+    with pytest.raises(RuntimeError, match="measurement failed"):
+        recorder_bench.run_rate(1000, 0.2, next_domain_id())
+    assert len(started) == 1 and started[0].poll() is not None
