@@ -562,7 +562,9 @@ def test_setpoint_flood_at_10_khz_does_not_stop_the_loop(timeline_a):
     assert err <= RIDE_THROUGH, ("flood", err, "canary: " + w["canary"])
     warned = [c for t, lv, c in g.diag if t0 <= t <= t1 + 0.6 and lv == 1
               and float(c.get("setpoints_per_s", 0)) > 200]
-    assert warned, "no WARN of a setpoint flood while flooded"
+    said = [(round(t - t0, 2), lv, c.get("setpoints_per_s")) for t, lv, c in g.diag
+            if t0 <= t <= t1 + 0.6]
+    assert warned, ("no WARN of a setpoint flood while flooded: (s, level, setpoints/s)", said)
     # the flood warning clears once the flood is over (the loop may still be catching up)
     assert 0 in g.levels(t1 + DIAG_WINDOW_S + 1.0, w["end"]), g.levels(t1, w["end"])
     from adrc_attitude.sim.phase import load_phase
