@@ -18,57 +18,52 @@ TOPICS = [f"/load/t{i}" for i in range(4)]
 
 
 def run_rate(total_hz, seconds, domain, take_period_s=None):
-    import rclpy
-    from rclpy.context import Context
     from rclpy.node import Node
     from rclpy.qos import QoSProfile
     from sensor_msgs.msg import JointState
     from adrc_attitude.recording.read import read_bag
+    from adrc_attitude.tools.bench import in_process_node
     out = os.path.join(tempfile.mkdtemp(prefix="recbench-"), "bag")
     env = ros_env(domain)
-    rec = subprocess.Popen(command_for("recorder") + [
-        "--ros-args", "-p", f"output_dir:={out}", "-p",
-        "topics:=[" + ", ".join(TOPICS) + "]"] + (
-        [] if take_period_s is None else ["-p", f"take_period_s:={float(take_period_s)}"]),
-        env=env, stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL)
-    ctx = Context()
-    node = None
-    try:
-        rclpy.init(context=ctx, domain_id=domain)
-        node = Node("load", context=ctx)
-        pubs = [node.create_publisher(JointState, t, QoSProfile(depth=1000)) for t in TOPICS]
-        t_end = time.monotonic() + 30
-        while min(p.get_subscription_count() for p in pubs) == 0 and time.monotonic() < t_end:
-            time.sleep(0.05)
-        time.sleep(0.5)
-        msg = JointState(name=["rx", "ry", "rz"], position=[0.1] * 3, velocity=[0.0] * 3)
-        period = len(pubs) / total_hz
-        sent = 0
-        cpu0 = cpu_seconds(rec.pid)
-        t0 = time.monotonic()
-        nxt = t0
-        while time.monotonic() - t0 < seconds:
+    with in_process_node(domain, lambda ctx: Node("load", context=ctx)) as (node, _ex):
+        rec = subprocess.Popen(command_for("recorder") + [
+            "--ros-args", "-p", f"output_dir:={out}", "-p",
+            "topics:=[" + ", ".join(TOPICS) + "]"] + (
+            [] if take_period_s is None else ["-p", f"take_period_s:={float(take_period_s)}"]),
+            env=env, stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL)
+        try:
+            pubs = [node.create_publisher(JointState, t, QoSProfile(depth=1000))
+                    for t in TOPICS]
+            t_end = time.monotonic() + 30
+            while (min(p.get_subscription_count() for p in pubs) == 0
+                   and time.monotonic() < t_end):
+                time.sleep(0.05)
+            time.sleep(0.5)
+            msg = JointState(name=["rx", "ry", "rz"], position=[0.1] * 3, velocity=[0.0] * 3)
+            period = len(pubs) / total_hz
+            sent = 0
+            cpu0 = cpu_seconds(rec.pid)
+            t0 = time.monotonic()
+            nxt = t0
+            while time.monotonic() - t0 < seconds:
+                for p in pubs:
+                    p.publish(msg)
+                    sent += 1
+                nxt += period
+                delay = nxt - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+            wall = time.monotonic() - t0
+            cpu1 = cpu_seconds(rec.pid)
             for p in pubs:
-                p.publish(msg)
-                sent += 1
-            nxt += period
-            delay = nxt - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
-        wall = time.monotonic() - t0
-        cpu1 = cpu_seconds(rec.pid)
-        for p in pubs:
-            from rclpy.duration import Duration
-            p.wait_for_all_acked(Duration(seconds=2.0))
-        time.sleep(0.5)
-        from adrc_attitude.tools.loop_bench import peak_rss_mb
-        mem = peak_rss_mb(rec.pid)
-    finally:                # an error on the way leaves no recorder and no context behind
-        stop(rec, timeout=30.0)             # SIGINT: the recorder closes its bag
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+                from rclpy.duration import Duration
+                p.wait_for_all_acked(Duration(seconds=2.0))
+            time.sleep(0.5)
+            from adrc_attitude.tools.loop_bench import peak_rss_mb
+            mem = peak_rss_mb(rec.pid)
+        finally:        # an error on the way leaves no recorder behind (nor, by then, the node)
+            stop(rec, timeout=30.0)             # SIGINT: the recorder closes its bag
     _, counts, _ = read_bag(out)
     got = sum(counts.get(t, 0) for t in TOPICS)
     size = os.path.getsize(os.path.join(out, "bag_0.mcap"))
